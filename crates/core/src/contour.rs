@@ -1,0 +1,579 @@
+//! The validated contour: one closed or open planar curve (ALGORITHM §0 of the design).
+
+use kurbo::{ParamCurveDeriv,
+    BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveArea, PathEl, PathSeg, Point,
+    QuadBez,
+};
+
+use crate::error::ContourError;
+
+/// One closed or open planar curve of lines, quadratics and cubics, validated.
+///
+/// A contour keeps the caller's coordinates and direction. Internally every stage works on the
+/// *processing order*: closed contours are processed counter-clockwise (positive shoelace area
+/// in the input's own coordinates), so a clockwise input is walked backwards. Positions are
+/// reported back as arc-length fractions `s` in `[0, 1)` (open: `[0, 1]`) measured from the
+/// input's own start point in the input's own direction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contour {
+    /// Segments in processing order, zero-length ones dropped.
+    segs: Vec<PathSeg>,
+    /// Arc length at the start of each processing segment; one more entry: the perimeter.
+    seg_start: Vec<f64>,
+    closed: bool,
+    reversed: bool,
+    polygon: bool,
+    signed_area: f64,
+}
+
+/// Relative accuracy of arc-length computations on curves, as a fraction of a segment's length.
+pub const ARCLEN_ACCURACY: f64 = 1e-10;
+
+impl Contour {
+    /// A closed polygon through `points` (the closing edge is implied; a repeated first point at
+    /// the end is dropped).
+    pub fn polygon(points: &[Point]) -> Result<Contour, ContourError> {
+        Contour::from_points(points, true)
+    }
+
+    /// An open polyline through `points`.
+    pub fn polyline(points: &[Point]) -> Result<Contour, ContourError> {
+        Contour::from_points(points, false)
+    }
+
+    /// A polygon (`closed`) or polyline through `points`.
+    pub fn from_points(points: &[Point], closed: bool) -> Result<Contour, ContourError> {
+        if points.is_empty() {
+            return Err(ContourError::Empty);
+        }
+        for (index, p) in points.iter().enumerate() {
+            check_point(index, *p)?;
+        }
+        let mut segs: Vec<PathSeg> = points
+            .windows(2)
+            .map(|w| PathSeg::Line(Line::new(w[0], w[1])))
+            .collect();
+        if closed && points.len() > 1 {
+            segs.push(PathSeg::Line(Line::new(points[points.len() - 1], points[0])));
+        }
+        Contour::from_segments(segs, closed, distinct_count(points.iter().copied()))
+    }
+
+    /// A contour from a kurbo path of exactly one subpath. It is closed when the path has a
+    /// `ClosePath` element, open otherwise.
+    pub fn from_bezpath(path: &BezPath) -> Result<Contour, ContourError> {
+        let closed = path.elements().iter().any(|e| matches!(e, PathEl::ClosePath));
+        Contour::from_bezpath_as(path, closed)
+    }
+
+    /// A contour from a kurbo path of exactly one subpath, closed or open as told (an open
+    /// path told to be closed gets its closing line).
+    pub fn from_bezpath_as(path: &BezPath, closed: bool) -> Result<Contour, ContourError> {
+        let els = path.elements();
+        if els.is_empty() {
+            return Err(ContourError::Empty);
+        }
+        let mut subpaths = 0usize;
+        let mut drawn_since_move = false;
+        let mut have_current = false;
+        for (index, el) in els.iter().enumerate() {
+            for p in el_points(el) {
+                check_point(index, p)?;
+            }
+            match el {
+                PathEl::MoveTo(_) => {
+                    have_current = true;
+                    drawn_since_move = false;
+                }
+                PathEl::ClosePath => {}
+                _ => {
+                    if !have_current {
+                        return Err(ContourError::NoMoveTo { element: index });
+                    }
+                    if !drawn_since_move {
+                        subpaths += 1;
+                        drawn_since_move = true;
+                    }
+                }
+            }
+        }
+        if subpaths > 1 {
+            return Err(ContourError::MultipleSubpaths { count: subpaths });
+        }
+        let mut segs: Vec<PathSeg> = path.segments().collect();
+        if segs.is_empty() {
+            // A lone move-to: one point.
+            return Err(ContourError::TooFewPoints {
+                found: 1,
+                needed: if closed { 3 } else { 2 },
+                closed,
+            });
+        }
+        let first = segs[0].start();
+        let last = segs[segs.len() - 1].end();
+        if closed && last != first {
+            segs.push(PathSeg::Line(Line::new(last, first)));
+        }
+        if !closed {
+            // A path with a ClosePath read as open: drop the implied closing line only if
+            // kurbo added one at the very end.
+            if let Some(PathEl::ClosePath) = els.last() {
+                if segs.len() > 1 {
+                    if let PathSeg::Line(l) = segs[segs.len() - 1] {
+                        if l.p1 == first {
+                            segs.pop();
+                        }
+                    }
+                }
+            }
+        }
+        let distinct = distinct_count(segs.iter().flat_map(|s| seg_points(s).into_iter()));
+        Contour::from_segments(segs, closed, distinct)
+    }
+
+    fn from_segments(
+        segs: Vec<PathSeg>,
+        closed: bool,
+        distinct: usize,
+    ) -> Result<Contour, ContourError> {
+        let needed = if closed { 3 } else { 2 };
+        if distinct < needed {
+            return Err(ContourError::TooFewPoints {
+                found: distinct,
+                needed,
+                closed,
+            });
+        }
+        // Drop segments whose points all coincide, then any whose length vanishes next to
+        // the perimeter.
+        let segs: Vec<PathSeg> = segs
+            .into_iter()
+            .filter(|s| {
+                let p = seg_points(s);
+                p.iter().any(|q| *q != p[0])
+            })
+            .collect();
+        let lens: Vec<f64> = segs.iter().map(seg_len).collect();
+        let total: f64 = lens.iter().sum();
+        if !total.is_finite() {
+            return Err(ContourError::Overflow);
+        }
+        if total <= 0.0 || segs.is_empty() {
+            return Err(ContourError::ZeroLength);
+        }
+        let keep_tol = total * 1e-13;
+        let mut kept: Vec<PathSeg> = Vec::with_capacity(segs.len());
+        for (s, l) in segs.into_iter().zip(lens) {
+            if l > keep_tol {
+                kept.push(s);
+            } else if let Some(prev) = kept.last_mut() {
+                // Keep the chain connected: the previous segment ends where this one ended.
+                set_end(prev, s.end());
+            }
+        }
+        if kept.is_empty() {
+            return Err(ContourError::ZeroLength);
+        }
+        if closed {
+            // The chain must return to its start exactly.
+            let start = kept[0].start();
+            let n = kept.len();
+            set_end(&mut kept[n - 1], start);
+        }
+        let signed_area: f64 = if closed {
+            kept.iter().map(|s| s.signed_area()).sum()
+        } else {
+            0.0
+        };
+        if !signed_area.is_finite() {
+            return Err(ContourError::Overflow);
+        }
+        let reversed = closed && signed_area < 0.0;
+        let mut segs = kept;
+        if reversed {
+            segs.reverse();
+            for s in &mut segs {
+                *s = s.reverse();
+            }
+        }
+        let mut seg_start = Vec::with_capacity(segs.len() + 1);
+        let mut acc = 0.0;
+        for s in &segs {
+            seg_start.push(acc);
+            acc += seg_len(s);
+        }
+        seg_start.push(acc);
+        if !acc.is_finite() || acc <= 0.0 {
+            return Err(ContourError::Overflow);
+        }
+        let polygon = segs.iter().all(|s| matches!(s, PathSeg::Line(_)));
+        Ok(Contour {
+            segs,
+            seg_start,
+            closed,
+            reversed,
+            polygon,
+            signed_area,
+        })
+    }
+
+    /// Whether the contour is closed.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// Whether every segment is a straight line (a polygon or polyline).
+    #[must_use]
+    pub fn is_polygon(&self) -> bool {
+        self.polygon
+    }
+
+    /// Whether the processing order is the reverse of the input's direction (a clockwise
+    /// closed input).
+    #[must_use]
+    pub fn is_reversed(&self) -> bool {
+        self.reversed
+    }
+
+    /// Total arc length, in input units.
+    #[must_use]
+    pub fn perimeter(&self) -> f64 {
+        self.seg_start[self.segs.len()]
+    }
+
+    /// Signed shoelace area in input coordinates (0 for open contours).
+    #[must_use]
+    pub fn signed_area(&self) -> f64 {
+        self.signed_area
+    }
+
+    /// Segments in processing order (counter-clockwise for closed contours).
+    #[must_use]
+    pub fn segments(&self) -> &[PathSeg] {
+        &self.segs
+    }
+
+    /// Arc length at the start of processing segment `i` (`i == len` gives the perimeter).
+    #[must_use]
+    pub fn segment_start(&self, i: usize) -> f64 {
+        self.seg_start[i]
+    }
+
+    /// The contour as a kurbo path in the input's direction.
+    #[must_use]
+    pub fn to_bezpath(&self) -> BezPath {
+        let mut segs = self.segs.clone();
+        if self.reversed {
+            segs.reverse();
+            for s in &mut segs {
+                *s = s.reverse();
+            }
+        }
+        let mut path = BezPath::new();
+        path.move_to(segs[0].start());
+        for s in &segs {
+            match s {
+                PathSeg::Line(l) => path.line_to(l.p1),
+                PathSeg::Quad(q) => path.quad_to(q.p1, q.p2),
+                PathSeg::Cubic(c) => path.curve_to(c.p1, c.p2, c.p3),
+            }
+        }
+        if self.closed {
+            path.close_path();
+        }
+        path
+    }
+
+    /// Converts a processing-order arc-length fraction to the input's own fraction.
+    #[must_use]
+    pub fn input_fraction(&self, u: f64) -> f64 {
+        if self.reversed {
+            let s = 1.0 - u;
+            if s >= 1.0 {
+                s - 1.0
+            } else {
+                s
+            }
+        } else {
+            u
+        }
+    }
+
+    /// Converts an input arc-length fraction to the processing-order fraction.
+    #[must_use]
+    pub fn processing_fraction(&self, s: f64) -> f64 {
+        // The map is its own inverse.
+        self.input_fraction(s)
+    }
+
+    /// Segment index and curve parameter at processing-order arc length `arc` (input units).
+    #[must_use]
+    pub fn locate(&self, arc: f64) -> (usize, f64) {
+        let n = self.segs.len();
+        let total = self.perimeter();
+        let arc = arc.clamp(0.0, total);
+        // Last segment whose start is <= arc.
+        let i = match self.seg_start[..n].binary_search_by(|s| s.total_cmp(&arc)) {
+            Ok(i) => i,
+            Err(i) => i.saturating_sub(1),
+        };
+        let i = i.min(n - 1);
+        let local = arc - self.seg_start[i];
+        let len = self.seg_start[i + 1] - self.seg_start[i];
+        let t = match self.segs[i] {
+            PathSeg::Line(_) => (local / len).clamp(0.0, 1.0),
+            seg => {
+                if local <= 0.0 {
+                    0.0
+                } else if local >= len {
+                    1.0
+                } else {
+                    seg.inv_arclen(local, len * ARCLEN_ACCURACY)
+                }
+            }
+        };
+        (i, t)
+    }
+
+    /// The point at processing-order arc-length fraction `u` (wrapped for closed contours).
+    #[must_use]
+    pub fn point_at(&self, u: f64) -> Point {
+        let u = if self.closed { u.rem_euclid(1.0) } else { u.clamp(0.0, 1.0) };
+        let (i, t) = self.locate(u * self.perimeter());
+        self.segs[i].eval(t)
+    }
+}
+
+fn check_point(index: usize, p: Point) -> Result<(), ContourError> {
+    if !p.x.is_finite() {
+        return Err(ContourError::NonFinite {
+            index,
+            coordinate: "x",
+            value: p.x,
+        });
+    }
+    if !p.y.is_finite() {
+        return Err(ContourError::NonFinite {
+            index,
+            coordinate: "y",
+            value: p.y,
+        });
+    }
+    Ok(())
+}
+
+fn el_points(el: &PathEl) -> Vec<Point> {
+    match *el {
+        PathEl::MoveTo(p) | PathEl::LineTo(p) => vec![p],
+        PathEl::QuadTo(a, b) => vec![a, b],
+        PathEl::CurveTo(a, b, c) => vec![a, b, c],
+        PathEl::ClosePath => vec![],
+    }
+}
+
+fn seg_points(s: &PathSeg) -> Vec<Point> {
+    match *s {
+        PathSeg::Line(l) => vec![l.p0, l.p1],
+        PathSeg::Quad(q) => vec![q.p0, q.p1, q.p2],
+        PathSeg::Cubic(c) => vec![c.p0, c.p1, c.p2, c.p3],
+    }
+}
+
+fn set_end(s: &mut PathSeg, p: Point) {
+    match s {
+        PathSeg::Line(l) => l.p1 = p,
+        PathSeg::Quad(q) => q.p2 = p,
+        PathSeg::Cubic(c) => c.p3 = p,
+    }
+}
+
+/// Arc length of a segment, with relative accuracy [`ARCLEN_ACCURACY`].
+pub(crate) fn seg_len(s: &PathSeg) -> f64 {
+    match s {
+        PathSeg::Line(l) => l.p0.distance(l.p1),
+        PathSeg::Quad(q) => {
+            let scale = chord_scale(&[q.p0, q.p1, q.p2]);
+            q.arclen(scale * ARCLEN_ACCURACY)
+        }
+        PathSeg::Cubic(c) => {
+            let scale = chord_scale(&[c.p0, c.p1, c.p2, c.p3]);
+            c.arclen(scale * ARCLEN_ACCURACY)
+        }
+    }
+}
+
+fn chord_scale(p: &[Point]) -> f64 {
+    p.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>()
+}
+
+fn distinct_count(points: impl Iterator<Item = Point>) -> usize {
+    let mut v: Vec<(f64, f64)> = points.map(|p| (p.x, p.y)).collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    v.dedup();
+    v.len()
+}
+
+/// Parameters of a cubic's inflections and cusps in (0, 1), sorted.
+pub(crate) fn cubic_special_params(c: &CubicBez) -> Vec<f64> {
+    let mut ts: Vec<f64> = c.inflections().into_iter().collect();
+    // A cusp: the derivative vanishes. Solve x'(t) = 0 and keep roots where y'(t) also vanishes.
+    let d = c.deriv();
+    let scale = chord_scale(&[c.p0, c.p1, c.p2, c.p3]).max(f64::MIN_POSITIVE);
+    for t in quad_roots_x(&d) {
+        if t > 0.0 && t < 1.0 && d.eval(t).to_vec2().hypot() <= 1e-9 * scale {
+            ts.push(t);
+        }
+    }
+    ts.retain(|t| *t > 1e-9 && *t < 1.0 - 1e-9);
+    ts.sort_by(f64::total_cmp);
+    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    ts
+}
+
+/// Parameters of a quadratic's cusp (its derivative vanishes) in (0, 1).
+pub(crate) fn quad_special_params(q: &QuadBez) -> Vec<f64> {
+    let d = q.deriv();
+    let scale = chord_scale(&[q.p0, q.p1, q.p2]).max(f64::MIN_POSITIVE);
+    // d(t) = a + t (b - a); minimise |d(t)|.
+    let a = d.p0.to_vec2();
+    let b = d.p1.to_vec2();
+    let ab = b - a;
+    let den = ab.hypot2();
+    if den == 0.0 {
+        return vec![];
+    }
+    let t = -a.dot(ab) / den;
+    if t > 1e-9 && t < 1.0 - 1e-9 && d.eval(t).to_vec2().hypot() <= 1e-9 * scale {
+        vec![t]
+    } else {
+        vec![]
+    }
+}
+
+fn quad_roots_x(d: &QuadBez) -> Vec<f64> {
+    // Bernstein to power basis of x(t).
+    let (p0, p1, p2) = (d.p0.x, d.p1.x, d.p2.x);
+    let a = p0 - 2.0 * p1 + p2;
+    let b = 2.0 * (p1 - p0);
+    let c = p0;
+    kurbo::common::solve_quadratic(c, b, a).into_iter().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sq() -> Vec<Point> {
+        vec![
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 1.0),
+        ]
+    }
+
+    #[test]
+    fn square_perimeter_and_orientation() {
+        let c = Contour::polygon(&sq()).unwrap();
+        assert_eq!(c.perimeter(), 4.0);
+        assert!(!c.is_reversed());
+        assert_eq!(c.signed_area(), 1.0);
+        let mut cw = sq();
+        cw.reverse();
+        let c = Contour::polygon(&cw).unwrap();
+        assert!(c.is_reversed());
+        assert_eq!(c.signed_area(), -1.0);
+        // The processing start is the input's start point.
+        assert_eq!(c.segments()[0].start(), cw[0]);
+        // Input fraction 0.25 along the clockwise input is processing fraction 0.75.
+        assert!((c.processing_fraction(0.25) - 0.75).abs() < 1e-15);
+        assert_eq!(c.point_at(c.processing_fraction(0.25)), cw[1]);
+    }
+
+    #[test]
+    fn repeated_closing_point_is_dropped() {
+        let mut p = sq();
+        p.push(p[0]);
+        let c = Contour::polygon(&p).unwrap();
+        assert_eq!(c.segments().len(), 4);
+    }
+
+    #[test]
+    fn rejections() {
+        let nan = [Point::new(0.0, 0.0), Point::new(f64::NAN, 1.0), Point::new(1.0, 1.0)];
+        assert!(matches!(
+            Contour::polygon(&nan),
+            Err(ContourError::NonFinite { index: 1, coordinate: "x", value }) if value.is_nan()
+        ));
+        let inf = [Point::new(0.0, 0.0), Point::new(0.0, f64::INFINITY)];
+        assert!(matches!(
+            Contour::polyline(&inf),
+            Err(ContourError::NonFinite { index: 1, coordinate: "y", .. })
+        ));
+        assert_eq!(Contour::polygon(&[]), Err(ContourError::Empty));
+        assert_eq!(
+            Contour::polygon(&[Point::new(1.0, 2.0)]),
+            Err(ContourError::TooFewPoints { found: 1, needed: 3, closed: true })
+        );
+        assert_eq!(
+            Contour::polyline(&[Point::new(1.0, 2.0), Point::new(1.0, 2.0)]),
+            Err(ContourError::TooFewPoints { found: 1, needed: 2, closed: false })
+        );
+        assert_eq!(
+            Contour::polygon(&[Point::new(0.0, 0.0), Point::new(1.0, 0.0)]),
+            Err(ContourError::TooFewPoints { found: 2, needed: 3, closed: true })
+        );
+        let mut two = BezPath::new();
+        two.move_to((0.0, 0.0));
+        two.line_to((1.0, 0.0));
+        two.move_to((5.0, 0.0));
+        two.line_to((6.0, 0.0));
+        assert_eq!(
+            Contour::from_bezpath(&two),
+            Err(ContourError::MultipleSubpaths { count: 2 })
+        );
+        let mut zero = BezPath::new();
+        zero.move_to((3.0, 3.0));
+        zero.curve_to((3.0, 3.0), (3.0, 3.0), (3.0, 3.0));
+        assert!(matches!(
+            Contour::from_bezpath(&zero),
+            Err(ContourError::TooFewPoints { .. })
+        ));
+        assert_eq!(Contour::from_bezpath(&BezPath::new()), Err(ContourError::Empty));
+        let huge = [
+            Point::new(-1e308, 0.0),
+            Point::new(1e308, 0.0),
+            Point::new(1e308, 1e308),
+        ];
+        assert_eq!(Contour::polygon(&huge), Err(ContourError::Overflow));
+    }
+
+    #[test]
+    fn bezpath_closed_and_open() {
+        let circle = kurbo::Circle::new((0.0, 0.0), 10.0);
+        let path = kurbo::Shape::to_path(&circle, 1e-9);
+        let c = Contour::from_bezpath(&path).unwrap();
+        assert!(c.is_closed());
+        assert!(!c.is_polygon());
+        assert!((c.perimeter() - 20.0 * std::f64::consts::PI).abs() < 1e-2);
+        let mut open = BezPath::new();
+        open.move_to((0.0, 0.0));
+        open.quad_to((1.0, 1.0), (2.0, 0.0));
+        let c = Contour::from_bezpath(&open).unwrap();
+        assert!(!c.is_closed());
+        assert!(!c.is_reversed());
+    }
+
+    #[test]
+    fn cubic_inflection_found() {
+        let c = CubicBez::new((0.0, 0.0), (1.0, 1.0), (2.0, -1.0), (3.0, 0.0));
+        let ts = cubic_special_params(&c);
+        assert_eq!(ts.len(), 1);
+        assert!((ts[0] - 0.5).abs() < 1e-9);
+        // A cusp: control points crossed so the curve stops and turns back.
+        let cusp = CubicBez::new((0.0, 0.0), (2.0, 1.0), (0.0, 1.0), (2.0, 0.0));
+        let ts = cubic_special_params(&cusp);
+        assert!(ts.iter().any(|t| (t - 0.5).abs() < 1e-6), "{ts:?}");
+    }
+}

@@ -1,0 +1,443 @@
+//! From feature pairs to a vertex correspondence (paper §4): one-to-one pairs, then the
+//! proportional-length principle between consecutive pairs.
+
+use kurbo::{ParamCurve, PathSeg, Point};
+use serde::{Deserialize, Serialize};
+
+use crate::contour::Contour;
+use crate::error::{check_range_open_low, Error, SpecError};
+use crate::stage::FeaturePair;
+
+/// Parameters of the vertex correspondence (the `[correspondence]` section of a spec).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CorrespondenceParams {
+    /// Longest piece of a curve segment between two output vertices, as a fraction of the
+    /// perimeter (default 1/256). Polygon edges are never subdivided: their vertices are
+    /// reproduced exactly.
+    pub curve_resolution: f64,
+}
+
+impl Default for CorrespondenceParams {
+    fn default() -> Self {
+        CorrespondenceParams {
+            curve_resolution: 1.0 / 256.0,
+        }
+    }
+}
+
+impl CorrespondenceParams {
+    /// Checks the parameters; the error names the field.
+    pub fn validate(&self) -> Result<(), SpecError> {
+        check_range_open_low("curve_resolution", self.curve_resolution, 1e-6, 0.5)
+    }
+}
+
+/// Two polygons with vertex `i` of one corresponding to vertex `i` of the other.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Correspondence {
+    /// Source polygon, in the source's input coordinates.
+    pub source: Vec<Point>,
+    /// Target polygon, in the target's input coordinates.
+    pub target: Vec<Point>,
+    /// Each source vertex's arc-length fraction in the source input's own terms.
+    pub source_s: Vec<f64>,
+    /// Each target vertex's arc-length fraction in the target input's own terms.
+    pub target_s: Vec<f64>,
+    /// Whether both are closed.
+    pub closed: bool,
+    /// The one-to-one feature pairs the correspondence was built from, in path order.
+    pub pairs: Vec<FeaturePair>,
+}
+
+/// Resolves one-to-many pairs (paper §4): where a feature is paired several times, the pair
+/// with the least cost stays (ties: the earlier one). Order is kept.
+#[must_use]
+pub fn one_to_one(pairs: &[FeaturePair]) -> Vec<FeaturePair> {
+    fn keep_best(pairs: &[FeaturePair], key: fn(&FeaturePair) -> usize) -> Vec<FeaturePair> {
+        let n = pairs.iter().map(key).max().map_or(0, |m| m + 1);
+        let mut best: Vec<Option<usize>> = vec![None; n];
+        for (k, p) in pairs.iter().enumerate() {
+            match best[key(p)] {
+                Some(b) if pairs[b].cost <= p.cost => {}
+                _ => best[key(p)] = Some(k),
+            }
+        }
+        pairs
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| best[key(p)] == Some(*k))
+            .map(|(_, p)| *p)
+            .collect()
+    }
+    let by_source = keep_best(pairs, |p| p.source);
+    keep_best(&by_source, |p| p.target)
+}
+
+/// A point on a contour at which the output polygon must have a vertex.
+#[derive(Clone, Copy, Debug)]
+struct Break {
+    /// Processing-order arc length.
+    arc: f64,
+    /// The exact point there.
+    point: Point,
+}
+
+/// Segment joins (exact) and, on curves, evenly spaced points no farther apart than
+/// `resolution * perimeter`.
+fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
+    let total = c.perimeter();
+    let step = resolution * total;
+    let mut out = Vec::new();
+    for (i, seg) in c.segments().iter().enumerate() {
+        let a0 = c.segment_start(i);
+        let a1 = c.segment_start(i + 1);
+        out.push(Break {
+            arc: a0,
+            point: seg.start(),
+        });
+        if !matches!(seg, PathSeg::Line(_)) {
+            let pieces = ((a1 - a0) / step).ceil().max(1.0) as usize;
+            for k in 1..pieces {
+                let arc = a0 + (a1 - a0) * k as f64 / pieces as f64;
+                let (j, t) = c.locate(arc);
+                out.push(Break {
+                    arc,
+                    point: c.segments()[j].eval(t),
+                });
+            }
+        }
+    }
+    if !c.is_closed() {
+        let last = c.segments().len() - 1;
+        out.push(Break {
+            arc: total,
+            point: c.segments()[last].end(),
+        });
+    }
+    out
+}
+
+/// The point at arc length `arc`, exact when a break is there.
+fn point_at_arc(c: &Contour, br: &[Break], arc: f64) -> Point {
+    let total = c.perimeter();
+    let arc = if c.is_closed() { arc.rem_euclid(total) } else { arc.clamp(0.0, total) };
+    let tol = total * 1e-12;
+    let k = br.partition_point(|b| b.arc < arc - tol);
+    if k < br.len() && (br[k].arc - arc).abs() <= tol {
+        return br[k].point;
+    }
+    if c.is_closed() && k == br.len() && (total - arc) <= tol {
+        return br[0].point;
+    }
+    let (i, t) = c.locate(arc);
+    c.segments()[i].eval(t)
+}
+
+/// One vertex of the output before evaluation: its fraction along the current arc pair and
+/// the exact points already known.
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    f: f64,
+    source: Option<Point>,
+    target: Option<Point>,
+}
+
+/// Builds the vertex correspondence of ALGORITHM §6.
+///
+/// `source_u` and `target_u` are the processing-order arc-length fractions of every feature of
+/// each side; `pairs` come from the matcher in path order; `target_reversed` says that the
+/// (open) target runs backwards against the source.
+pub fn correspond(
+    source: &Contour,
+    target: &Contour,
+    source_u: &[f64],
+    target_u: &[f64],
+    pairs: &[FeaturePair],
+    target_reversed: bool,
+    params: &CorrespondenceParams,
+) -> Result<Correspondence, Error> {
+    params.validate().map_err(|e| Error::Spec(e.in_section("correspondence")))?;
+    let closed = source.is_closed();
+    if closed != target.is_closed() {
+        return Err(Error::Incompatible(
+            "a closed contour cannot be matched with an open one".into(),
+        ));
+    }
+    for p in pairs {
+        if p.source >= source_u.len() || p.target >= target_u.len() {
+            return Err(Error::Internal(format!(
+                "pair ({}, {}) names a feature that does not exist ({} source, {} target)",
+                p.source,
+                p.target,
+                source_u.len(),
+                target_u.len()
+            )));
+        }
+    }
+    let kept = one_to_one(pairs);
+    // Anchors: (source fraction, target fraction) in path order.
+    let mut anchors: Vec<(f64, f64)> = kept
+        .iter()
+        .map(|p| (source_u[p.source], target_u[p.target]))
+        .collect();
+    if !closed {
+        let (t_start, t_end) = if target_reversed { (1.0, 0.0) } else { (0.0, 1.0) };
+        if anchors.first() != Some(&(0.0, t_start)) {
+            anchors.insert(0, (0.0, t_start));
+        }
+        if anchors.last() != Some(&(1.0, t_end)) {
+            anchors.push((1.0, t_end));
+        }
+    } else if anchors.is_empty() {
+        anchors.push((0.0, 0.0));
+    }
+    let sp = source.perimeter();
+    let tp = target.perimeter();
+    let sb = breaks(source, params.curve_resolution);
+    let tb = breaks(target, params.curve_resolution);
+
+    let mut out_s: Vec<Point> = Vec::new();
+    let mut out_t: Vec<Point> = Vec::new();
+    let mut out_su: Vec<f64> = Vec::new();
+    let mut out_tu: Vec<f64> = Vec::new();
+    let arcs = if closed { anchors.len() } else { anchors.len() - 1 };
+    let mut slots: Vec<Slot> = Vec::new();
+    for k in 0..arcs {
+        let (s0, t0) = anchors[k];
+        let (s1, t1) = anchors[(k + 1) % anchors.len()];
+        // Arc lengths, in input units, along the processing direction of each side (the
+        // target backwards when reversed).
+        let (s_len, t_len) = if closed {
+            let mut ds = (s1 - s0).rem_euclid(1.0);
+            let mut dt = (t1 - t0).rem_euclid(1.0);
+            if anchors.len() == 1 {
+                ds = 1.0;
+                dt = 1.0;
+            }
+            (ds * sp, dt * tp)
+        } else if target_reversed {
+            ((s1 - s0).max(0.0) * sp, (t0 - t1).max(0.0) * tp)
+        } else {
+            ((s1 - s0).max(0.0) * sp, (t1 - t0).max(0.0) * tp)
+        };
+        let s_start = s0 * sp;
+        let t_start = t0 * tp;
+        slots.clear();
+        slots.push(Slot {
+            f: 0.0,
+            source: None,
+            target: None,
+        });
+        collect_breaks(&sb, sp, closed, s_start, s_len, false, |f, p| {
+            slots.push(Slot {
+                f,
+                source: Some(p),
+                target: None,
+            })
+        });
+        collect_breaks(&tb, tp, closed, t_start, t_len, target_reversed, |f, p| {
+            slots.push(Slot {
+                f,
+                source: None,
+                target: Some(p),
+            })
+        });
+        slots.sort_by(|a, b| a.f.total_cmp(&b.f));
+        // Merge slots at the same fraction, keeping the exact points each knows.
+        let mut merged: Vec<Slot> = Vec::with_capacity(slots.len());
+        for s in &slots {
+            match merged.last_mut() {
+                Some(m) if (s.f - m.f).abs() <= 1e-12 => {
+                    m.source = m.source.or(s.source);
+                    m.target = m.target.or(s.target);
+                }
+                _ => merged.push(*s),
+            }
+        }
+        for s in &merged {
+            let sa = s_start + s.f * s_len;
+            let ta = if target_reversed {
+                t_start - s.f * t_len
+            } else {
+                t_start + s.f * t_len
+            };
+            out_s.push(s.source.unwrap_or_else(|| point_at_arc(source, &sb, sa)));
+            out_t.push(s.target.unwrap_or_else(|| point_at_arc(target, &tb, ta)));
+            out_su.push(wrap(sa / sp, closed));
+            out_tu.push(wrap(ta / tp, closed));
+        }
+    }
+    if !closed {
+        let (s_end, t_end) = anchors[anchors.len() - 1];
+        out_s.push(point_at_arc(source, &sb, s_end * sp));
+        out_t.push(point_at_arc(target, &tb, t_end * tp));
+        out_su.push(s_end);
+        out_tu.push(t_end);
+    }
+    let mut out_su: Vec<f64> = out_su.iter().map(|u| source.input_fraction(*u)).collect();
+    let mut out_tu: Vec<f64> = out_tu.iter().map(|u| target.input_fraction(*u)).collect();
+    if closed && source.is_reversed() {
+        // Report in the source's own direction, vertex 0 first.
+        out_s[1..].reverse();
+        out_t[1..].reverse();
+        out_su[1..].reverse();
+        out_tu[1..].reverse();
+    }
+    let min = if closed { 3 } else { 2 };
+    if out_s.len() < min {
+        return Err(Error::Internal(format!(
+            "the correspondence has {} vertices, fewer than {min}",
+            out_s.len()
+        )));
+    }
+    Ok(Correspondence {
+        source: out_s,
+        target: out_t,
+        source_s: out_su,
+        target_s: out_tu,
+        closed,
+        pairs: kept,
+    })
+}
+
+fn wrap(u: f64, closed: bool) -> f64 {
+    if closed {
+        let w = u.rem_euclid(1.0);
+        if w >= 1.0 {
+            0.0
+        } else {
+            w
+        }
+    } else {
+        u.clamp(0.0, 1.0)
+    }
+}
+
+/// Calls `f(fraction, point)` for every break strictly inside the arc that starts at `start`
+/// and runs `len` forward (or backward when `backward`).
+fn collect_breaks(
+    br: &[Break],
+    total: f64,
+    closed: bool,
+    start: f64,
+    len: f64,
+    backward: bool,
+    mut f: impl FnMut(f64, Point),
+) {
+    if len <= 0.0 {
+        return;
+    }
+    let tol = total * 1e-12;
+    for b in br {
+        let d = if backward {
+            start - b.arc
+        } else if closed {
+            (b.arc - start).rem_euclid(total)
+        } else {
+            b.arc - start
+        };
+        if d > tol && d < len - tol {
+            f(d / len, b.point);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair(source: usize, target: usize, cost: f64) -> FeaturePair {
+        FeaturePair {
+            source,
+            target,
+            cost,
+        }
+    }
+
+    #[test]
+    fn one_to_one_keeps_the_cheapest() {
+        let pairs = [pair(0, 0, 0.5), pair(0, 1, 0.1), pair(1, 2, 0.3), pair(2, 2, 0.2)];
+        assert_eq!(one_to_one(&pairs), vec![pair(0, 1, 0.1), pair(2, 2, 0.2)]);
+        // Ties: the earlier pair stays.
+        let pairs = [pair(0, 0, 0.5), pair(0, 1, 0.5)];
+        assert_eq!(one_to_one(&pairs), vec![pair(0, 0, 0.5)]);
+    }
+
+    fn square(size: f64) -> Vec<Point> {
+        vec![
+            Point::new(0.0, 0.0),
+            Point::new(size, 0.0),
+            Point::new(size, size),
+            Point::new(0.0, size),
+        ]
+    }
+
+    #[test]
+    fn polygon_vertices_reproduced_and_proportional() {
+        // Square against a rectangle with an extra vertex on one edge; corners paired.
+        let s = Contour::polygon(&square(1.0)).unwrap();
+        let t_pts = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(4.0, 0.0),
+            Point::new(4.0, 2.0),
+            Point::new(0.0, 2.0),
+        ];
+        let t = Contour::polygon(&t_pts).unwrap();
+        let su = [0.0, 0.25, 0.5, 0.75];
+        let tu = [0.0, 4.0 / 12.0, 6.0 / 12.0, 10.0 / 12.0];
+        let pairs = [pair(0, 0, 0.0), pair(1, 1, 0.0), pair(2, 2, 0.0), pair(3, 3, 0.0)];
+        let c = correspond(&s, &t, &su, &tu, &pairs, false, &CorrespondenceParams::default())
+            .unwrap();
+        assert_eq!(c.source.len(), 5);
+        assert_eq!(c.target.len(), 5);
+        for p in square(1.0) {
+            assert!(c.source.contains(&p));
+        }
+        for p in t_pts {
+            assert!(c.target.contains(&p));
+        }
+        // The target's extra vertex at a quarter of its first edge sits on the source's first
+        // edge at a quarter too.
+        let k = c.target.iter().position(|p| *p == Point::new(1.0, 0.0)).unwrap();
+        assert!((c.source[k] - Point::new(0.25, 0.0)).hypot() < 1e-12);
+    }
+
+    #[test]
+    fn clockwise_source_reported_in_its_own_direction() {
+        let mut cw = square(1.0);
+        cw.reverse();
+        let s = Contour::polygon(&cw).unwrap();
+        let t = Contour::polygon(&square(2.0)).unwrap();
+        let su = [0.0];
+        let tu = [0.0];
+        let c = correspond(&s, &t, &su, &tu, &[pair(0, 0, 0.0)], false, &CorrespondenceParams::default())
+            .unwrap();
+        assert_eq!(c.source, cw);
+        for w in c.source_s.windows(2) {
+            assert!(w[1] > w[0]);
+        }
+    }
+
+    #[test]
+    fn open_reversed_target() {
+        let s = Contour::polyline(&[Point::new(0.0, 0.0), Point::new(2.0, 0.0)]).unwrap();
+        let t = Contour::polyline(&[Point::new(0.0, 5.0), Point::new(0.0, 1.0), Point::new(0.0, 0.0)])
+            .unwrap();
+        let c = correspond(
+            &s,
+            &t,
+            &[0.0, 1.0],
+            &[0.0, 1.0],
+            &[pair(0, 1, 0.0), pair(1, 0, 0.0)],
+            true,
+            &CorrespondenceParams::default(),
+        )
+        .unwrap();
+        assert_eq!(c.target, vec![Point::new(0.0, 0.0), Point::new(0.0, 1.0), Point::new(0.0, 5.0)]);
+        assert_eq!(c.source[0], Point::new(0.0, 0.0));
+        assert!((c.source[1] - Point::new(0.4, 0.0)).hypot() < 1e-12);
+        assert_eq!(c.source[2], Point::new(2.0, 0.0));
+    }
+}

@@ -1,0 +1,188 @@
+//! The core's error type: what was wrong, and where.
+
+use std::fmt;
+
+/// Everything that can go wrong in the core and in the stages it drives.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// The input contour is not usable.
+    Contour(ContourError),
+    /// A pipeline spec could not be read or holds a value no stage accepts.
+    Spec(SpecError),
+    /// The source and target cannot be matched (closed against open).
+    Incompatible(String),
+    /// A stage failed on a valid input; `stage` is its type tag.
+    Stage {
+        /// The type tag of the stage that failed.
+        stage: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A bug: an internal invariant did not hold.
+    Internal(String),
+}
+
+/// Why a contour was rejected (validation, ALGORITHM §0).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ContourError {
+    /// The path or point list holds nothing.
+    Empty,
+    /// A coordinate is NaN or infinite.
+    NonFinite {
+        /// Which point (point lists) or path element (paths), from 0.
+        index: usize,
+        /// `"x"` or `"y"`.
+        coordinate: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// Too few distinct points for the contour kind.
+    TooFewPoints {
+        /// Distinct points found.
+        found: usize,
+        /// Needed: 3 for a closed contour, 2 for an open one.
+        needed: usize,
+        /// Whether the contour is closed.
+        closed: bool,
+    },
+    /// All segments have zero length.
+    ZeroLength,
+    /// The path has more than one subpath; a contour is one.
+    MultipleSubpaths {
+        /// How many subpaths the path has.
+        count: usize,
+    },
+    /// A path element that needs a current point came first.
+    NoMoveTo {
+        /// Index of the path element.
+        element: usize,
+    },
+    /// The contour's extent overflows f64 arithmetic (perimeter or area not finite).
+    Overflow,
+}
+
+/// A spec error: which field, and what was wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SpecError {
+    /// Dotted path of the field (`detector.d_max`), or empty when the whole spec is at fault.
+    pub field: String,
+    /// What was wrong, with the allowed values where that helps.
+    pub message: String,
+}
+
+impl SpecError {
+    /// A new error about `field`.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        SpecError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// The same error with `section.` put in front of its field.
+    #[must_use]
+    pub fn in_section(mut self, section: &str) -> Self {
+        self.field = if self.field.is_empty() {
+            section.to_owned()
+        } else {
+            format!("{section}.{}", self.field)
+        };
+        self
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Contour(e) => write!(f, "invalid contour: {e}"),
+            Error::Spec(e) => write!(f, "invalid spec: {e}"),
+            Error::Incompatible(m) => write!(f, "incompatible shapes: {m}"),
+            Error::Stage { stage, message } => write!(f, "stage `{stage}` failed: {message}"),
+            Error::Internal(m) => write!(f, "internal error (a bug in shapemorph): {m}"),
+        }
+    }
+}
+
+impl fmt::Display for ContourError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ContourError::Empty => write!(f, "the shape is empty"),
+            ContourError::NonFinite {
+                index,
+                coordinate,
+                value,
+            } => write!(f, "point {index} has a non-finite {coordinate} coordinate ({value})"),
+            ContourError::TooFewPoints {
+                found,
+                needed,
+                closed,
+            } => write!(
+                f,
+                "a {} contour needs at least {needed} distinct points, found {found}",
+                if *closed { "closed" } else { "open" }
+            ),
+            ContourError::ZeroLength => write!(f, "the contour has zero length"),
+            ContourError::MultipleSubpaths { count } => write!(
+                f,
+                "the path has {count} subpaths; a contour is exactly one (pick one first)"
+            ),
+            ContourError::NoMoveTo { element } => {
+                write!(f, "path element {element} draws before any move-to")
+            }
+            ContourError::Overflow => write!(
+                f,
+                "the contour's size overflows double precision (perimeter or area is not finite)"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.field.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "`{}`: {}", self.field, self.message)
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+impl std::error::Error for ContourError {}
+impl std::error::Error for SpecError {}
+
+impl From<ContourError> for Error {
+    fn from(e: ContourError) -> Self {
+        Error::Contour(e)
+    }
+}
+
+impl From<SpecError> for Error {
+    fn from(e: SpecError) -> Self {
+        Error::Spec(e)
+    }
+}
+
+/// Checks that `value` is finite and in `[lo, hi]`; the error names `field`.
+pub fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), SpecError> {
+    if !value.is_finite() || value < lo || value > hi {
+        return Err(SpecError::new(
+            field,
+            format!("must be a finite number in [{lo}, {hi}], got {value}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that `value` is finite and in `(lo, hi]`; the error names `field`.
+pub fn check_range_open_low(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), SpecError> {
+    if !value.is_finite() || value <= lo || value > hi {
+        return Err(SpecError::new(
+            field,
+            format!("must be a finite number in ({lo}, {hi}], got {value}"),
+        ));
+    }
+    Ok(())
+}

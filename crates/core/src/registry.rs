@@ -1,0 +1,67 @@
+//! The list of stage types, for `shapemorph stages` and error messages.
+
+use serde::Serialize;
+
+/// Which trait a stage implements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StageKind {
+    /// A [`crate::FeatureDetector`] (spec section `detector`).
+    Detector,
+    /// A [`crate::Descriptor`] (spec section `descriptor`).
+    Descriptor,
+    /// A [`crate::Matcher`] (spec section `matcher`).
+    Matcher,
+    /// A [`crate::PathInterpolator`] (spec section `interpolator`).
+    Interpolator,
+}
+
+impl StageKind {
+    /// The spec section that holds this kind of stage.
+    #[must_use]
+    pub fn section(self) -> &'static str {
+        match self {
+            StageKind::Detector => "detector",
+            StageKind::Descriptor => "descriptor",
+            StageKind::Matcher => "matcher",
+            StageKind::Interpolator => "interpolator",
+        }
+    }
+}
+
+/// A stage type's entry in the list: register one with [`register_stage!`](crate::register_stage).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct StageInfo {
+    /// Which trait.
+    pub kind: StageKind,
+    /// The type tag a spec names it by.
+    pub tag: &'static str,
+    /// One line on what it does.
+    pub summary: &'static str,
+}
+
+inventory::collect!(StageInfo);
+
+/// Lists a stage type for `shapemorph stages`. Registration with typetag is what makes a
+/// spec able to name the stage; this only describes it.
+///
+/// ```ignore
+/// shapemorph_core::register_stage!(Detector, "ipan", "IPAN99 corners over every sample");
+/// ```
+#[macro_export]
+macro_rules! register_stage {
+    ($kind:ident, $tag:expr, $summary:expr) => {
+        $crate::inventory::submit! {
+            $crate::StageInfo { kind: $crate::StageKind::$kind, tag: $tag, summary: $summary }
+        }
+    };
+}
+
+/// Every listed stage type, sorted by kind then tag (registration order is unspecified).
+#[must_use]
+pub fn stages() -> Vec<StageInfo> {
+    let mut v: Vec<StageInfo> = inventory::iter::<StageInfo>.into_iter().copied().collect();
+    v.sort_by(|a, b| (a.kind, a.tag).cmp(&(b.kind, b.tag)));
+    v.dedup_by(|a, b| a.kind == b.kind && a.tag == b.tag);
+    v
+}

@@ -1,0 +1,490 @@
+//! Dense semi-uniform sampling by arc length (paper §2).
+
+use kurbo::{ParamCurve, ParamCurveArclen, PathSeg, Point, Rect};
+use serde::{Deserialize, Serialize};
+
+use crate::contour::{cubic_special_params, quad_special_params, seg_len, Contour, ARCLEN_ACCURACY};
+use crate::error::SpecError;
+use crate::moments::PolylineMoments;
+
+/// Sampling parameters (the `[sampling]` section of a spec).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SamplingParams {
+    /// Number of uniform samples along the contour (default 512). Inserted points (polygon
+    /// vertices, curve joins, cusps, inflections) come on top, so a contour may have more.
+    pub samples: usize,
+}
+
+impl Default for SamplingParams {
+    fn default() -> Self {
+        SamplingParams { samples: 512 }
+    }
+}
+
+/// Largest accepted `samples`.
+pub const MAX_SAMPLES: usize = 1 << 20;
+
+impl SamplingParams {
+    /// Checks the parameters; the error names the field.
+    pub fn validate(&self) -> Result<(), SpecError> {
+        if self.samples < 8 || self.samples > MAX_SAMPLES {
+            return Err(SpecError::new(
+                "samples",
+                format!("must be an integer in [8, {MAX_SAMPLES}], got {}", self.samples),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Why a sample is where it is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SampleKind {
+    /// A uniform arc-length sample.
+    Uniform,
+    /// A polygon vertex, a curve join, or an end of an open contour: inserted exactly.
+    Vertex,
+    /// A cusp inside a curve segment: inserted exactly.
+    Cusp,
+    /// An inflection inside a cubic segment: inserted exactly.
+    Inflection,
+}
+
+impl SampleKind {
+    /// Whether the sample was inserted exactly rather than placed uniformly.
+    #[must_use]
+    pub fn is_inserted(self) -> bool {
+        self != SampleKind::Uniform
+    }
+}
+
+/// One sample of a contour.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// Position in the contour's normalised frame (see [`NormalFrame`]).
+    pub pos: Point,
+    /// Arc-length fraction along the polyline through the samples, in processing order
+    /// (the coordinate every window uses).
+    pub s: f64,
+    /// Arc-length fraction along the contour itself, in processing order.
+    pub u: f64,
+    /// Why the sample is there.
+    pub kind: SampleKind,
+}
+
+/// Translation and uniform scale from input coordinates to the normalised frame, where the
+/// contour's perimeter is 1 and its bounding box is centred on the origin.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NormalFrame {
+    /// Input point that maps to the origin.
+    pub center: Point,
+    /// Input length that maps to 1 (the perimeter).
+    pub scale: f64,
+}
+
+impl NormalFrame {
+    /// Input coordinates to the normalised frame.
+    #[must_use]
+    pub fn to_normal(&self, p: Point) -> Point {
+        Point::new((p.x - self.center.x) / self.scale, (p.y - self.center.y) / self.scale)
+    }
+
+    /// Normalised frame back to input coordinates.
+    #[must_use]
+    pub fn to_input(&self, p: Point) -> Point {
+        Point::new(self.center.x + p.x * self.scale, self.center.y + p.y * self.scale)
+    }
+}
+
+/// A contour sampled densely and semi-uniformly, with the prefix moments of the polyline
+/// through its samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampledContour {
+    samples: Vec<Sample>,
+    points: Vec<Point>,
+    closed: bool,
+    reversed: bool,
+    frame: NormalFrame,
+    moments: PolylineMoments,
+}
+
+impl SampledContour {
+    /// Samples `contour` (paper §2, ALGORITHM §1): `params.samples` uniform samples by arc
+    /// length, every segment join, cusp and inflection inserted exactly, and uniform samples
+    /// closer than half a spacing to an inserted one dropped.
+    pub fn new(contour: &Contour, params: &SamplingParams) -> Result<SampledContour, SpecError> {
+        params.validate().map_err(|e| e.in_section("sampling"))?;
+        let segs = contour.segments();
+        let total = contour.perimeter();
+        let closed = contour.is_closed();
+        // (arc, segment, t, kind) of every sample.
+        let mut inserted: Vec<(f64, usize, f64, SampleKind)> = Vec::new();
+        for (i, seg) in segs.iter().enumerate() {
+            let a0 = contour.segment_start(i);
+            inserted.push((a0, i, 0.0, SampleKind::Vertex));
+            let specials: Vec<(f64, SampleKind)> = match seg {
+                PathSeg::Line(_) => vec![],
+                PathSeg::Quad(q) => quad_special_params(q)
+                    .into_iter()
+                    .map(|t| (t, SampleKind::Cusp))
+                    .collect(),
+                PathSeg::Cubic(c) => {
+                    let infl: Vec<f64> = c.inflections().into_iter().collect();
+                    cubic_special_params(c)
+                        .into_iter()
+                        .map(|t| {
+                            let kind = if infl.iter().any(|x| (x - t).abs() < 1e-9) {
+                                SampleKind::Inflection
+                            } else {
+                                SampleKind::Cusp
+                            };
+                            (t, kind)
+                        })
+                        .collect()
+                }
+            };
+            let len = seg_len(seg);
+            for (t, kind) in specials {
+                let a = a0 + seg.subsegment(0.0..t).arclen(len * ARCLEN_ACCURACY);
+                inserted.push((a, i, t, kind));
+            }
+        }
+        if !closed {
+            let last = segs.len() - 1;
+            inserted.push((total, last, 1.0, SampleKind::Vertex));
+        }
+        inserted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Coincident inserted points (an inflection at a join): keep the first.
+        inserted.dedup_by(|b, a| (b.0 - a.0).abs() <= total * 1e-12);
+
+        let n = params.samples;
+        let spacing = total / n as f64;
+        let uniform_count = if closed { n } else { n + 1 };
+        let mut all: Vec<(f64, usize, f64, SampleKind)> = inserted.clone();
+        let mut next_ins = 0usize;
+        for k in 0..uniform_count {
+            let a = (k as f64 * spacing).min(total);
+            // Distance to the nearest inserted point (cyclic on closed contours).
+            while next_ins < inserted.len() && inserted[next_ins].0 < a {
+                next_ins += 1;
+            }
+            let mut near = f64::INFINITY;
+            if next_ins < inserted.len() {
+                near = near.min(inserted[next_ins].0 - a);
+            }
+            if next_ins > 0 {
+                near = near.min(a - inserted[next_ins - 1].0);
+            }
+            if closed {
+                near = near.min(total - a + inserted[0].0);
+                near = near.min(a + total - inserted[inserted.len() - 1].0);
+            }
+            if near < 0.5 * spacing {
+                continue;
+            }
+            let (i, t) = contour.locate(a);
+            all.push((a, i, t, SampleKind::Uniform));
+        }
+        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.3.cmp(&b.3).reverse()));
+        let raw: Vec<(Point, f64, SampleKind)> = all
+            .iter()
+            .map(|&(a, i, t, kind)| {
+                let p = if t == 0.0 {
+                    segs[i].start()
+                } else if t == 1.0 {
+                    segs[i].end()
+                } else {
+                    segs[i].eval(t)
+                };
+                (p, a / total, kind)
+            })
+            .collect();
+
+        let bbox = raw
+            .iter()
+            .fold(Rect::from_points(raw[0].0, raw[0].0), |r, s| r.union_pt(s.0));
+        let frame = NormalFrame {
+            center: bbox.center(),
+            scale: total,
+        };
+        let points: Vec<Point> = raw.iter().map(|r| frame.to_normal(r.0)).collect();
+        let moments = PolylineMoments::new(&points, closed);
+        let plen = moments.total_len();
+        let samples = raw
+            .iter()
+            .zip(&points)
+            .enumerate()
+            .map(|(k, (r, p))| Sample {
+                pos: *p,
+                s: if plen > 0.0 { moments.arc_at(k) / plen } else { 0.0 },
+                u: r.1,
+                kind: r.2,
+            })
+            .collect();
+        Ok(SampledContour {
+            samples,
+            points,
+            closed,
+            reversed: contour.is_reversed(),
+            frame,
+            moments,
+        })
+    }
+
+    /// The samples in processing order.
+    #[must_use]
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// The sample positions (normalised frame) in processing order.
+    #[must_use]
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// Number of samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether there are no samples (never true for a sampled valid contour).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Whether the contour is closed.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// Whether processing order runs against the input's direction.
+    #[must_use]
+    pub fn is_reversed(&self) -> bool {
+        self.reversed
+    }
+
+    /// The normalised frame the sample positions live in.
+    #[must_use]
+    pub fn frame(&self) -> &NormalFrame {
+        &self.frame
+    }
+
+    /// Prefix moments of the polyline through the samples. Its arc lengths are in normalised
+    /// units: multiply a window fraction by [`SampledContour::polyline_len`].
+    #[must_use]
+    pub fn moments(&self) -> &PolylineMoments {
+        &self.moments
+    }
+
+    /// Length of the polyline through the samples in the normalised frame (1 for polygons,
+    /// slightly less for curves).
+    #[must_use]
+    pub fn polyline_len(&self) -> f64 {
+        self.moments.total_len()
+    }
+
+    /// Sample `k`'s position in input coordinates.
+    #[must_use]
+    pub fn input_point(&self, k: usize) -> Point {
+        self.frame.to_input(self.points[k])
+    }
+
+    /// Sample `k`'s arc-length fraction from the input's own start in the input's direction.
+    #[must_use]
+    pub fn input_fraction(&self, k: usize) -> f64 {
+        let u = self.samples[k].u;
+        if self.reversed {
+            let s = 1.0 - u;
+            if s >= 1.0 {
+                s - 1.0
+            } else {
+                s
+            }
+        } else {
+            u
+        }
+    }
+
+    /// Arc-length distance (polyline fraction) from sample `i` forward to sample `j`; on a
+    /// closed contour it wraps, on an open one it is `s_j - s_i` (negative when `j < i`).
+    #[must_use]
+    pub fn forward_distance(&self, i: usize, j: usize) -> f64 {
+        let d = self.samples[j].s - self.samples[i].s;
+        if self.closed && d < 0.0 {
+            d + 1.0
+        } else {
+            d
+        }
+    }
+
+    /// Shortest arc-length distance (polyline fraction) between samples `i` and `j`.
+    #[must_use]
+    pub fn arc_distance(&self, i: usize, j: usize) -> f64 {
+        let d = (self.samples[j].s - self.samples[i].s).abs();
+        if self.closed {
+            d.min(1.0 - d)
+        } else {
+            d
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kurbo::{Affine, BezPath, Shape};
+
+    fn blob() -> BezPath {
+        let mut p = BezPath::new();
+        p.move_to((0.0, 0.0));
+        p.curve_to((4.0, -2.0), (8.0, 2.0), (10.0, 0.0));
+        p.line_to((10.0, 6.0));
+        p.quad_to((5.0, 9.0), (0.0, 6.0));
+        p.close_path();
+        p
+    }
+
+    fn sample(path: &BezPath, n: usize) -> SampledContour {
+        SampledContour::new(&Contour::from_bezpath(path).unwrap(), &SamplingParams { samples: n })
+            .unwrap()
+    }
+
+    #[test]
+    fn inserted_points_are_exact() {
+        let path = blob();
+        let c = Contour::from_bezpath(&path).unwrap();
+        let s = sample(&path, 64);
+        let frame = s.frame();
+        for seg in c.segments() {
+            let p = seg.start();
+            assert!(
+                s.samples()
+                    .iter()
+                    .enumerate()
+                    .any(|(k, x)| x.kind == SampleKind::Vertex && s.input_point(k) == frame.to_input(frame.to_normal(p))),
+                "join {p:?} missing"
+            );
+        }
+        // Exactly the 4 joins and the cubic's inflection are inserted.
+        let inserted: Vec<SampleKind> =
+            s.samples().iter().map(|x| x.kind).filter(|k| k.is_inserted()).collect();
+        assert_eq!(inserted.iter().filter(|k| **k == SampleKind::Vertex).count(), 4);
+        assert_eq!(inserted.iter().filter(|k| **k == SampleKind::Inflection).count(), 1);
+        // Samples are sorted and no uniform one is within half a spacing of an inserted one.
+        let smp = s.samples();
+        for w in smp.windows(2) {
+            assert!(w[1].u > w[0].u);
+            if w[0].kind.is_inserted() != w[1].kind.is_inserted() {
+                assert!(w[1].u - w[0].u >= 0.5 / 64.0 - 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn polygon_vertices_survive_bit_exactly() {
+        let pts = [
+            Point::new(0.1, 0.3),
+            Point::new(7.7, 0.2),
+            Point::new(7.9, 5.3),
+            Point::new(3.3, 2.9),
+            Point::new(0.4, 5.1),
+        ];
+        let c = Contour::polygon(&pts).unwrap();
+        let s = SampledContour::new(&c, &SamplingParams { samples: 100 }).unwrap();
+        let verts: Vec<usize> = (0..s.len()).filter(|&k| s.samples()[k].kind.is_inserted()).collect();
+        assert_eq!(verts.len(), 5);
+        for (k, p) in verts.iter().zip(pts) {
+            let q = s.input_point(*k);
+            assert!((q - p).hypot() < 1e-12, "{q:?} vs {p:?}");
+        }
+        // For polygons the polyline fraction is the contour fraction.
+        for x in s.samples() {
+            assert!((x.s - x.u).abs() < 1e-12);
+        }
+    }
+
+    /// Sample fractions of the inserted points, in the input's own terms.
+    fn inserted_fractions(s: &SampledContour) -> Vec<f64> {
+        let mut v: Vec<f64> = (0..s.len())
+            .filter(|&k| s.samples()[k].kind.is_inserted())
+            .map(|k| s.input_fraction(k))
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v
+    }
+
+    #[test]
+    fn invariant_under_similarity_and_start_point() {
+        let path = blob();
+        let base = sample(&path, 256);
+        let base_fr = inserted_fractions(&base);
+        let t = Affine::translate((40.0, -7.0)) * Affine::rotate(1.1) * Affine::scale(3.5);
+        let moved = sample(&(t * path.clone()), 256);
+        let moved_fr = inserted_fractions(&moved);
+        assert_eq!(base_fr.len(), moved_fr.len());
+        for (a, b) in base_fr.iter().zip(&moved_fr) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        // Same shape, clockwise input: processing order is reversed, fractions still refer
+        // to the input.
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(0.0, 3.0),
+            Point::new(5.0, 3.0),
+            Point::new(5.0, 0.0),
+        ];
+        let cw = SampledContour::new(&Contour::polygon(&pts).unwrap(), &SamplingParams::default())
+            .unwrap();
+        assert!(cw.is_reversed());
+        let fr = inserted_fractions(&cw);
+        let want = [0.0, 3.0 / 16.0, 8.0 / 16.0, 11.0 / 16.0];
+        for (a, b) in fr.iter().zip(want) {
+            assert!((a - b).abs() < 1e-12, "{fr:?}");
+        }
+        // Start point moved: the same set of positions, shifted by the start's fraction.
+        let shifted = [pts[2], pts[3], pts[0], pts[1]];
+        let sh = SampledContour::new(&Contour::polygon(&shifted).unwrap(), &SamplingParams::default())
+            .unwrap();
+        let mut fr2: Vec<f64> = inserted_fractions(&sh)
+            .iter()
+            .map(|f| (f + 8.0 / 16.0).rem_euclid(1.0))
+            .collect();
+        fr2.sort_by(f64::total_cmp);
+        for (a, b) in fr.iter().zip(&fr2) {
+            assert!((a - b).abs() < 1e-12, "{fr:?} vs {fr2:?}");
+        }
+        // Uniform spacing is the same under scaling (a circle, no inserted points but joins).
+        let circle = kurbo::Circle::new((0.0, 0.0), 1.0).to_path(1e-9);
+        let a = sample(&circle, 128);
+        let b = sample(&(Affine::scale(1000.0) * circle), 128);
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.samples().iter().zip(b.samples()) {
+            assert!((x.u - y.u).abs() < 1e-9 && (x.pos - y.pos).hypot() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn open_contour_has_both_ends() {
+        let pts = [Point::new(0.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 3.0)];
+        let s = SampledContour::new(&Contour::polyline(&pts).unwrap(), &SamplingParams { samples: 14 })
+            .unwrap();
+        let first = s.samples()[0];
+        let last = s.samples()[s.len() - 1];
+        assert_eq!((first.u, first.kind), (0.0, SampleKind::Vertex));
+        assert_eq!((last.u, last.kind), (1.0, SampleKind::Vertex));
+        assert_eq!(s.input_point(s.len() - 1), pts[2]);
+    }
+
+    #[test]
+    fn bad_sample_count_names_the_field() {
+        let c = Contour::from_bezpath(&blob()).unwrap();
+        let e = SampledContour::new(&c, &SamplingParams { samples: 2 }).unwrap_err();
+        assert_eq!(e.field, "sampling.samples");
+    }
+}

@@ -1,0 +1,263 @@
+//! The four stage traits and the plain values that flow between them.
+
+use std::fmt::Debug;
+
+use kurbo::Point;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, SpecError};
+use crate::sampling::SampledContour;
+
+/// What kind of feature point a detector found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FeatureKind {
+    /// A corner: a sharp turn found by the detector.
+    Corner,
+    /// An end of an open contour (always a feature).
+    Endpoint,
+    /// A point added so that the polygon through the features approximates a smooth contour.
+    Virtual,
+}
+
+/// A feature point: an index into the samples of a [`SampledContour`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Feature {
+    /// Index of the sample, in processing order.
+    pub index: usize,
+    /// Corner, endpoint or virtual.
+    pub kind: FeatureKind,
+    /// Detector-specific strength (IPAN: sharpness `π - α` in radians; 0 where meaningless).
+    pub strength: f64,
+}
+
+/// Per-feature descriptor values: one row per feature, columns named.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Descriptors {
+    /// Column names, in the paper's words (`feature_variation`, ...).
+    pub names: Vec<String>,
+    /// One row per feature, in feature order.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Descriptors {
+    /// Number of features described.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether no feature is described.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// Index of the column called `name`.
+    #[must_use]
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// A dense row-major matrix of costs.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostMatrix {
+    /// Number of rows (source features).
+    pub rows: usize,
+    /// Number of columns (target features).
+    pub cols: usize,
+    /// `rows * cols` values, row-major.
+    pub data: Vec<f64>,
+}
+
+impl CostMatrix {
+    /// A matrix filled by `f(i, j)`.
+    pub fn from_fn(rows: usize, cols: usize, mut f: impl FnMut(usize, usize) -> f64) -> Self {
+        let mut data = Vec::with_capacity(rows * cols);
+        for i in 0..rows {
+            for j in 0..cols {
+                data.push(f(i, j));
+            }
+        }
+        CostMatrix { rows, cols, data }
+    }
+
+    /// The cost at row `i`, column `j`.
+    #[must_use]
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.data[i * self.cols + j]
+    }
+}
+
+/// What a matcher needs from a descriptor: the source-target similarity cost of every pair
+/// and the discard cost of every feature (paper §3.1, §3.2).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostTables {
+    /// `SimCost(S_i, T_j)`, `m x n`.
+    pub similarity: CostMatrix,
+    /// `DisCost(S_i)`, length `m`.
+    pub discard_source: Vec<f64>,
+    /// `DisCost(T_j)`, length `n`.
+    pub discard_target: Vec<f64>,
+}
+
+impl CostTables {
+    /// Checks the shapes agree and every cost is a number that is not negative.
+    pub fn check(&self) -> Result<(), Error> {
+        let m = self.discard_source.len();
+        let n = self.discard_target.len();
+        if self.similarity.rows != m || self.similarity.cols != n || self.similarity.data.len() != m * n
+        {
+            return Err(Error::Internal(format!(
+                "cost tables disagree: similarity {}x{} ({} values), {m} source and {n} target discard costs",
+                self.similarity.rows,
+                self.similarity.cols,
+                self.similarity.data.len()
+            )));
+        }
+        let bad = self
+            .similarity
+            .data
+            .iter()
+            .chain(&self.discard_source)
+            .chain(&self.discard_target)
+            .any(|c| c.is_nan() || *c < 0.0);
+        if bad {
+            return Err(Error::Internal("a cost is NaN or negative".into()));
+        }
+        Ok(())
+    }
+}
+
+/// What the matcher is asked to solve.
+#[derive(Clone, Copy, Debug)]
+pub struct MatchProblem<'a> {
+    /// Whether both contours are closed (both open otherwise).
+    pub closed: bool,
+    /// Costs with both contours in processing order.
+    pub forward: &'a CostTables,
+    /// Open contours only: costs against the target traversed backwards, whose feature `k`
+    /// is the target's feature `n - 1 - k` (convexity flipped, left and right swapped).
+    pub reversed: Option<&'a CostTables>,
+}
+
+/// A matched pair of features (indices into each side's feature list, in processing order).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FeaturePair {
+    /// Source feature index.
+    pub source: usize,
+    /// Target feature index (always in the target's own order, also when reversed).
+    pub target: usize,
+    /// `SimCost` of the pair.
+    pub cost: f64,
+}
+
+/// Which alignment of the two contours the matcher chose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Alignment {
+    /// Closed contours: the features the path starts from.
+    Cyclic {
+        /// Source feature the path starts at.
+        source_start: usize,
+        /// Target feature the path starts at.
+        target_start: usize,
+    },
+    /// Open contours: whether the target was traversed backwards.
+    Open {
+        /// The target runs from its last feature to its first.
+        reversed: bool,
+    },
+}
+
+/// A matcher's answer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Matching {
+    /// Pairs in path order (monotone along both contours, cyclically for closed ones). A
+    /// feature may appear in several pairs (one-to-many steps); the core resolves that.
+    pub pairs: Vec<FeaturePair>,
+    /// Source features left unmatched, ascending.
+    pub discarded_source: Vec<usize>,
+    /// Target features left unmatched, ascending.
+    pub discarded_target: Vec<usize>,
+    /// Total cost of the path.
+    pub cost: f64,
+    /// The winning shift or orientation.
+    pub alignment: Alignment,
+}
+
+/// Chooses feature points among the samples of a contour.
+#[typetag::serde(tag = "type")]
+pub trait FeatureDetector: Debug + Send + Sync {
+    /// Checks the parameters; the error names the field (without the section).
+    fn validate(&self) -> Result<(), SpecError> {
+        Ok(())
+    }
+
+    /// The feature points, ascending by sample index, no index twice. Open contours must
+    /// include both ends.
+    fn detect(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error>;
+}
+
+/// Describes feature points and prices their correspondence.
+#[typetag::serde(tag = "type")]
+pub trait Descriptor: Debug + Send + Sync {
+    /// Checks the parameters; the error names the field (without the section).
+    fn validate(&self) -> Result<(), SpecError> {
+        Ok(())
+    }
+
+    /// One descriptor row per feature.
+    fn describe(&self, contour: &SampledContour, features: &[Feature]) -> Result<Descriptors, Error>;
+
+    /// The descriptors of the same contour traversed backwards: rows in reverse order, each
+    /// as the reversed contour sees it (an open contour matched end to end the other way).
+    fn reversed(&self, descriptors: &Descriptors) -> Result<Descriptors, Error>;
+
+    /// The cost tables for matching `source` against `target`.
+    fn costs(&self, source: &Descriptors, target: &Descriptors) -> Result<CostTables, Error>;
+}
+
+/// Finds the feature correspondence from cost tables.
+#[typetag::serde(tag = "type")]
+pub trait Matcher: Debug + Send + Sync {
+    /// Checks the parameters; the error names the field (without the section).
+    fn validate(&self) -> Result<(), SpecError> {
+        Ok(())
+    }
+
+    /// The correspondence with the least total cost.
+    fn match_features(&self, problem: &MatchProblem<'_>) -> Result<Matching, Error>;
+}
+
+/// Interpolates between two compatible polygons (vertex `i` of one corresponds to vertex `i`
+/// of the other).
+#[typetag::serde(tag = "type")]
+pub trait PathInterpolator: Debug + Send + Sync {
+    /// Checks the parameters; the error names the field (without the section).
+    fn validate(&self) -> Result<(), SpecError> {
+        Ok(())
+    }
+
+    /// Does everything that depends only on the two polygons, once. `source` and `target`
+    /// have the same length (at least 2; at least 3 when `closed`).
+    fn prepare(
+        &self,
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+    ) -> Result<Box<dyn Interpolation>, Error>;
+}
+
+/// A prepared interpolation: frames are cheap.
+pub trait Interpolation: Debug + Send + Sync {
+    /// Number of vertices of every frame.
+    fn vertex_count(&self) -> usize;
+
+    /// Writes the frame at `t` (0 = source, 1 = target; `t` is finite) into `out`, replacing
+    /// its contents. Does not allocate once `out` has room for [`Interpolation::vertex_count`]
+    /// points.
+    fn frame_into(&self, t: f64, out: &mut Vec<Point>);
+}

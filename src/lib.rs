@@ -1,0 +1,71 @@
+//! shapemorph: perceptually based planar shape morphing.
+//!
+//! Two shapes (polygons or kurbo Bézier paths, closed or open) morph so that their
+//! perceptually important parts stay in correspondence: feature points are found by IPAN99
+//! over dense samples ([`ipan`]), described by covariance descriptors over a region of support
+//! ([`covariance`]), matched by a dynamic program that may skip small features
+//! ([`skip_dp`]), and interpolated intrinsically by edge lengths and turning angles
+//! ([`intrinsic`]).
+//!
+//! This crate is the facade: it re-exports the core and links every bundled stage, so a
+//! spec can name any of them.
+//!
+//! ```
+//! use shapemorph::{Contour, kurbo::Point};
+//! let square = Contour::polygon(&[
+//!     Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(1.0, 1.0), Point::new(0.0, 1.0),
+//! ]).unwrap();
+//! let diamond = Contour::polygon(&[
+//!     Point::new(0.0, -1.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0), Point::new(-1.0, 0.0),
+//! ]).unwrap();
+//! let morph = shapemorph::default_pipeline().morph(&square, &diamond).unwrap();
+//! let halfway = morph.frame(0.5);
+//! assert_eq!(halfway.len(), morph.vertex_count());
+//! ```
+
+pub use shapemorph_core::*;
+
+/// The core crate, for paths that name it.
+pub use shapemorph_core as core;
+
+/// Baseline stages: what today's tools do (flubber's method).
+pub use shapemorph_baseline as baseline;
+/// The covariance descriptor and its costs (paper §2.1-§3.2).
+pub use shapemorph_covariance as covariance;
+/// Sederberg's intrinsic interpolation (paper §4).
+pub use shapemorph_intrinsic as intrinsic;
+/// The IPAN99 feature detector (paper §2).
+pub use shapemorph_ipan as ipan;
+/// Per-vertex linear interpolation.
+pub use shapemorph_linear as linear;
+/// The skip dynamic program (paper §3.3-§3.5).
+pub use shapemorph_skip_dp as skip_dp;
+
+/// The paper's pipeline with its default parameters: `"ipan"`, `"covariance"`, `"skip-dp"`,
+/// `"intrinsic"`. The same as an empty spec.
+#[must_use]
+pub fn default_pipeline() -> Pipeline {
+    Pipeline::new(
+        ipan::Ipan::default(),
+        covariance::CovarianceDescriptor::default(),
+        skip_dp::SkipDp::default(),
+        intrinsic::Intrinsic::default(),
+    )
+}
+
+/// flubber's method as a pipeline: every sample a feature, centred positions, the best cyclic
+/// offset, linear blending.
+#[must_use]
+pub fn flubber_pipeline() -> Pipeline {
+    Pipeline::new(
+        baseline::EverySample::default(),
+        baseline::Position::default(),
+        baseline::CyclicOffset::default(),
+        linear::Linear::default(),
+    )
+}
+
+/// Morphs `source` into `target` with the default pipeline.
+pub fn morph(source: &Contour, target: &Contour) -> Result<Morph, Error> {
+    default_pipeline().morph(source, target)
+}
