@@ -4,6 +4,7 @@
 //! Stages live in plugin crates; the `shapemorph` facade crate links the bundled ones.
 
 mod contour;
+pub mod fixtures;
 mod correspondence;
 mod error;
 mod moments;
