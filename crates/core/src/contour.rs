@@ -1,8 +1,8 @@
 //! The validated contour: one closed or open planar curve (ALGORITHM §0 of the design).
 
-use kurbo::{ParamCurveDeriv,
-    BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveArea, PathEl, PathSeg, Point,
-    QuadBez,
+use kurbo::{
+    BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveArea, ParamCurveDeriv, PathEl,
+    PathSeg, Point, QuadBez,
 };
 
 use crate::error::ContourError;
@@ -54,7 +54,10 @@ impl Contour {
             .map(|w| PathSeg::Line(Line::new(w[0], w[1])))
             .collect();
         if closed && points.len() > 1 {
-            segs.push(PathSeg::Line(Line::new(points[points.len() - 1], points[0])));
+            segs.push(PathSeg::Line(Line::new(
+                points[points.len() - 1],
+                points[0],
+            )));
         }
         Contour::from_segments(segs, closed, distinct_count(points.iter().copied()))
     }
@@ -62,7 +65,10 @@ impl Contour {
     /// A contour from a kurbo path of exactly one subpath. It is closed when the path has a
     /// `ClosePath` element, open otherwise.
     pub fn from_bezpath(path: &BezPath) -> Result<Contour, ContourError> {
-        let closed = path.elements().iter().any(|e| matches!(e, PathEl::ClosePath));
+        let closed = path
+            .elements()
+            .iter()
+            .any(|e| matches!(e, PathEl::ClosePath));
         Contour::from_bezpath_as(path, closed)
     }
 
@@ -339,7 +345,11 @@ impl Contour {
     /// The point at processing-order arc-length fraction `u` (wrapped for closed contours).
     #[must_use]
     pub fn point_at(&self, u: f64) -> Point {
-        let u = if self.closed { u.rem_euclid(1.0) } else { u.clamp(0.0, 1.0) };
+        let u = if self.closed {
+            u.rem_euclid(1.0)
+        } else {
+            u.clamp(0.0, 1.0)
+        };
         let (i, t) = self.locate(u * self.perimeter());
         self.segs[i].eval(t)
     }
@@ -457,7 +467,9 @@ fn quad_roots_x(d: &QuadBez) -> Vec<f64> {
     let a = p0 - 2.0 * p1 + p2;
     let b = 2.0 * (p1 - p0);
     let c = p0;
-    kurbo::common::solve_quadratic(c, b, a).into_iter().collect()
+    kurbo::common::solve_quadratic(c, b, a)
+        .into_iter()
+        .collect()
 }
 
 #[cfg(test)]
@@ -501,7 +513,11 @@ mod tests {
 
     #[test]
     fn rejections() {
-        let nan = [Point::new(0.0, 0.0), Point::new(f64::NAN, 1.0), Point::new(1.0, 1.0)];
+        let nan = [
+            Point::new(0.0, 0.0),
+            Point::new(f64::NAN, 1.0),
+            Point::new(1.0, 1.0),
+        ];
         assert!(matches!(
             Contour::polygon(&nan),
             Err(ContourError::NonFinite { index: 1, coordinate: "x", value }) if value.is_nan()
@@ -509,20 +525,36 @@ mod tests {
         let inf = [Point::new(0.0, 0.0), Point::new(0.0, f64::INFINITY)];
         assert!(matches!(
             Contour::polyline(&inf),
-            Err(ContourError::NonFinite { index: 1, coordinate: "y", .. })
+            Err(ContourError::NonFinite {
+                index: 1,
+                coordinate: "y",
+                ..
+            })
         ));
         assert_eq!(Contour::polygon(&[]), Err(ContourError::Empty));
         assert_eq!(
             Contour::polygon(&[Point::new(1.0, 2.0)]),
-            Err(ContourError::TooFewPoints { found: 1, needed: 3, closed: true })
+            Err(ContourError::TooFewPoints {
+                found: 1,
+                needed: 3,
+                closed: true
+            })
         );
         assert_eq!(
             Contour::polyline(&[Point::new(1.0, 2.0), Point::new(1.0, 2.0)]),
-            Err(ContourError::TooFewPoints { found: 1, needed: 2, closed: false })
+            Err(ContourError::TooFewPoints {
+                found: 1,
+                needed: 2,
+                closed: false
+            })
         );
         assert_eq!(
             Contour::polygon(&[Point::new(0.0, 0.0), Point::new(1.0, 0.0)]),
-            Err(ContourError::TooFewPoints { found: 2, needed: 3, closed: true })
+            Err(ContourError::TooFewPoints {
+                found: 2,
+                needed: 3,
+                closed: true
+            })
         );
         let mut two = BezPath::new();
         two.move_to((0.0, 0.0));
@@ -540,7 +572,10 @@ mod tests {
             Contour::from_bezpath(&zero),
             Err(ContourError::TooFewPoints { .. })
         ));
-        assert_eq!(Contour::from_bezpath(&BezPath::new()), Err(ContourError::Empty));
+        assert_eq!(
+            Contour::from_bezpath(&BezPath::new()),
+            Err(ContourError::Empty)
+        );
         let huge = [
             Point::new(-1e308, 0.0),
             Point::new(1e308, 0.0),

@@ -121,7 +121,11 @@ fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
 /// The point at arc length `arc`, exact when a break is there.
 fn point_at_arc(c: &Contour, br: &[Break], arc: f64) -> Point {
     let total = c.perimeter();
-    let arc = if c.is_closed() { arc.rem_euclid(total) } else { arc.clamp(0.0, total) };
+    let arc = if c.is_closed() {
+        arc.rem_euclid(total)
+    } else {
+        arc.clamp(0.0, total)
+    };
     let tol = total * 1e-12;
     let k = br.partition_point(|b| b.arc < arc - tol);
     if k < br.len() && (br[k].arc - arc).abs() <= tol {
@@ -157,7 +161,9 @@ pub fn correspond(
     target_reversed: bool,
     params: &CorrespondenceParams,
 ) -> Result<Correspondence, Error> {
-    params.validate().map_err(|e| Error::Spec(e.in_section("correspondence")))?;
+    params
+        .validate()
+        .map_err(|e| Error::Spec(e.in_section("correspondence")))?;
     let closed = source.is_closed();
     if closed != target.is_closed() {
         return Err(Error::Incompatible(
@@ -182,7 +188,11 @@ pub fn correspond(
         .map(|p| (source_u[p.source], target_u[p.target]))
         .collect();
     if !closed {
-        let (t_start, t_end) = if target_reversed { (1.0, 0.0) } else { (0.0, 1.0) };
+        let (t_start, t_end) = if target_reversed {
+            (1.0, 0.0)
+        } else {
+            (0.0, 1.0)
+        };
         if anchors.first() != Some(&(0.0, t_start)) {
             anchors.insert(0, (0.0, t_start));
         }
@@ -201,7 +211,11 @@ pub fn correspond(
     let mut out_t: Vec<Point> = Vec::new();
     let mut out_su: Vec<f64> = Vec::new();
     let mut out_tu: Vec<f64> = Vec::new();
-    let arcs = if closed { anchors.len() } else { anchors.len() - 1 };
+    let arcs = if closed {
+        anchors.len()
+    } else {
+        anchors.len() - 1
+    };
     let mut slots: Vec<Slot> = Vec::new();
     for k in 0..arcs {
         let (s0, t0) = anchors[k];
@@ -357,7 +371,12 @@ mod tests {
 
     #[test]
     fn one_to_one_keeps_the_cheapest() {
-        let pairs = [pair(0, 0, 0.5), pair(0, 1, 0.1), pair(1, 2, 0.3), pair(2, 2, 0.2)];
+        let pairs = [
+            pair(0, 0, 0.5),
+            pair(0, 1, 0.1),
+            pair(1, 2, 0.3),
+            pair(2, 2, 0.2),
+        ];
         assert_eq!(one_to_one(&pairs), vec![pair(0, 1, 0.1), pair(2, 2, 0.2)]);
         // Ties: the earlier pair stays.
         let pairs = [pair(0, 0, 0.5), pair(0, 1, 0.5)];
@@ -387,9 +406,22 @@ mod tests {
         let t = Contour::polygon(&t_pts).unwrap();
         let su = [0.0, 0.25, 0.5, 0.75];
         let tu = [0.0, 4.0 / 12.0, 6.0 / 12.0, 10.0 / 12.0];
-        let pairs = [pair(0, 0, 0.0), pair(1, 1, 0.0), pair(2, 2, 0.0), pair(3, 3, 0.0)];
-        let c = correspond(&s, &t, &su, &tu, &pairs, false, &CorrespondenceParams::default())
-            .unwrap();
+        let pairs = [
+            pair(0, 0, 0.0),
+            pair(1, 1, 0.0),
+            pair(2, 2, 0.0),
+            pair(3, 3, 0.0),
+        ];
+        let c = correspond(
+            &s,
+            &t,
+            &su,
+            &tu,
+            &pairs,
+            false,
+            &CorrespondenceParams::default(),
+        )
+        .unwrap();
         assert_eq!(c.source.len(), 5);
         assert_eq!(c.target.len(), 5);
         for p in square(1.0) {
@@ -400,7 +432,11 @@ mod tests {
         }
         // The target's extra vertex at a quarter of its first edge sits on the source's first
         // edge at a quarter too.
-        let k = c.target.iter().position(|p| *p == Point::new(1.0, 0.0)).unwrap();
+        let k = c
+            .target
+            .iter()
+            .position(|p| *p == Point::new(1.0, 0.0))
+            .unwrap();
         assert!((c.source[k] - Point::new(0.25, 0.0)).hypot() < 1e-12);
     }
 
@@ -412,8 +448,16 @@ mod tests {
         let t = Contour::polygon(&square(2.0)).unwrap();
         let su = [0.0];
         let tu = [0.0];
-        let c = correspond(&s, &t, &su, &tu, &[pair(0, 0, 0.0)], false, &CorrespondenceParams::default())
-            .unwrap();
+        let c = correspond(
+            &s,
+            &t,
+            &su,
+            &tu,
+            &[pair(0, 0, 0.0)],
+            false,
+            &CorrespondenceParams::default(),
+        )
+        .unwrap();
         assert_eq!(c.source, cw);
         for w in c.source_s.windows(2) {
             assert!(w[1] > w[0]);
@@ -423,8 +467,12 @@ mod tests {
     #[test]
     fn open_reversed_target() {
         let s = Contour::polyline(&[Point::new(0.0, 0.0), Point::new(2.0, 0.0)]).unwrap();
-        let t = Contour::polyline(&[Point::new(0.0, 5.0), Point::new(0.0, 1.0), Point::new(0.0, 0.0)])
-            .unwrap();
+        let t = Contour::polyline(&[
+            Point::new(0.0, 5.0),
+            Point::new(0.0, 1.0),
+            Point::new(0.0, 0.0),
+        ])
+        .unwrap();
         let c = correspond(
             &s,
             &t,
@@ -435,7 +483,14 @@ mod tests {
             &CorrespondenceParams::default(),
         )
         .unwrap();
-        assert_eq!(c.target, vec![Point::new(0.0, 0.0), Point::new(0.0, 1.0), Point::new(0.0, 5.0)]);
+        assert_eq!(
+            c.target,
+            vec![
+                Point::new(0.0, 0.0),
+                Point::new(0.0, 1.0),
+                Point::new(0.0, 5.0)
+            ]
+        );
         assert_eq!(c.source[0], Point::new(0.0, 0.0));
         assert!((c.source[1] - Point::new(0.4, 0.0)).hypot() < 1e-12);
         assert_eq!(c.source[2], Point::new(2.0, 0.0));

@@ -113,7 +113,10 @@ impl fmt::Display for ContourError {
                 index,
                 coordinate,
                 value,
-            } => write!(f, "point {index} has a non-finite {coordinate} coordinate ({value})"),
+            } => write!(
+                f,
+                "point {index} has a non-finite {coordinate} coordinate ({value})"
+            ),
             ContourError::TooFewPoints {
                 found,
                 needed,

@@ -4,9 +4,9 @@
 //! Stages live in plugin crates; the `shapemorph` facade crate links the bundled ones.
 
 mod contour;
-pub mod fixtures;
 mod correspondence;
 mod error;
+pub mod fixtures;
 mod moments;
 mod pipeline;
 mod registry;
@@ -18,8 +18,8 @@ pub use correspondence::{correspond, one_to_one, Correspondence, CorrespondenceP
 pub use error::{check_range, check_range_open_low, ContourError, Error, SpecError};
 pub use moments::{Covariance, Moments, PolylineMoments};
 pub use pipeline::{
-    polygon_path, stage_tag, Analysis, FeaturePoint, MatchedPair, Morph, Pipeline, DEFAULT_DESCRIPTOR,
-    DEFAULT_DETECTOR, DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
+    polygon_path, stage_tag, Analysis, FeaturePoint, MatchedPair, Morph, Pipeline,
+    DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR, DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
 };
 pub use registry::{stages, StageInfo, StageKind};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};

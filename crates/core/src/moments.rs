@@ -225,7 +225,11 @@ impl PolylineMoments {
         let l = self.cum[k + 1] - self.cum[k];
         let p = self.points[k];
         let q = self.points[(k + 1) % n];
-        let f = if l > 0.0 { ((a - self.cum[k]) / l).clamp(0.0, 1.0) } else { 0.0 };
+        let f = if l > 0.0 {
+            ((a - self.cum[k]) / l).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         (k, p.lerp(q, f))
     }
 
@@ -285,7 +289,10 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn next(&mut self) -> f64 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
     }
@@ -379,12 +386,24 @@ mod tests {
     #[test]
     fn tangent_chosen_by_chord() {
         // A thin vertical spread with a horizontal chord: λ_N > λ_T.
-        let c = Covariance { xx: 0.01, xy: 0.0, yy: 1.0 };
+        let c = Covariance {
+            xx: 0.01,
+            xy: 0.0,
+            yy: 1.0,
+        };
         let (t, n) = c.tangent_normal(Vec2::new(1.0, 0.0));
-        assert!((t - 0.01).abs() < 1e-15 && (n - 1.0).abs() < 1e-15, "{t} {n}");
+        assert!(
+            (t - 0.01).abs() < 1e-15 && (n - 1.0).abs() < 1e-15,
+            "{t} {n}"
+        );
         assert!(c.variation(Vec2::new(1.0, 0.0)) > 0.5);
         assert!(c.variation(Vec2::new(0.0, 1.0)) < 0.5);
-        let (l1, l2, v) = Covariance { xx: 2.0, xy: 1.0, yy: 2.0 }.eigen();
+        let (l1, l2, v) = Covariance {
+            xx: 2.0,
+            xy: 1.0,
+            yy: 2.0,
+        }
+        .eigen();
         assert!((l1 - 3.0).abs() < 1e-15 && (l2 - 1.0).abs() < 1e-15);
         assert!((v.x - v.y).abs() < 1e-15);
     }

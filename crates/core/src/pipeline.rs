@@ -78,8 +78,18 @@ impl Pipeline {
 
     /// Reads a TOML spec.
     pub fn from_toml(text: &str) -> Result<Pipeline, SpecError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| SpecError::new("", format!("not valid TOML: {}", e.message())))?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
+            let at = e
+                .span()
+                .map(|r| {
+                    let before = &text[..r.start.min(text.len())];
+                    let line = before.matches('\n').count() + 1;
+                    let col = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+                    format!(" (line {line}, column {col})")
+                })
+                .unwrap_or_default();
+            SpecError::new("", format!("not valid TOML{at}: {}", e.message()))
+        })?;
         let value = serde_json::to_value(table)
             .map_err(|e| SpecError::new("", format!("unsupported TOML value: {e}")))?;
         Pipeline::from_value(value)
@@ -87,8 +97,8 @@ impl Pipeline {
 
     /// Reads a JSON spec.
     pub fn from_json(text: &str) -> Result<Pipeline, SpecError> {
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| SpecError::new("", format!("not valid JSON: {e}")))?;
+        let value: Value = serde_json::from_str(text)
+            .map_err(|e| SpecError::new("", format!("not valid JSON: {e}")))?;
         Pipeline::from_value(value)
     }
 
@@ -99,7 +109,10 @@ impl Pipeline {
         let Value::Object(mut map) = value else {
             return Err(SpecError::new("", "a spec must be a table of sections"));
         };
-        let mut unknown: Vec<&String> = map.keys().filter(|k| !SECTIONS.contains(&k.as_str())).collect();
+        let mut unknown: Vec<&String> = map
+            .keys()
+            .filter(|k| !SECTIONS.contains(&k.as_str()))
+            .collect();
         unknown.sort();
         if let Some(k) = unknown.first() {
             return Err(SpecError::new(
@@ -109,8 +122,10 @@ impl Pipeline {
         }
         let sampling: SamplingParams = plain_section(&mut map, "sampling")?;
         let correspondence: CorrespondenceParams = plain_section(&mut map, "correspondence")?;
-        let detector: Box<dyn FeatureDetector> = stage_section(&mut map, "detector", DEFAULT_DETECTOR)?;
-        let descriptor: Box<dyn Descriptor> = stage_section(&mut map, "descriptor", DEFAULT_DESCRIPTOR)?;
+        let detector: Box<dyn FeatureDetector> =
+            stage_section(&mut map, "detector", DEFAULT_DETECTOR)?;
+        let descriptor: Box<dyn Descriptor> =
+            stage_section(&mut map, "descriptor", DEFAULT_DESCRIPTOR)?;
         let matcher: Box<dyn Matcher> = stage_section(&mut map, "matcher", DEFAULT_MATCHER)?;
         let interpolator: Box<dyn PathInterpolator> =
             stage_section(&mut map, "interpolator", DEFAULT_INTERPOLATOR)?;
@@ -128,7 +143,8 @@ impl Pipeline {
 
     /// The spec as TOML.
     pub fn to_toml(&self) -> Result<String, Error> {
-        toml::to_string(self).map_err(|e| Error::Internal(format!("spec does not serialize to TOML: {e}")))
+        toml::to_string(self)
+            .map_err(|e| Error::Internal(format!("spec does not serialize to TOML: {e}")))
     }
 
     /// The spec as pretty JSON.
@@ -139,10 +155,18 @@ impl Pipeline {
 
     /// Checks every parameter; the error names the field (`detector.d_max`).
     pub fn validate(&self) -> Result<(), SpecError> {
-        self.sampling.validate().map_err(|e| e.in_section("sampling"))?;
-        self.detector.validate().map_err(|e| e.in_section("detector"))?;
-        self.descriptor.validate().map_err(|e| e.in_section("descriptor"))?;
-        self.matcher.validate().map_err(|e| e.in_section("matcher"))?;
+        self.sampling
+            .validate()
+            .map_err(|e| e.in_section("sampling"))?;
+        self.detector
+            .validate()
+            .map_err(|e| e.in_section("detector"))?;
+        self.descriptor
+            .validate()
+            .map_err(|e| e.in_section("descriptor"))?;
+        self.matcher
+            .validate()
+            .map_err(|e| e.in_section("matcher"))?;
         self.correspondence
             .validate()
             .map_err(|e| e.in_section("correspondence"))?;
@@ -157,7 +181,7 @@ impl Pipeline {
         self.validate()?;
         let sampled = SampledContour::new(contour, &self.sampling)?;
         let features = self.detector.detect(&sampled)?;
-        check_features(&features, &sampled, &self.detector)?;
+        check_features(&features, &sampled, &*self.detector)?;
         let descriptors = self.descriptor.describe(&sampled, &features)?;
         if descriptors.len() != features.len() {
             return Err(stage_error(
@@ -186,7 +210,9 @@ impl Pipeline {
                 kind_word(target.sampled.is_closed())
             )));
         }
-        let forward = self.descriptor.costs(&source.descriptors, &target.descriptors)?;
+        let forward = self
+            .descriptor
+            .costs(&source.descriptors, &target.descriptors)?;
         forward.check()?;
         let reversed_tables = if closed {
             None
@@ -202,7 +228,12 @@ impl Pipeline {
             reversed: reversed_tables.as_ref(),
         };
         let m = self.matcher.match_features(&problem)?;
-        check_matching(&m, source.features.len(), target.features.len(), &self.matcher)?;
+        check_matching(
+            &m,
+            source.features.len(),
+            target.features.len(),
+            &*self.matcher,
+        )?;
         Ok(m)
     }
 
@@ -219,8 +250,16 @@ impl Pipeline {
         let a = self.analyze(source)?;
         let b = self.analyze(target)?;
         let matching = self.match_analyses(&a, &b)?;
-        let su: Vec<f64> = a.features.iter().map(|f| a.sampled.samples()[f.index].u).collect();
-        let tu: Vec<f64> = b.features.iter().map(|f| b.sampled.samples()[f.index].u).collect();
+        let su: Vec<f64> = a
+            .features
+            .iter()
+            .map(|f| a.sampled.samples()[f.index].u)
+            .collect();
+        let tu: Vec<f64> = b
+            .features
+            .iter()
+            .map(|f| b.sampled.samples()[f.index].u)
+            .collect();
         let reversed = matches!(matching.alignment, Alignment::Open { reversed: true });
         let correspondence = correspond(
             source,
@@ -265,7 +304,11 @@ fn kind_word(closed: bool) -> &'static str {
 }
 
 fn quoted(items: &[&str]) -> String {
-    items.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+    items
+        .iter()
+        .map(|s| format!("`{s}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn plain_section<T: for<'de> Deserialize<'de> + Default>(
@@ -274,9 +317,11 @@ fn plain_section<T: for<'de> Deserialize<'de> + Default>(
 ) -> Result<T, SpecError> {
     match map.remove(name) {
         None => Ok(T::default()),
-        Some(v @ Value::Object(_)) => {
-            serde_json::from_value(v).map_err(|e| SpecError::new(name, clean_serde(&e.to_string())))
-        }
+        Some(v @ Value::Object(_)) => serde_json::from_value::<T>(v.clone()).map_err(|e| {
+            let field =
+                failing_field::<T>(&v, None).map_or(name.to_owned(), |f| format!("{name}.{f}"));
+            SpecError::new(field, clean_serde(&e.to_string()))
+        }),
         Some(_) => Err(SpecError::new(name, "must be a table")),
     }
 }
@@ -300,14 +345,19 @@ where
             obj.insert("type".into(), Value::String(default_tag.into()));
         }
         Some(Value::String(_)) => {}
-        Some(_) => return Err(SpecError::new(format!("{name}.type"), "must be a string naming a stage type")),
+        Some(_) => {
+            return Err(SpecError::new(
+                format!("{name}.type"),
+                "must be a string naming a stage type",
+            ))
+        }
     }
     let tag = obj["type"].as_str().unwrap_or_default().to_owned();
     let kind = SECTIONS_KIND
         .iter()
         .find(|(s, _)| *s == name)
         .map(|(_, k)| *k);
-    serde_json::from_value::<Box<T>>(v).map_err(|e| {
+    serde_json::from_value::<Box<T>>(v.clone()).map_err(|e| {
         let msg = e.to_string();
         if msg.starts_with("unknown variant") {
             let known: Vec<&str> = crate::registry::stages()
@@ -317,12 +367,35 @@ where
                 .collect();
             SpecError::new(
                 format!("{name}.type"),
-                format!("unknown {name} type `{tag}`; the known types are {}", quoted(&known)),
+                format!(
+                    "unknown {name} type `{tag}`; the known types are {}",
+                    quoted(&known)
+                ),
             )
         } else {
-            SpecError::new(name, format!("stage `{tag}`: {}", clean_serde(&msg)))
+            let field = failing_field::<Box<T>>(&v, Some(&tag))
+                .map_or(name.to_owned(), |f| format!("{name}.{f}"));
+            SpecError::new(field, format!("stage `{tag}`: {}", clean_serde(&msg)))
         }
     })
+}
+
+/// The first field (in name order) that fails to deserialize on its own: serde's messages
+/// say what was wrong but not where.
+fn failing_field<T: for<'de> Deserialize<'de>>(v: &Value, tag: Option<&str>) -> Option<String> {
+    let obj = v.as_object()?;
+    let mut keys: Vec<&String> = obj.keys().filter(|k| k.as_str() != "type").collect();
+    keys.sort();
+    keys.into_iter()
+        .find(|k| {
+            let mut one = Map::new();
+            if let Some(tag) = tag {
+                one.insert("type".into(), Value::String(tag.into()));
+            }
+            one.insert((*k).clone(), obj[k.as_str()].clone());
+            serde_json::from_value::<T>(Value::Object(one)).is_err()
+        })
+        .cloned()
 }
 
 const SECTIONS_KIND: [(&str, crate::registry::StageKind); 4] = [
@@ -358,10 +431,10 @@ pub fn stage_tag<S: serde::Serialize + ?Sized>(stage: &S) -> String {
 fn check_features(
     features: &[Feature],
     sampled: &SampledContour,
-    detector: &Box<dyn FeatureDetector>,
+    detector: &dyn FeatureDetector,
 ) -> Result<(), Error> {
     let n = sampled.len();
-    let err = |m: String| stage_error(&**detector, m);
+    let err = |m: String| stage_error(detector, m);
     if features.is_empty() {
         return Err(err("found no feature points".into()));
     }
@@ -376,16 +449,23 @@ fn check_features(
     if let Some(f) = features.iter().find(|f| f.index >= n) {
         return Err(err(format!("feature at sample {} of {n}", f.index)));
     }
-    if !sampled.is_closed() && (features[0].index != 0 || features[features.len() - 1].index != n - 1) {
+    if !sampled.is_closed()
+        && (features[0].index != 0 || features[features.len() - 1].index != n - 1)
+    {
         return Err(err("an open contour's two ends must be features".into()));
     }
     Ok(())
 }
 
-fn check_matching(m: &Matching, ns: usize, nt: usize, matcher: &Box<dyn Matcher>) -> Result<(), Error> {
+fn check_matching(
+    m: &Matching,
+    ns: usize,
+    nt: usize,
+    matcher: &dyn Matcher,
+) -> Result<(), Error> {
     if let Some(p) = m.pairs.iter().find(|p| p.source >= ns || p.target >= nt) {
         return Err(stage_error(
-            &**matcher,
+            matcher,
             format!(
                 "pair ({}, {}) is out of range ({ns} source, {nt} target features)",
                 p.source, p.target
@@ -393,7 +473,7 @@ fn check_matching(m: &Matching, ns: usize, nt: usize, matcher: &Box<dyn Matcher>
         ));
     }
     if m.pairs.is_empty() {
-        return Err(stage_error(&**matcher, "matched no feature".into()));
+        return Err(stage_error(matcher, "matched no feature".into()));
     }
     Ok(())
 }
@@ -438,7 +518,9 @@ impl Analysis {
     /// Every feature in the input's own terms, in processing order.
     #[must_use]
     pub fn feature_points(&self) -> Vec<FeaturePoint> {
-        (0..self.features.len()).map(|k| self.feature_point(k)).collect()
+        (0..self.features.len())
+            .map(|k| self.feature_point(k))
+            .collect()
     }
 }
 

@@ -3,7 +3,9 @@
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg, Point, Rect};
 use serde::{Deserialize, Serialize};
 
-use crate::contour::{cubic_special_params, quad_special_params, seg_len, Contour, ARCLEN_ACCURACY};
+use crate::contour::{
+    cubic_special_params, quad_special_params, seg_len, Contour, ARCLEN_ACCURACY,
+};
 use crate::error::SpecError;
 use crate::moments::PolylineMoments;
 
@@ -31,7 +33,10 @@ impl SamplingParams {
         if self.samples < 8 || self.samples > MAX_SAMPLES {
             return Err(SpecError::new(
                 "samples",
-                format!("must be an integer in [8, {MAX_SAMPLES}], got {}", self.samples),
+                format!(
+                    "must be an integer in [8, {MAX_SAMPLES}], got {}",
+                    self.samples
+                ),
             ));
         }
         Ok(())
@@ -88,13 +93,19 @@ impl NormalFrame {
     /// Input coordinates to the normalised frame.
     #[must_use]
     pub fn to_normal(&self, p: Point) -> Point {
-        Point::new((p.x - self.center.x) / self.scale, (p.y - self.center.y) / self.scale)
+        Point::new(
+            (p.x - self.center.x) / self.scale,
+            (p.y - self.center.y) / self.scale,
+        )
     }
 
     /// Normalised frame back to input coordinates.
     #[must_use]
     pub fn to_input(&self, p: Point) -> Point {
-        Point::new(self.center.x + p.x * self.scale, self.center.y + p.y * self.scale)
+        Point::new(
+            self.center.x + p.x * self.scale,
+            self.center.y + p.y * self.scale,
+        )
     }
 }
 
@@ -204,7 +215,9 @@ impl SampledContour {
 
         let bbox = raw
             .iter()
-            .fold(Rect::from_points(raw[0].0, raw[0].0), |r, s| r.union_pt(s.0));
+            .fold(Rect::from_points(raw[0].0, raw[0].0), |r, s| {
+                r.union_pt(s.0)
+            });
         let frame = NormalFrame {
             center: bbox.center(),
             scale: total,
@@ -218,7 +231,11 @@ impl SampledContour {
             .enumerate()
             .map(|(k, (r, p))| Sample {
                 pos: *p,
-                s: if plen > 0.0 { moments.arc_at(k) / plen } else { 0.0 },
+                s: if plen > 0.0 {
+                    moments.arc_at(k) / plen
+                } else {
+                    0.0
+                },
                 u: r.1,
                 kind: r.2,
             })
@@ -351,8 +368,11 @@ mod tests {
     }
 
     fn sample(path: &BezPath, n: usize) -> SampledContour {
-        SampledContour::new(&Contour::from_bezpath(path).unwrap(), &SamplingParams { samples: n })
-            .unwrap()
+        SampledContour::new(
+            &Contour::from_bezpath(path).unwrap(),
+            &SamplingParams { samples: n },
+        )
+        .unwrap()
     }
 
     #[test]
@@ -367,15 +387,32 @@ mod tests {
                 s.samples()
                     .iter()
                     .enumerate()
-                    .any(|(k, x)| x.kind == SampleKind::Vertex && s.input_point(k) == frame.to_input(frame.to_normal(p))),
+                    .any(|(k, x)| x.kind == SampleKind::Vertex
+                        && s.input_point(k) == frame.to_input(frame.to_normal(p))),
                 "join {p:?} missing"
             );
         }
         // Exactly the 4 joins and the cubic's inflection are inserted.
-        let inserted: Vec<SampleKind> =
-            s.samples().iter().map(|x| x.kind).filter(|k| k.is_inserted()).collect();
-        assert_eq!(inserted.iter().filter(|k| **k == SampleKind::Vertex).count(), 4);
-        assert_eq!(inserted.iter().filter(|k| **k == SampleKind::Inflection).count(), 1);
+        let inserted: Vec<SampleKind> = s
+            .samples()
+            .iter()
+            .map(|x| x.kind)
+            .filter(|k| k.is_inserted())
+            .collect();
+        assert_eq!(
+            inserted
+                .iter()
+                .filter(|k| **k == SampleKind::Vertex)
+                .count(),
+            4
+        );
+        assert_eq!(
+            inserted
+                .iter()
+                .filter(|k| **k == SampleKind::Inflection)
+                .count(),
+            1
+        );
         // Samples are sorted and no uniform one is within half a spacing of an inserted one.
         let smp = s.samples();
         for w in smp.windows(2) {
@@ -397,7 +434,9 @@ mod tests {
         ];
         let c = Contour::polygon(&pts).unwrap();
         let s = SampledContour::new(&c, &SamplingParams { samples: 100 }).unwrap();
-        let verts: Vec<usize> = (0..s.len()).filter(|&k| s.samples()[k].kind.is_inserted()).collect();
+        let verts: Vec<usize> = (0..s.len())
+            .filter(|&k| s.samples()[k].kind.is_inserted())
+            .collect();
         assert_eq!(verts.len(), 5);
         for (k, p) in verts.iter().zip(pts) {
             let q = s.input_point(*k);
@@ -449,8 +488,11 @@ mod tests {
         }
         // Start point moved: the same set of positions, shifted by the start's fraction.
         let shifted = [pts[2], pts[3], pts[0], pts[1]];
-        let sh = SampledContour::new(&Contour::polygon(&shifted).unwrap(), &SamplingParams::default())
-            .unwrap();
+        let sh = SampledContour::new(
+            &Contour::polygon(&shifted).unwrap(),
+            &SamplingParams::default(),
+        )
+        .unwrap();
         let mut fr2: Vec<f64> = inserted_fractions(&sh)
             .iter()
             .map(|f| (f + 8.0 / 16.0).rem_euclid(1.0))
@@ -471,9 +513,16 @@ mod tests {
 
     #[test]
     fn open_contour_has_both_ends() {
-        let pts = [Point::new(0.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 3.0)];
-        let s = SampledContour::new(&Contour::polyline(&pts).unwrap(), &SamplingParams { samples: 14 })
-            .unwrap();
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(4.0, 0.0),
+            Point::new(4.0, 3.0),
+        ];
+        let s = SampledContour::new(
+            &Contour::polyline(&pts).unwrap(),
+            &SamplingParams { samples: 14 },
+        )
+        .unwrap();
         let first = s.samples()[0];
         let last = s.samples()[s.len() - 1];
         assert_eq!((first.u, first.kind), (0.0, SampleKind::Vertex));

@@ -108,7 +108,9 @@ impl CostTables {
     pub fn check(&self) -> Result<(), Error> {
         let m = self.discard_source.len();
         let n = self.discard_target.len();
-        if self.similarity.rows != m || self.similarity.cols != n || self.similarity.data.len() != m * n
+        if self.similarity.rows != m
+            || self.similarity.cols != n
+            || self.similarity.data.len() != m * n
         {
             return Err(Error::Internal(format!(
                 "cost tables disagree: similarity {}x{} ({} values), {m} source and {n} target discard costs",
@@ -210,7 +212,11 @@ pub trait Descriptor: Debug + Send + Sync {
     }
 
     /// One descriptor row per feature.
-    fn describe(&self, contour: &SampledContour, features: &[Feature]) -> Result<Descriptors, Error>;
+    fn describe(
+        &self,
+        contour: &SampledContour,
+        features: &[Feature],
+    ) -> Result<Descriptors, Error>;
 
     /// The descriptors of the same contour traversed backwards: rows in reverse order, each
     /// as the reversed contour sees it (an open contour matched end to end the other way).

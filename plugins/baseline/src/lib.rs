@@ -16,7 +16,11 @@ use shapemorph_core::{
 #[serde(deny_unknown_fields)]
 pub struct EverySample {}
 
-shapemorph_core::register_stage!(Detector, "every-sample", "every sample is a feature (flubber-style baseline)");
+shapemorph_core::register_stage!(
+    Detector,
+    "every-sample",
+    "every sample is a feature (flubber-style baseline)"
+);
 
 #[typetag::serde(name = "every-sample")]
 impl FeatureDetector for EverySample {
@@ -42,11 +46,19 @@ impl FeatureDetector for EverySample {
 #[serde(deny_unknown_fields)]
 pub struct Position {}
 
-shapemorph_core::register_stage!(Descriptor, "position", "centred position; squared distance (flubber-style baseline)");
+shapemorph_core::register_stage!(
+    Descriptor,
+    "position",
+    "centred position; squared distance (flubber-style baseline)"
+);
 
 #[typetag::serde(name = "position")]
 impl Descriptor for Position {
-    fn describe(&self, contour: &SampledContour, features: &[Feature]) -> Result<Descriptors, Error> {
+    fn describe(
+        &self,
+        contour: &SampledContour,
+        features: &[Feature],
+    ) -> Result<Descriptors, Error> {
         let m = contour.moments();
         let c = m.range(0.0, m.total_len()).mean();
         Ok(Descriptors {
@@ -68,7 +80,8 @@ impl Descriptor for Position {
     }
 
     fn costs(&self, source: &Descriptors, target: &Descriptors) -> Result<CostTables, Error> {
-        let sq = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum() };
+        let sq =
+            |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum() };
         Ok(CostTables {
             similarity: CostMatrix::from_fn(source.len(), target.len(), |i, j| {
                 sq(&source.rows[i], &target.rows[j])
@@ -86,7 +99,11 @@ impl Descriptor for Position {
 #[serde(deny_unknown_fields)]
 pub struct CyclicOffset {}
 
-shapemorph_core::register_stage!(Matcher, "cyclic-offset", "index pairing at the best cyclic offset (flubber-style baseline)");
+shapemorph_core::register_stage!(
+    Matcher,
+    "cyclic-offset",
+    "index pairing at the best cyclic offset (flubber-style baseline)"
+);
 
 #[typetag::serde(name = "cyclic-offset")]
 impl Matcher for CyclicOffset {
@@ -120,10 +137,16 @@ impl Matcher for CyclicOffset {
                     }
                 })
                 .collect();
-            return Ok(finish(pairs, m, n, best.0, Alignment::Cyclic {
-                source_start: 0,
-                target_start: b % n,
-            }));
+            return Ok(finish(
+                pairs,
+                m,
+                n,
+                best.0,
+                Alignment::Cyclic {
+                    source_start: 0,
+                    target_start: b % n,
+                },
+            ));
         }
         let map = |i: usize| -> usize {
             if m == 1 {
@@ -132,11 +155,16 @@ impl Matcher for CyclicOffset {
                 (i * (n - 1) + (m - 1) / 2) / (m - 1)
             }
         };
-        let cost_of = |tab: &CostTables| -> f64 { (0..m).map(|i| tab.similarity.get(i, map(i))).sum() };
+        let cost_of =
+            |tab: &CostTables| -> f64 { (0..m).map(|i| tab.similarity.get(i, map(i))).sum() };
         let fwd = cost_of(t);
         let rev = problem.reversed.map(cost_of).unwrap_or(f64::INFINITY);
         let reversed = rev < fwd;
-        let tab = if reversed { problem.reversed.unwrap_or(t) } else { t };
+        let tab = if reversed {
+            problem.reversed.unwrap_or(t)
+        } else {
+            t
+        };
         let pairs = (0..m)
             .map(|i| {
                 let k = map(i);
@@ -147,11 +175,23 @@ impl Matcher for CyclicOffset {
                 }
             })
             .collect();
-        Ok(finish(pairs, m, n, fwd.min(rev), Alignment::Open { reversed }))
+        Ok(finish(
+            pairs,
+            m,
+            n,
+            fwd.min(rev),
+            Alignment::Open { reversed },
+        ))
     }
 }
 
-fn finish(pairs: Vec<FeaturePair>, m: usize, n: usize, cost: f64, alignment: Alignment) -> Matching {
+fn finish(
+    pairs: Vec<FeaturePair>,
+    m: usize,
+    n: usize,
+    cost: f64,
+    alignment: Alignment,
+) -> Matching {
     let mut used_s = vec![false; m];
     let mut used_t = vec![false; n];
     for p in &pairs {
@@ -185,10 +225,20 @@ mod tests {
         // Costs are zero exactly on the diagonal shifted by 3.
         let t = tables(8, 8, |i, j| if j == (i + 3) % 8 { 0.0 } else { 1.0 });
         let m = CyclicOffset::default()
-            .match_features(&MatchProblem { closed: true, forward: &t, reversed: None })
+            .match_features(&MatchProblem {
+                closed: true,
+                forward: &t,
+                reversed: None,
+            })
             .unwrap();
         assert_eq!(m.cost, 0.0);
-        assert_eq!(m.alignment, Alignment::Cyclic { source_start: 0, target_start: 3 });
+        assert_eq!(
+            m.alignment,
+            Alignment::Cyclic {
+                source_start: 0,
+                target_start: 3
+            }
+        );
         assert!(m.pairs.iter().all(|p| p.target == (p.source + 3) % 8));
     }
 
@@ -197,7 +247,11 @@ mod tests {
         let fwd = tables(3, 3, |_, _| 1.0);
         let rev = tables(3, 3, |i, j| if i == j { 0.0 } else { 1.0 });
         let m = CyclicOffset::default()
-            .match_features(&MatchProblem { closed: false, forward: &fwd, reversed: Some(&rev) })
+            .match_features(&MatchProblem {
+                closed: false,
+                forward: &fwd,
+                reversed: Some(&rev),
+            })
             .unwrap();
         assert_eq!(m.alignment, Alignment::Open { reversed: true });
         let targets: Vec<usize> = m.pairs.iter().map(|p| p.target).collect();

@@ -10,7 +10,11 @@ use shapemorph_core::{Error, Interpolation, PathInterpolator};
 #[serde(deny_unknown_fields)]
 pub struct Linear {}
 
-shapemorph_core::register_stage!(Interpolator, "linear", "per-vertex linear blend (the usual baseline)");
+shapemorph_core::register_stage!(
+    Interpolator,
+    "linear",
+    "per-vertex linear blend (the usual baseline)"
+);
 
 #[typetag::serde(name = "linear")]
 impl PathInterpolator for Linear {
@@ -64,7 +68,12 @@ impl Interpolation for LinearInterpolation {
             out.extend_from_slice(&self.target);
             return;
         }
-        out.extend(self.source.iter().zip(&self.target).map(|(a, b)| a.lerp(*b, t)));
+        out.extend(
+            self.source
+                .iter()
+                .zip(&self.target)
+                .map(|(a, b)| a.lerp(*b, t)),
+        );
     }
 }
 
@@ -74,8 +83,16 @@ mod tests {
 
     #[test]
     fn ends_and_midpoint() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
-        let b = [Point::new(2.0, 0.0), Point::new(3.0, 0.0), Point::new(2.0, 3.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
+        let b = [
+            Point::new(2.0, 0.0),
+            Point::new(3.0, 0.0),
+            Point::new(2.0, 3.0),
+        ];
         let i = Linear::default().prepare(&a, &b, true).unwrap();
         let mut out = Vec::new();
         i.frame_into(0.0, &mut out);
@@ -88,7 +105,11 @@ mod tests {
 
     #[test]
     fn mismatched_lengths_are_an_error() {
-        let a = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+        let a = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+        ];
         let e = Linear::default().prepare(&a, &a[..2], true).unwrap_err();
         assert!(e.to_string().contains("same vertex count"), "{e}");
     }

@@ -1,0 +1,106 @@
+//! Engine benchmarks: detection, matching, correspondence and interpolation.
+//!
+//! `cargo bench -p shapemorph-bench --bench engine`
+
+use divan::{black_box, Bencher};
+use shapemorph::fixtures::Lcg;
+use shapemorph::{
+    Contour, CostMatrix, CostTables, Descriptor, FeatureDetector, MatchProblem, Matcher,
+    PathInterpolator, SampledContour, SamplingParams,
+};
+use shapemorph_bench::{spiky_polygon, wavy_polygon};
+
+fn main() {
+    divan::main();
+}
+
+/// IPAN detection on contours of 500, 2000 and 8000 vertices (samples = vertex count, so
+/// every vertex is a sample).
+#[divan::bench(args = [500, 2000, 8000])]
+fn detect_ipan(b: Bencher, n: usize) {
+    let c = Contour::polygon(&wavy_polygon(n, 1)).unwrap();
+    let s = SampledContour::new(&c, &SamplingParams { samples: n }).unwrap();
+    let det = shapemorph::ipan::Ipan::default();
+    b.bench(|| det.detect(black_box(&s)).unwrap());
+}
+
+/// Covariance descriptors and cost tables for a 2000-vertex contour.
+#[divan::bench]
+fn describe_covariance_2000(b: Bencher) {
+    let c = Contour::polygon(&wavy_polygon(2000, 2)).unwrap();
+    let s = SampledContour::new(&c, &SamplingParams { samples: 2000 }).unwrap();
+    let f = shapemorph::ipan::Ipan::default().detect(&s).unwrap();
+    let d = shapemorph::covariance::CovarianceDescriptor::default();
+    b.bench(|| {
+        let desc = d.describe(black_box(&s), &f).unwrap();
+        d.costs(&desc, &desc).unwrap()
+    });
+}
+
+fn random_tables(m: usize, n: usize, seed: u64) -> CostTables {
+    let mut rng = Lcg(seed);
+    CostTables {
+        similarity: CostMatrix::from_fn(m, n, |_, _| rng.range(0.0, 0.1)),
+        discard_source: (0..m).map(|_| rng.range(0.0, 0.05)).collect(),
+        discard_target: (0..n).map(|_| rng.range(0.0, 0.05)).collect(),
+    }
+}
+
+/// The skip DP over all cyclic shifts, against the number of features per side.
+#[divan::bench(args = [10, 25, 50, 100, 200])]
+fn match_skip_dp_closed(b: Bencher, features: usize) {
+    let t = random_tables(features, features, 3);
+    let m = shapemorph::skip_dp::SkipDp::default();
+    b.bench(|| {
+        m.match_features(&MatchProblem {
+            closed: true,
+            forward: black_box(&t),
+            reversed: None,
+        })
+        .unwrap()
+    });
+}
+
+/// A full correspondence (sampling, detection, descriptors, matching, vertex correspondence,
+/// interpolation set-up) of two 2000-vertex contours with the default pipeline.
+#[divan::bench(sample_count = 20)]
+fn full_correspondence_2000(b: Bencher) {
+    let a = Contour::polygon(&wavy_polygon(2000, 4)).unwrap();
+    let t = Contour::polygon(&spiky_polygon(2000, 9)).unwrap();
+    let p = shapemorph::default_pipeline();
+    b.bench(|| p.morph(black_box(&a), black_box(&t)).unwrap());
+}
+
+fn interp_inputs(n: usize) -> (Vec<kurbo::Point>, Vec<kurbo::Point>) {
+    (wavy_polygon(n, 5), spiky_polygon(n, 11))
+}
+
+/// One intrinsic frame; divan's counter reports time per vertex.
+#[divan::bench(args = [64, 256, 1024, 4096, 16384, 65536])]
+fn frame_intrinsic(b: Bencher, n: usize) {
+    let (a, t) = interp_inputs(n);
+    let i = shapemorph::intrinsic::Intrinsic::default()
+        .prepare(&a, &t, true)
+        .unwrap();
+    let mut out = Vec::with_capacity(n);
+    b.counter(divan::counter::ItemsCount::new(n))
+        .bench_local(|| {
+            i.frame_into(black_box(0.37), &mut out);
+            black_box(&out);
+        });
+}
+
+/// One linear frame, side by side with the intrinsic one.
+#[divan::bench(args = [64, 256, 1024, 4096, 16384, 65536])]
+fn frame_linear(b: Bencher, n: usize) {
+    let (a, t) = interp_inputs(n);
+    let i = shapemorph::linear::Linear::default()
+        .prepare(&a, &t, true)
+        .unwrap();
+    let mut out = Vec::with_capacity(n);
+    b.counter(divan::counter::ItemsCount::new(n))
+        .bench_local(|| {
+            i.frame_into(black_box(0.37), &mut out);
+            black_box(&out);
+        });
+}

@@ -1,0 +1,138 @@
+//! Pipeline specs: round trips through TOML and JSON, defaults, and the message each bad spec
+//! gives (snapshots).
+
+use shapemorph::Pipeline;
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path("../snapshots/spec");
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+#[test]
+fn empty_spec_is_the_default_pipeline() {
+    let from_empty = Pipeline::from_toml("").unwrap();
+    let default = shapemorph::default_pipeline();
+    assert_eq!(from_empty.to_toml().unwrap(), default.to_toml().unwrap());
+    assert_eq!(
+        Pipeline::try_default().unwrap().to_json().unwrap(),
+        default.to_json().unwrap()
+    );
+}
+
+#[test]
+fn default_spec_snapshot_and_round_trips() {
+    let p = shapemorph::default_pipeline();
+    let toml = p.to_toml().unwrap();
+    settings().bind(|| insta::assert_snapshot!("default_spec_toml", toml));
+    let json = p.to_json().unwrap();
+    settings().bind(|| insta::assert_snapshot!("default_spec_json", json));
+    // TOML -> pipeline -> TOML and JSON -> pipeline -> JSON are fixed points, and both
+    // formats describe the same pipeline.
+    let from_toml = Pipeline::from_toml(&toml).unwrap();
+    assert_eq!(from_toml.to_toml().unwrap(), toml);
+    let from_json = Pipeline::from_json(&json).unwrap();
+    assert_eq!(from_json.to_json().unwrap(), json);
+    assert_eq!(from_json.to_toml().unwrap(), toml);
+}
+
+#[test]
+fn a_spec_names_only_what_it_changes() {
+    let p = Pipeline::from_toml("[sampling]\nsamples = 300\n\n[interpolator]\ntype = \"linear\"\n")
+        .unwrap();
+    assert_eq!(p.sampling.samples, 300);
+    assert_eq!(shapemorph::stage_tag(&p.interpolator), "linear");
+    assert_eq!(
+        shapemorph::stage_tag(&p.detector),
+        shapemorph::DEFAULT_DETECTOR
+    );
+    assert_eq!(
+        shapemorph::stage_tag(&p.matcher),
+        shapemorph::DEFAULT_MATCHER
+    );
+    // A stage section without `type` is the default stage with changed parameters.
+    let d = shapemorph::default_pipeline().to_json().unwrap();
+    let p = Pipeline::from_toml("[matcher]\nmax_skip = 1\n").unwrap();
+    assert_eq!(shapemorph::stage_tag(&p.matcher), "skip-dp");
+    assert_ne!(p.to_json().unwrap(), d);
+    // The flubber baseline from a spec.
+    let flubber = "[detector]\ntype = \"every-sample\"\n[descriptor]\ntype = \"position\"\n\
+                   [matcher]\ntype = \"cyclic-offset\"\n[interpolator]\ntype = \"linear\"\n";
+    let p = Pipeline::from_toml(flubber).unwrap();
+    assert_eq!(
+        p.to_toml().unwrap(),
+        shapemorph::flubber_pipeline().to_toml().unwrap()
+    );
+}
+
+#[test]
+fn bad_specs_say_what_is_wrong() {
+    let cases: &[(&str, &str)] = &[
+        ("unknown_detector_type", "[detector]\ntype = \"harris\"\n"),
+        ("unknown_matcher_type", "[matcher]\ntype = \"hungarian\"\n"),
+        (
+            "unknown_field",
+            "[detector]\ntype = \"ipan\"\nd_maxx = 0.03\n",
+        ),
+        ("unknown_sampling_field", "[sampling]\nsample = 100\n"),
+        ("unknown_section", "[smoothing]\nsigma = 1\n"),
+        ("wrong_type", "[sampling]\nsamples = \"many\"\n"),
+        ("wrong_type_of_type", "[detector]\ntype = 3\n"),
+        ("section_not_a_table", "detector = \"ipan\"\n"),
+        ("negative_samples", "[sampling]\nsamples = -5\n"),
+        ("too_few_samples", "[sampling]\nsamples = 3\n"),
+        (
+            "out_of_range_curve_resolution",
+            "[correspondence]\ncurve_resolution = 0.0\n",
+        ),
+        ("not_toml", "[detector\ntype = \"ipan\"\n"),
+    ];
+    let mut report = String::new();
+    for (name, spec) in cases {
+        let e = match Pipeline::from_toml(spec) {
+            Ok(_) => panic!("{name}: accepted a bad spec"),
+            Err(e) => e,
+        };
+        report.push_str(&format!("{name}:\n  field: {}\n  error: {e}\n", e.field));
+    }
+    for (name, spec) in [
+        ("json_not_an_object", "[1, 2]"),
+        (
+            "json_unknown_type",
+            r#"{"interpolator": {"type": "spline"}}"#,
+        ),
+        ("json_broken", r#"{"sampling": {"samples": 10"#),
+    ] {
+        let e = Pipeline::from_json(spec).unwrap_err();
+        report.push_str(&format!("{name}:\n  field: {}\n  error: {e}\n", e.field));
+    }
+    settings().bind(|| insta::assert_snapshot!("bad_specs", report));
+}
+
+#[test]
+fn stage_list_is_sorted_and_complete() {
+    let stages = shapemorph::stages();
+    let tags: Vec<(String, &str)> = stages
+        .iter()
+        .map(|s| (format!("{:?}", s.kind), s.tag))
+        .collect();
+    for want in [
+        "ipan",
+        "every-sample",
+        "covariance",
+        "position",
+        "skip-dp",
+        "cyclic-offset",
+        "intrinsic",
+        "linear",
+    ] {
+        assert!(
+            tags.iter().any(|(_, t)| *t == want),
+            "{want} not listed: {tags:?}"
+        );
+    }
+    let mut sorted = stages.clone();
+    sorted.sort_by(|a, b| (a.kind, a.tag).cmp(&(b.kind, b.tag)));
+    assert_eq!(stages, sorted);
+}
