@@ -1,0 +1,182 @@
+//! Descriptors do not change under similarity, start point, sampling density, uneven polygon
+//! vertices or input orientation. Features sit at polygon vertices / curve joins, which the
+//! sampler inserts exactly whatever the density.
+
+mod common;
+
+use common::*;
+use shapemorph_core::fixtures::{self, Lcg};
+use shapemorph_core::kurbo::{Affine, BezPath, ParamCurve, PathSeg, Point};
+use shapemorph_covariance::CovarianceDescriptor;
+
+/// The invariance tolerance the issue asks for.
+const TOL: f64 = 1e-3;
+
+fn polygons() -> Vec<(String, Vec<Point>)> {
+    let mut v = vec![
+        ("square".to_owned(), fixtures::square(100.0)),
+        ("star".to_owned(), fixtures::star(5, 50.0, 20.0)),
+        ("l_shape".to_owned(), fixtures::l_shape()),
+        ("cross".to_owned(), fixtures::cross()),
+        ("animal".to_owned(), fixtures::animal()),
+    ];
+    let mut rng = Lcg(5);
+    for k in 0..8 {
+        let n = rng.below(4, 16);
+        v.push((format!("random{k}"), fixtures::random_polygon(&mut rng, n, 50.0)));
+    }
+    v
+}
+
+fn curves() -> Vec<(&'static str, BezPath)> {
+    ["bean", "circle", "fish", "leaf", "rounded_rect"]
+        .iter()
+        .map(|n| {
+            let p = fixtures::all().into_iter().find(|(m, _)| m == n).unwrap().1;
+            (*n, p)
+        })
+        .collect()
+}
+
+/// The closed path with its start moved to segment `k`.
+fn rotate_path_start(path: &BezPath, k: usize) -> BezPath {
+    let segs: Vec<PathSeg> = path.segments().collect();
+    let k = k % segs.len();
+    let mut out = BezPath::new();
+    out.move_to(segs[k].start());
+    for s in segs[k..].iter().chain(&segs[..k]) {
+        match s {
+            PathSeg::Line(l) => out.line_to(l.p1),
+            PathSeg::Quad(q) => out.quad_to(q.p1, q.p2),
+            PathSeg::Cubic(c) => out.curve_to(c.p1, c.p2, c.p3),
+        }
+    }
+    out.close_path();
+    out
+}
+
+fn max_diff(a: &[shapemorph_covariance::FeatureRow], b: &[shapemorph_covariance::FeatureRow]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| row_diff(x, y)).fold(0.0, f64::max)
+}
+
+#[test]
+fn invariant_under_similarity() {
+    let d = CovarianceDescriptor::default();
+    let mut rng = Lcg(8);
+    let (mut worst_poly, mut worst_curve) = (0.0_f64, 0.0_f64);
+    for (name, pts) in polygons() {
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        for _ in 0..3 {
+            let t = fixtures::random_similarity(&mut rng);
+            let moved: Vec<Point> = pts.iter().map(|p| t * *p).collect();
+            let rows = rows_at(&d, &sampled_points(&moved, true, 512), &moved);
+            let e = max_diff(&base, &rows);
+            assert!(e < 1e-6, "{name}: {e}");
+            worst_poly = worst_poly.max(e);
+        }
+    }
+    for (name, path) in curves() {
+        let j = joins(&path);
+        let base = rows_at(&d, &sampled_path(&path, 512), &j);
+        for t in [
+            Affine::translate((300.0, -20.0)),
+            Affine::rotate(2.0),
+            Affine::scale(0.01),
+            fixtures::random_similarity(&mut rng),
+        ] {
+            let moved = t * path.clone();
+            let mj: Vec<Point> = j.iter().map(|p| t * *p).collect();
+            let rows = rows_at(&d, &sampled_path(&moved, 512), &mj);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name}: {e}");
+            worst_curve = worst_curve.max(e);
+        }
+    }
+    eprintln!("similarity: worst polygon difference {worst_poly:e}, curve {worst_curve:e}");
+}
+
+#[test]
+fn invariant_under_start_point() {
+    let d = CovarianceDescriptor::default();
+    let mut worst = 0.0_f64;
+    for (name, pts) in polygons() {
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        for k in [1, 2, pts.len() - 1] {
+            let moved = fixtures::rotate_start(&pts, k);
+            let rows = rows_at(&d, &sampled_points(&moved, true, 512), &pts);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name} from vertex {k}: {e}");
+            worst = worst.max(e);
+        }
+    }
+    for (name, path) in curves() {
+        let j = joins(&path);
+        let base = rows_at(&d, &sampled_path(&path, 512), &j);
+        for k in 1..j.len() {
+            let moved = rotate_path_start(&path, k);
+            let rows = rows_at(&d, &sampled_path(&moved, 512), &j);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name} from segment {k}: {e}");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("start point: worst difference {worst:e}");
+}
+
+#[test]
+fn invariant_under_sampling_density() {
+    let d = CovarianceDescriptor::default();
+    let (mut worst_poly, mut worst_curve) = (0.0_f64, 0.0_f64);
+    for (name, pts) in polygons() {
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        for n in [256, 1024] {
+            let rows = rows_at(&d, &sampled_points(&pts, true, n), &pts);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name} at {n} samples: {e}");
+            worst_poly = worst_poly.max(e);
+        }
+    }
+    for (name, path) in curves() {
+        let j = joins(&path);
+        let base = rows_at(&d, &sampled_path(&path, 512), &j);
+        for n in [256, 1024] {
+            let rows = rows_at(&d, &sampled_path(&path, n), &j);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name} at {n} samples: {e}");
+            worst_curve = worst_curve.max(e);
+        }
+    }
+    eprintln!("density 0.5x / 2x: worst polygon difference {worst_poly:e}, curve {worst_curve:e}");
+}
+
+#[test]
+fn invariant_under_unevenly_spaced_vertices() {
+    let d = CovarianceDescriptor::default();
+    let mut worst = 0.0_f64;
+    for (name, pts) in polygons() {
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        for (every, extra) in [(1, 1), (2, 3), (3, 40)] {
+            let dense = fixtures::subdivide_edges(&pts, every, extra);
+            let rows = rows_at(&d, &sampled_points(&dense, true, 512), &pts);
+            let e = max_diff(&base, &rows);
+            assert!(e < TOL, "{name} subdivided ({every}, {extra}): {e}");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("uneven vertices: worst difference {worst:e}");
+}
+
+#[test]
+fn clockwise_input_gives_the_same_descriptors() {
+    let d = CovarianceDescriptor::default();
+    for (name, pts) in polygons() {
+        let cw: Vec<Point> = pts.iter().rev().copied().collect();
+        let c = sampled_points(&cw, true, 512);
+        assert!(c.is_reversed(), "{name}");
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        let rows = rows_at(&d, &c, &pts);
+        let e = max_diff(&base, &rows);
+        assert!(e < TOL, "{name}: {e}");
+    }
+}
