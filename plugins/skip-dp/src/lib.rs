@@ -1,18 +1,495 @@
-//! `"skip-dp"`: placeholder until the stage lands (replaced by its issue's work).
+//! `"skip-dp"`: the paper's matcher, a dynamic program over feature pairs that may discard up
+//! to `C` consecutive features on either side (paper §3.3 - §3.5).
+//!
+//! # The program
+//! Features `S_0 .. S_{m-1}` (source) and `T_0 .. T_{n-1}` (target). A path visits nodes
+//! `(i, j)`, each matching `S_i` with `T_j`. A step from `(i - k, j - l)` to `(i, j)`, with
+//! `0 <= k, l <= C + 1` and `(k, l) != (0, 0)`, discards the `k - 1` source and `l - 1` target
+//! features strictly between and costs
+//! `δ = Σ DisCost(discarded S) + Σ DisCost(discarded T) + λ · SimCost(S_i, T_j)`.
+//! `k = 0` or `l = 0` is a one-to-many step: a feature is paired several times and the core
+//! keeps its cheapest pair afterwards (paper §4). Each run costs `O((C + 2)² m n)` time and
+//! `O(m n)` memory; buffers are reused from run to run.
+//!
+//! **Closed contours.** With `S_m ≡ S_0` and `T_n ≡ T_0`, a path runs from `(0, 0)` to
+//! `(m, n)` with `node(0, 0) = 0`: the pair `(S_0, T_0)` is paid once, by the last step. The
+//! program runs for every rotation of the target (start `b` in `0..n`) and every rotation of
+//! the source with start `a` in `0..=min(C, m - 1)`: a path never discards more than `C`
+//! source features in a row, so one of `S_0 .. S_C` is always matched and every cyclic
+//! alignment is found from some such start. The answer is the global optimum; ties go to the
+//! lowest `a`, then the lowest `b`, then the earliest step in a fixed order (fewest discards,
+//! one-to-one before one-to-many, ascending `k`, ascending `l`). A later start is pruned as
+//! soon as it cannot end strictly below the best cost so far, which never changes the answer.
+//!
+//! **Open contours.** The ends correspond (paper §3.5): a path runs from `(0, 0)` to
+//! `(m - 1, n - 1)` and its start node pays its own pair, `node(0, 0) = λ · SimCost(S_0, T_0)`,
+//! so the total is `λ · Σ SimCost(pairs) + Σ DisCost(discarded)`. It runs on the forward cost
+//! tables and on the tables of the reversed target (`S_0 ↔ T_{n-1}`, `S_{m-1} ↔ T_0`) and keeps
+//! the cheaper (ties: forward). Reported target indices are always in the target's own order.
+//!
+//! With `λ = 0` a pair costs nothing, also when its `SimCost` is infinite (no `0 · ∞`).
+//! Infinite discard costs are fine: such features are never discarded while another path
+//! exists.
+
+mod dp;
 
 use serde::{Deserialize, Serialize};
-use shapemorph_core::*;
+use shapemorph_core::{
+    check_range, Alignment, CostTables, Error, FeaturePair, MatchProblem, Matcher, Matching,
+    SpecError,
+};
 
-/// Placeholder.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SkipDp {}
+use dp::{Grid, Prepared, MAX_NODES};
 
-shapemorph_core::register_stage!(Matcher, "skip-dp", "placeholder");
+/// The largest `max_skip` accepted.
+pub const MAX_SKIP_LIMIT: usize = 8;
+/// The largest `lambda` accepted.
+pub const LAMBDA_LIMIT: f64 = 1e6;
+
+/// The skip dynamic program (paper §3.3 - §3.5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SkipDp {
+    /// `C`: the most consecutive features of one side a step may discard (default 2, paper §5;
+    /// 0 disables discarding). An integer in `0..=8`.
+    pub max_skip: usize,
+    /// `λ`: weight of the similarity cost against the discard costs (default 1, paper §3.4).
+    /// Higher values make discarding relatively cheaper. A finite number in `[0, 1e6]`.
+    pub lambda: f64,
+}
+
+impl Default for SkipDp {
+    fn default() -> Self {
+        SkipDp {
+            max_skip: 2,
+            lambda: 1.0,
+        }
+    }
+}
+
+shapemorph_core::register_stage!(
+    Matcher,
+    "skip-dp",
+    "dynamic program with up to C consecutive discards, over every cyclic start (paper §3)"
+);
+
+fn stage_error(message: String) -> Error {
+    Error::Stage {
+        stage: "skip-dp".into(),
+        message,
+    }
+}
 
 #[typetag::serde(name = "skip-dp")]
 impl Matcher for SkipDp {
-    fn match_features(&self, _p: &MatchProblem<'_>) -> Result<Matching, Error> {
-        Err(Error::Stage { stage: "skip-dp".into(), message: "not built yet".into() })
+    fn validate(&self) -> Result<(), SpecError> {
+        if self.max_skip > MAX_SKIP_LIMIT {
+            return Err(SpecError::new(
+                "max_skip",
+                format!(
+                    "must be an integer in 0..={MAX_SKIP_LIMIT} (most consecutive features discarded), got {}",
+                    self.max_skip
+                ),
+            ));
+        }
+        check_range("lambda", self.lambda, 0.0, LAMBDA_LIMIT)
+    }
+
+    fn match_features(&self, problem: &MatchProblem<'_>) -> Result<Matching, Error> {
+        Matcher::validate(self).map_err(|e| stage_error(format!("invalid parameters: {e}")))?;
+        let (m, n) = check_tables(problem.forward, "forward")?;
+        let k_max = self.max_skip + 1;
+        let forward = Prepared::new(problem.forward, self.lambda, k_max);
+        let mut grid = Grid::new(k_max);
+        if problem.closed {
+            Ok(self.closed(problem.forward, &forward, &mut grid))
+        } else {
+            let reversed = match problem.reversed {
+                Some(t) => {
+                    let shape = check_tables(t, "reversed")?;
+                    if shape != (m, n) {
+                        return Err(stage_error(format!(
+                            "the reversed cost tables are {}x{}, the forward ones {m}x{n}",
+                            shape.0, shape.1
+                        )));
+                    }
+                    Some((t, Prepared::new(t, self.lambda, k_max)))
+                }
+                None => None,
+            };
+            Ok(open(
+                problem.forward,
+                &forward,
+                reversed.as_ref(),
+                &mut grid,
+            ))
+        }
+    }
+}
+
+/// The number of source and target features; the tables must agree, hold no NaN and no
+/// negative cost, describe at least one feature a side and fit in memory.
+fn check_tables(t: &CostTables, which: &str) -> Result<(usize, usize), Error> {
+    t.check()
+        .map_err(|e| stage_error(format!("{which} cost tables: {e}")))?;
+    let (m, n) = (t.discard_source.len(), t.discard_target.len());
+    if m == 0 || n == 0 {
+        return Err(stage_error(format!(
+            "nothing to match: {m} source and {n} target features"
+        )));
+    }
+    match (m + 1).checked_mul(n + 1) {
+        Some(nodes) if nodes <= MAX_NODES => Ok((m, n)),
+        _ => Err(stage_error(format!(
+            "{m} x {n} features is too large a problem (at most {MAX_NODES} DP nodes)"
+        ))),
+    }
+}
+
+impl SkipDp {
+    /// Closed contours: every start `(a, b)`, `a <= min(C, m - 1)`, `b < n` (paper §3.5).
+    fn closed(&self, tables: &CostTables, prep: &Prepared, grid: &mut Grid) -> Matching {
+        let (m, n) = (prep.m, prep.n);
+        let mut rows = vec![0; m + 1];
+        let mut cols = vec![0; n + 1];
+        let mut path = Vec::with_capacity(m + n + 1);
+        let mut best_path: Vec<(usize, usize)> = Vec::with_capacity(m + n + 1);
+        let mut best: Option<(f64, usize, usize)> = None;
+        for a in 0..=self.max_skip.min(m - 1) {
+            for (i, r) in rows.iter_mut().enumerate() {
+                *r = (a + i) % m;
+            }
+            for b in 0..n {
+                for (j, c) in cols.iter_mut().enumerate() {
+                    *c = (b + j) % n;
+                }
+                if let Some(cost) = grid.run(prep, &rows, &cols, 0.0, best.map(|b| b.0)) {
+                    grid.trace(&mut path);
+                    best_path.clear();
+                    best_path.extend(path.iter().map(|&(i, j)| (rows[i], cols[j])));
+                    best = Some((cost, a, b));
+                }
+            }
+        }
+        // The first run has no bound, so it always returns.
+        let (cost, a, b) = best.unwrap_or((f64::INFINITY, 0, 0));
+        // The path starts and ends at (S_a, T_b): report that pair once, first.
+        let nodes = &best_path[..best_path.len().saturating_sub(1)];
+        let pairs = nodes
+            .iter()
+            .map(|&(s, t)| FeaturePair {
+                source: s,
+                target: t,
+                cost: tables.similarity.get(s, t),
+            })
+            .collect();
+        finish(
+            pairs,
+            m,
+            n,
+            cost,
+            Alignment::Cyclic {
+                source_start: a,
+                target_start: b,
+            },
+        )
+    }
+}
+
+/// Open contours: ends fixed, the forward and (if given) the reversed target.
+fn open(
+    tables: &CostTables,
+    prep: &Prepared,
+    reversed: Option<&(&CostTables, Prepared)>,
+    grid: &mut Grid,
+) -> Matching {
+    let (m, n) = (prep.m, prep.n);
+    let rows: Vec<usize> = (0..m).collect();
+    let cols: Vec<usize> = (0..n).collect();
+    let mut path = Vec::with_capacity(m + n);
+    let start = |p: &Prepared| p.weighted_at(0, 0);
+    // No bound: the forward run always returns.
+    let fwd_cost = grid
+        .run(prep, &rows, &cols, start(prep), None)
+        .unwrap_or(f64::INFINITY);
+    grid.trace(&mut path);
+    let mut pairs: Vec<FeaturePair> = path
+        .iter()
+        .map(|&(s, t)| FeaturePair {
+            source: s,
+            target: t,
+            cost: tables.similarity.get(s, t),
+        })
+        .collect();
+    let mut cost = fwd_cost;
+    let mut is_reversed = false;
+    if let Some((rt, rp)) = reversed {
+        if let Some(c) = grid.run(rp, &rows, &cols, start(rp), Some(fwd_cost)) {
+            grid.trace(&mut path);
+            pairs = path
+                .iter()
+                .map(|&(s, t)| FeaturePair {
+                    source: s,
+                    target: n - 1 - t,
+                    cost: rt.similarity.get(s, t),
+                })
+                .collect();
+            cost = c;
+            is_reversed = true;
+        }
+    }
+    finish(
+        pairs,
+        m,
+        n,
+        cost,
+        Alignment::Open {
+            reversed: is_reversed,
+        },
+    )
+}
+
+/// The matching, with every feature no pair names listed as discarded.
+fn finish(
+    pairs: Vec<FeaturePair>,
+    m: usize,
+    n: usize,
+    cost: f64,
+    alignment: Alignment,
+) -> Matching {
+    let mut used_s = vec![false; m];
+    let mut used_t = vec![false; n];
+    for p in &pairs {
+        used_s[p.source] = true;
+        used_t[p.target] = true;
+    }
+    Matching {
+        pairs,
+        discarded_source: (0..m).filter(|&i| !used_s[i]).collect(),
+        discarded_target: (0..n).filter(|&j| !used_t[j]).collect(),
+        cost,
+        alignment,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shapemorph_core::CostMatrix;
+
+    fn tables(sim: &[&[f64]], ds: &[f64], dt: &[f64]) -> CostTables {
+        CostTables {
+            similarity: CostMatrix::from_fn(sim.len(), dt.len(), |i, j| sim[i][j]),
+            discard_source: ds.to_vec(),
+            discard_target: dt.to_vec(),
+        }
+    }
+
+    fn closed(t: &CostTables) -> MatchProblem<'_> {
+        MatchProblem {
+            closed: true,
+            forward: t,
+            reversed: None,
+        }
+    }
+
+    #[test]
+    fn defaults_and_validation() {
+        let d = SkipDp::default();
+        assert_eq!((d.max_skip, d.lambda), (2, 1.0));
+        assert!(Matcher::validate(&d).is_ok());
+        let e = Matcher::validate(&SkipDp {
+            max_skip: 9,
+            lambda: 1.0,
+        })
+        .unwrap_err();
+        assert_eq!(e.field, "max_skip");
+        assert!(e.message.contains("0..=8"), "{}", e.message);
+        for bad in [-1.0, f64::NAN, f64::INFINITY, 2e6] {
+            let e = Matcher::validate(&SkipDp {
+                max_skip: 2,
+                lambda: bad,
+            })
+            .unwrap_err();
+            assert_eq!(e.field, "lambda");
+        }
+        assert!(Matcher::validate(&SkipDp {
+            max_skip: 0,
+            lambda: 0.0
+        })
+        .is_ok());
+    }
+
+    #[test]
+    fn serde_roundtrip_and_unknown_fields() {
+        let d: SkipDp = serde_json::from_str(r#"{"max_skip": 3}"#).unwrap();
+        assert_eq!(
+            d,
+            SkipDp {
+                max_skip: 3,
+                lambda: 1.0
+            }
+        );
+        assert!(serde_json::from_str::<SkipDp>(r#"{"skip": 3}"#).is_err());
+        assert!(serde_json::from_str::<SkipDp>(r#"{"max_skip": 1.5}"#).is_err());
+        assert!(serde_json::from_str::<SkipDp>(r#"{"max_skip": -1}"#).is_err());
+        let boxed: Box<dyn Matcher> = Box::new(SkipDp::default());
+        let json = serde_json::to_string(&boxed).unwrap();
+        assert_eq!(json, r#"{"type":"skip-dp","max_skip":2,"lambda":1.0}"#);
+        let back: Box<dyn Matcher> = serde_json::from_str(&json).unwrap();
+        assert_eq!(serde_json::to_string(&back).unwrap(), json);
+    }
+
+    #[test]
+    fn empty_and_bad_tables_are_errors() {
+        let t = tables(&[], &[], &[1.0]);
+        assert!(matches!(
+            SkipDp::default().match_features(&closed(&t)),
+            Err(Error::Stage { .. })
+        ));
+        let t = tables(&[&[f64::NAN]], &[1.0], &[1.0]);
+        assert!(SkipDp::default().match_features(&closed(&t)).is_err());
+        let t = tables(&[&[-1.0]], &[1.0], &[1.0]);
+        assert!(SkipDp::default().match_features(&closed(&t)).is_err());
+        let bad = SkipDp {
+            max_skip: 99,
+            lambda: 1.0,
+        };
+        let t = tables(&[&[1.0]], &[1.0], &[1.0]);
+        assert!(bad.match_features(&closed(&t)).is_err());
+        // Reversed tables of another shape.
+        let f = tables(&[&[0.0, 0.0]], &[1.0], &[1.0, 1.0]);
+        let r = tables(&[&[0.0]], &[1.0], &[1.0]);
+        let p = MatchProblem {
+            closed: false,
+            forward: &f,
+            reversed: Some(&r),
+        };
+        assert!(SkipDp::default().match_features(&p).is_err());
+    }
+
+    #[test]
+    fn single_features() {
+        let t = tables(&[&[0.25]], &[1.0], &[1.0]);
+        let r = SkipDp::default().match_features(&closed(&t)).unwrap();
+        assert_eq!(
+            r.pairs,
+            vec![FeaturePair {
+                source: 0,
+                target: 0,
+                cost: 0.25
+            }]
+        );
+        assert_eq!(r.cost, 0.25);
+        assert!(r.discarded_source.is_empty() && r.discarded_target.is_empty());
+        let p = MatchProblem {
+            closed: false,
+            forward: &t,
+            reversed: Some(&t),
+        };
+        let r = SkipDp::default().match_features(&p).unwrap();
+        assert_eq!(r.cost, 0.25);
+        assert_eq!(r.alignment, Alignment::Open { reversed: false });
+    }
+
+    /// A target with one extra, cheap feature between its second and third: it is discarded
+    /// with `C >= 1` and paired one-to-many with `C = 0`.
+    #[test]
+    fn extra_target_feature_is_discarded() {
+        let big = 5.0;
+        // Source 3 features; target 4, T_2 is the intruder.
+        let sim: [&[f64]; 3] = [
+            &[0.0, big, big, big],
+            &[big, 0.0, big, big],
+            &[big, big, big, 0.0],
+        ];
+        let t = tables(&sim, &[9.0, 9.0, 9.0], &[9.0, 9.0, 0.1, 9.0]);
+        let r = SkipDp::default().match_features(&closed(&t)).unwrap();
+        assert_eq!(r.discarded_target, vec![2]);
+        assert!(r.discarded_source.is_empty());
+        assert!((r.cost - 0.1).abs() < 1e-15);
+        assert_eq!(
+            r.alignment,
+            Alignment::Cyclic {
+                source_start: 0,
+                target_start: 0
+            }
+        );
+        let st: Vec<(usize, usize)> = r.pairs.iter().map(|p| (p.source, p.target)).collect();
+        assert_eq!(st, vec![(0, 0), (1, 1), (2, 3)]);
+        let r0 = SkipDp {
+            max_skip: 0,
+            lambda: 1.0,
+        }
+        .match_features(&closed(&t))
+        .unwrap();
+        assert!(r0.discarded_target.is_empty());
+        assert!((r0.cost - big).abs() < 1e-12, "{}", r0.cost);
+    }
+
+    /// All costs equal: every start ties, the lowest start and the diagonal win.
+    #[test]
+    fn ties_go_to_the_lowest_start_and_the_diagonal() {
+        let row: &[f64] = &[0.5, 0.5, 0.5, 0.5];
+        let t = tables(&[row, row, row, row], &[1.0; 4], &[1.0; 4]);
+        let r = SkipDp::default().match_features(&closed(&t)).unwrap();
+        assert_eq!(
+            r.alignment,
+            Alignment::Cyclic {
+                source_start: 0,
+                target_start: 0
+            }
+        );
+        let st: Vec<(usize, usize)> = r.pairs.iter().map(|p| (p.source, p.target)).collect();
+        assert_eq!(st, vec![(0, 0), (1, 1), (2, 2), (3, 3)]);
+        assert_eq!(r.cost, 2.0);
+    }
+
+    #[test]
+    fn open_prefers_the_reversed_target_when_cheaper() {
+        // Forward pairs are expensive, the reversed ones free.
+        let f = tables(&[&[1.0, 1.0], &[1.0, 1.0]], &[9.0; 2], &[9.0; 2]);
+        let r = tables(&[&[0.0, 1.0], &[1.0, 0.0]], &[9.0; 2], &[9.0; 2]);
+        let p = MatchProblem {
+            closed: false,
+            forward: &f,
+            reversed: Some(&r),
+        };
+        let got = SkipDp::default().match_features(&p).unwrap();
+        assert_eq!(got.alignment, Alignment::Open { reversed: true });
+        let st: Vec<(usize, usize)> = got.pairs.iter().map(|p| (p.source, p.target)).collect();
+        assert_eq!(st, vec![(0, 1), (1, 0)]);
+        assert_eq!(got.cost, 0.0);
+        // Equal: forward wins.
+        let p = MatchProblem {
+            closed: false,
+            forward: &f,
+            reversed: Some(&f),
+        };
+        let got = SkipDp::default().match_features(&p).unwrap();
+        assert_eq!(got.alignment, Alignment::Open { reversed: false });
+    }
+
+    #[test]
+    fn infinite_costs_give_no_nan() {
+        let inf = f64::INFINITY;
+        let t = tables(&[&[inf, inf], &[inf, inf]], &[inf; 2], &[inf; 2]);
+        for closed_kind in [true, false] {
+            let p = MatchProblem {
+                closed: closed_kind,
+                forward: &t,
+                reversed: Some(&t),
+            };
+            let r = SkipDp::default().match_features(&p).unwrap();
+            assert_eq!(r.cost, inf);
+            assert!(!r.pairs.is_empty());
+            let r = SkipDp {
+                max_skip: 2,
+                lambda: 0.0,
+            }
+            .match_features(&p)
+            .unwrap();
+            assert_eq!(r.cost, 0.0);
+        }
     }
 }

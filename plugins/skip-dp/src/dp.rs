@@ -1,0 +1,229 @@
+//! The skip dynamic program on one grid (paper §3.4, §3.5), with buffers reused across runs.
+
+use shapemorph_core::CostTables;
+
+/// Largest DP grid (nodes) a run may allocate: about 600 MB of node costs and steps.
+pub(crate) const MAX_NODES: usize = 1 << 26;
+
+/// The cost tables of one orientation, prepared for the inner loop.
+#[derive(Clone, Debug)]
+pub(crate) struct Prepared {
+    /// Source features.
+    pub m: usize,
+    /// Target features.
+    pub n: usize,
+    /// `λ · SimCost(S_i, T_j)`, row-major `m x n` (0 when `λ = 0`, also for an infinite cost).
+    weighted: Vec<f64>,
+    /// `between_s[x * (K + 1) + k]`: discard cost of the `k - 1` source features just before
+    /// `S_x` (cyclically), the features a step of length `k` into `S_x` skips.
+    between_s: Vec<f64>,
+    /// The same for the target.
+    between_t: Vec<f64>,
+}
+
+impl Prepared {
+    /// `k_max` is `C + 1`, the longest step. Costs must already be checked (no NaN, none
+    /// negative). Discard sums are added term by term (no prefix differences), so infinite
+    /// discard costs stay infinite and never turn into NaN.
+    pub(crate) fn new(tables: &CostTables, lambda: f64, k_max: usize) -> Prepared {
+        let m = tables.discard_source.len();
+        let n = tables.discard_target.len();
+        let weighted = tables
+            .similarity
+            .data
+            .iter()
+            .map(|&c| if lambda == 0.0 { 0.0 } else { lambda * c })
+            .collect();
+        Prepared {
+            m,
+            n,
+            weighted,
+            between_s: between(&tables.discard_source, k_max),
+            between_t: between(&tables.discard_target, k_max),
+        }
+    }
+
+    /// `λ · SimCost(S_i, T_j)`.
+    pub(crate) fn weighted_at(&self, i: usize, j: usize) -> f64 {
+        self.weighted[i * self.n + j]
+    }
+}
+
+/// `out[x * (k_max + 1) + k] = Σ_{t = 1}^{k - 1} dis[(x - t) mod len]`.
+fn between(dis: &[f64], k_max: usize) -> Vec<f64> {
+    let len = dis.len();
+    let w = k_max + 1;
+    let mut out = vec![0.0; len * w];
+    for x in 0..len {
+        for k in 2..=k_max {
+            let skipped = (x + len * k_max - (k - 1)) % len;
+            out[x * w + k] = out[x * w + k - 1] + dis[skipped];
+        }
+    }
+    out
+}
+
+/// The steps `(k, l)`, `0 <= k, l <= C + 1`, `(k, l) != (0, 0)`, in the fixed order ties are
+/// broken by: fewest discarded features first, then one-to-one before one-to-many, then
+/// ascending `k`, then ascending `l`. So `(1, 1)` comes first.
+pub(crate) fn step_order(k_max: usize) -> Vec<(usize, usize)> {
+    let mut steps: Vec<(usize, usize)> = (0..=k_max)
+        .flat_map(|k| (0..=k_max).map(move |l| (k, l)))
+        .filter(|&s| s != (0, 0))
+        .collect();
+    steps.sort_by_key(|&(k, l)| {
+        let discards = k.saturating_sub(1) + l.saturating_sub(1);
+        (discards, k == 0 || l == 0, k, l)
+    });
+    steps
+}
+
+/// Node costs and the step that reached each node, for one grid at a time.
+#[derive(Clone, Debug)]
+pub(crate) struct Grid {
+    k_max: usize,
+    steps: Vec<(usize, usize)>,
+    cost: Vec<f64>,
+    /// Index into `steps` of the step into each node (`u8::MAX` for the start node).
+    from: Vec<u8>,
+    rows: usize,
+    cols: usize,
+}
+
+impl Grid {
+    pub(crate) fn new(k_max: usize) -> Grid {
+        Grid {
+            k_max,
+            steps: step_order(k_max),
+            cost: Vec::new(),
+            from: Vec::new(),
+            rows: 0,
+            cols: 0,
+        }
+    }
+
+    /// Runs the DP over nodes `(i, j)`, `i < rows.len()`, `j < cols.len()`, where node row `i`
+    /// stands for source feature `rows[i]` and column `j` for target feature `cols[j]`
+    /// (closed contours: rotated indices, the last row and column repeating the first).
+    ///
+    /// `node(0, 0) = start`; `node(i, j) = min over steps of node(i - k, j - l) + δ` with
+    /// `δ = Σ DisCost(skipped S) + Σ DisCost(skipped T) + λ SimCost(S_i, T_j)` (paper §3.5,
+    /// Equation 2). Ties keep the earliest step of [`step_order`].
+    ///
+    /// With `bound = Some(b)` the run only matters if it ends strictly below `b`: a node at or
+    /// above `b` cannot lie on such a path (costs are not negative), so it is dropped, and once
+    /// `C + 1` consecutive rows are all dropped (every path visits one of any `C + 1`
+    /// consecutive rows) the run stops. Returns the end node's cost, or `None` when it is not
+    /// below `bound`. The pruning never changes a path that ends below `bound`.
+    pub(crate) fn run(
+        &mut self,
+        prep: &Prepared,
+        rows: &[usize],
+        cols: &[usize],
+        start: f64,
+        bound: Option<f64>,
+    ) -> Option<f64> {
+        let (r, c) = (rows.len(), cols.len());
+        self.rows = r;
+        self.cols = c;
+        self.cost.clear();
+        self.cost.resize(r * c, f64::INFINITY);
+        self.from.clear();
+        self.from.resize(r * c, u8::MAX);
+        let w = self.k_max + 1;
+        let limit = bound.unwrap_or(f64::INFINITY);
+        let dead = |v: f64| bound.is_some() && v >= limit;
+        let mut dead_rows = 0;
+        for (i, &row) in rows.iter().enumerate() {
+            let sb = &prep.between_s[row * w..(row + 1) * w];
+            let wrow = &prep.weighted[row * prep.n..(row + 1) * prep.n];
+            let mut alive = false;
+            for (j, &col) in cols.iter().enumerate() {
+                if i == 0 && j == 0 {
+                    self.cost[0] = if dead(start) { f64::INFINITY } else { start };
+                    alive |= !dead(start);
+                    continue;
+                }
+                let tb = &prep.between_t[col * w..(col + 1) * w];
+                let sim = wrow[col];
+                let mut best = f64::INFINITY;
+                let mut best_step = u8::MAX;
+                for (s, &(k, l)) in self.steps.iter().enumerate() {
+                    if k > i || l > j {
+                        continue;
+                    }
+                    let cand = self.cost[(i - k) * c + (j - l)] + ((sb[k] + tb[l]) + sim);
+                    if best_step == u8::MAX || cand < best {
+                        best = cand;
+                        best_step = s as u8;
+                    }
+                }
+                let node = i * c + j;
+                self.from[node] = best_step;
+                if dead(best) {
+                    self.cost[node] = f64::INFINITY;
+                } else {
+                    self.cost[node] = best;
+                    alive = true;
+                }
+            }
+            dead_rows = if alive { 0 } else { dead_rows + 1 };
+            if dead_rows >= self.k_max {
+                return None;
+            }
+        }
+        let end = self.cost[r * c - 1];
+        if dead(end) {
+            None
+        } else {
+            Some(end)
+        }
+    }
+
+    /// The nodes of the last run's optimal path, `(0, 0)` first, into `out`.
+    pub(crate) fn trace(&self, out: &mut Vec<(usize, usize)>) {
+        out.clear();
+        let (mut i, mut j) = (self.rows - 1, self.cols - 1);
+        out.push((i, j));
+        while (i, j) != (0, 0) {
+            let (k, l) = self.steps[self.from[i * self.cols + j] as usize];
+            i -= k;
+            j -= l;
+            out.push((i, j));
+        }
+        out.reverse();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_cover_the_square_once_diagonal_first() {
+        for k_max in 1..=9 {
+            let s = step_order(k_max);
+            assert_eq!(s.len(), (k_max + 1) * (k_max + 1) - 1);
+            assert_eq!(s[0], (1, 1));
+            let mut sorted = s.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            assert_eq!(sorted.len(), s.len());
+            assert!(s.len() <= u8::MAX as usize);
+        }
+        assert_eq!(step_order(1), vec![(1, 1), (0, 1), (1, 0)]);
+    }
+
+    #[test]
+    fn between_sums_the_skipped_features() {
+        let b = between(&[1.0, 2.0, 4.0, 8.0], 3);
+        // Into S_1 with k = 3 skips S_0 and S_3 (cyclically).
+        assert_eq!(b[4 + 3], 1.0 + 8.0);
+        assert_eq!(b[4 + 2], 1.0);
+        assert_eq!(b[4 + 1], 0.0);
+        assert_eq!(b[4], 0.0);
+        let inf = between(&[f64::INFINITY, 1.0], 2);
+        assert_eq!(inf[3 + 2], f64::INFINITY);
+        assert!(inf.iter().all(|v| !v.is_nan()));
+    }
+}
