@@ -71,11 +71,21 @@ fn v_corner_matches_the_closed_form() {
             let (lt, ln) = ros.tangent_normal();
             let want_t = h * h * beta.sin().powi(2) / 3.0;
             let want_n = h * h * beta.cos().powi(2) / 12.0;
-            assert!((lt - want_t).abs() < 1e-12 && (ln - want_n).abs() < 1e-12, "{deg}°");
+            assert!(
+                (lt - want_t).abs() < 1e-12 && (ln - want_n).abs() < 1e-12,
+                "{deg}°"
+            );
             let want = v_ratio(alpha);
-            assert!((ros.ratio() - want).abs() < 1e-9, "{deg}°: {} vs {want}", ros.ratio());
+            assert!(
+                (ros.ratio() - want).abs() < 1e-9,
+                "{deg}°: {} vs {want}",
+                ros.ratio()
+            );
             let rows = d.feature_rows(&c, &features(&[apex])).unwrap();
-            assert!((rows[0].feature_variation - want).abs() < 1e-9, "{deg}°: convex, +r");
+            assert!(
+                (rows[0].feature_variation - want).abs() < 1e-9,
+                "{deg}°: convex, +r"
+            );
         }
     }
     // The hand values: a right angle gives 1/5, 60° gives 3/7.
@@ -107,7 +117,11 @@ fn hairpin_has_normal_above_tangent() {
     let var_x = 2.0 * l.powi(3) / (3.0 * big_l) - l.powi(4) / (big_l * big_l);
     let var_y = (2.0 * l + 2.0 / 3.0) / big_l;
     let want = var_x / (var_x + var_y);
-    assert!((ros.ratio() - want).abs() < 1e-9, "{} vs {want}", ros.ratio());
+    assert!(
+        (ros.ratio() - want).abs() < 1e-9,
+        "{} vs {want}",
+        ros.ratio()
+    );
     assert!(ros.ratio() > 0.5 && want > 0.89);
     // Taking the larger eigenvalue as the tangent would have said the opposite.
     let (l1, l2, _) = ros.covariance().eigen();
@@ -129,7 +143,9 @@ fn convex_and_concave_corners_have_opposite_variation() {
     // Convex: the apex of an equilateral triangle.
     let tri = triangle(alpha);
     let c = sampled_points(&tri, true, 512);
-    let convex = d.feature_rows(&c, &features(&[sample_at(&c, tri[0])])).unwrap()[0];
+    let convex = d
+        .feature_rows(&c, &features(&[sample_at(&c, tri[0])]))
+        .unwrap()[0];
     // Concave: a 60° notch of depth 40 cut into the top of a 100 square (counter-clockwise,
     // y up). Its arms are 46.2 long, the window 5% of 446.2 = 22.3: the same V, mirrored.
     let dx = 40.0 * (alpha / 2.0).tan();
@@ -143,7 +159,9 @@ fn convex_and_concave_corners_have_opposite_variation() {
         Point::new(0.0, 100.0),
     ];
     let c = sampled_points(&notch, true, 512);
-    let concave = d.feature_rows(&c, &features(&[sample_at(&c, notch[4])])).unwrap()[0];
+    let concave = d
+        .feature_rows(&c, &features(&[sample_at(&c, notch[4])]))
+        .unwrap()[0];
     let r = v_ratio(alpha);
     assert!((convex.feature_variation - r).abs() < 1e-9, "{convex:?}");
     assert!((concave.feature_variation + r).abs() < 1e-9, "{concave:?}");
@@ -155,7 +173,11 @@ fn convex_and_concave_corners_have_opposite_variation() {
         let c = sampled_points(&pts, true, 512);
         let rows = rows_at(&d, &c, &pts);
         for (k, r) in rows.iter().enumerate() {
-            assert_eq!(r.feature_variation < 0.0, concave_at.contains(&k), "vertex {k}: {r:?}");
+            assert_eq!(
+                r.feature_variation < 0.0,
+                concave_at.contains(&k),
+                "vertex {k}: {r:?}"
+            );
             // Right angles: |σ| = 1/5 where both arms are longer than the window.
             assert!(r.feature_variation.abs() <= 0.2 + 1e-9);
         }
@@ -172,7 +194,11 @@ fn left_sizes_of_a_closed_contour_sum_to_one() {
         .collect();
     for _ in 0..10 {
         let n = rng.below(4, 15);
-        contours.push(sampled_points(&fixtures::random_polygon(&mut rng, n, 50.0), true, 300));
+        contours.push(sampled_points(
+            &fixtures::random_polygon(&mut rng, n, 50.0),
+            true,
+            300,
+        ));
     }
     for c in &contours {
         for count in [1usize, 2, 3, 7, 20] {
@@ -180,7 +206,10 @@ fn left_sizes_of_a_closed_contour_sum_to_one() {
             let rows = d.feature_rows(c, &features(&idx)).unwrap();
             let left: f64 = rows.iter().map(|r| r.left_size).sum();
             let right: f64 = rows.iter().map(|r| r.right_size).sum();
-            assert!((left - 1.0).abs() < 1e-9 && (right - 1.0).abs() < 1e-9, "{left} {right}");
+            assert!(
+                (left - 1.0).abs() < 1e-9 && (right - 1.0).abs() < 1e-9,
+                "{left} {right}"
+            );
             let k = rows.len();
             for t in 0..k {
                 // ROR of one feature is ROL of the next.
@@ -188,7 +217,10 @@ fn left_sizes_of_a_closed_contour_sum_to_one() {
                 assert_eq!(rows[t].right_size, next.left_size);
                 assert_eq!(rows[t].right_variation, next.left_variation);
                 let r = &rows[t];
-                assert_eq!(r.side_variation, 0.5 * (r.left_variation + r.right_variation));
+                assert_eq!(
+                    r.side_variation,
+                    0.5 * (r.left_variation + r.right_variation)
+                );
                 assert_eq!(r.size, 0.5 * (r.left_size + r.right_size));
             }
         }

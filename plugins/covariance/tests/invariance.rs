@@ -23,7 +23,10 @@ fn polygons() -> Vec<(String, Vec<Point>)> {
     let mut rng = Lcg(5);
     for k in 0..8 {
         let n = rng.below(4, 16);
-        v.push((format!("random{k}"), fixtures::random_polygon(&mut rng, n, 50.0)));
+        v.push((
+            format!("random{k}"),
+            fixtures::random_polygon(&mut rng, n, 50.0),
+        ));
     }
     v
 }
@@ -55,9 +58,15 @@ fn rotate_path_start(path: &BezPath, k: usize) -> BezPath {
     out
 }
 
-fn max_diff(a: &[shapemorph_covariance::FeatureRow], b: &[shapemorph_covariance::FeatureRow]) -> f64 {
+fn max_diff(
+    a: &[shapemorph_covariance::FeatureRow],
+    b: &[shapemorph_covariance::FeatureRow],
+) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| row_diff(x, y)).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| row_diff(x, y))
+        .fold(0.0, f64::max)
 }
 
 #[test]

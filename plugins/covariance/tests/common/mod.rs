@@ -39,7 +39,10 @@ pub fn sample_at(c: &SampledContour, p: Point) -> usize {
         .expect("samples");
     let scale = c.frame().scale;
     assert!(d <= 1e-9 * scale, "no sample at {p:?} (nearest {d})");
-    assert!(c.samples()[k].kind.is_inserted(), "sample at {p:?} is not inserted");
+    assert!(
+        c.samples()[k].kind.is_inserted(),
+        "sample at {p:?} is not inserted"
+    );
     k
 }
 
