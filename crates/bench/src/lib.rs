@@ -33,3 +33,6 @@ pub fn spiky_polygon(n: usize, tips: usize) -> Vec<Point> {
         })
         .collect()
 }
+
+pub mod geometry;
+pub mod plot;

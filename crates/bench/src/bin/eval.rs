@@ -1,0 +1,819 @@
+//! The evaluation harness: the numbers that compare shapemorph with the paper and the peers.
+//!
+//! ```text
+//! cargo run --release -p shapemorph-bench --bin eval -- all --datasets PATH [--out DIR] [--quick]
+//! cargo run --release -p shapemorph-bench --bin eval -- accuracy|timing|throughput|quality|strips ...
+//! ```
+//!
+//! `PATH` is the folder that holds `mpeg7/` and `kimia99/` (SVG polygons). Results are
+//! written as markdown tables and SVG plots to `DIR` (default `crates/bench/results`).
+//! Every random choice comes from fixed seeds: the same command gives the same tables (times
+//! aside).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use kurbo::{Affine, PathEl, Point};
+use shapemorph::fixtures::Lcg;
+use shapemorph::{one_to_one, Contour, Interpolation, PathInterpolator, Pipeline};
+use shapemorph_bench::geometry::{
+    add_normal_noise, perimeter, random_similarity, resample, self_intersects, signed_area, Warp,
+};
+use shapemorph_bench::plot::{loglog_svg, Series};
+
+struct Args {
+    command: String,
+    datasets: Option<PathBuf>,
+    out: PathBuf,
+    quick: bool,
+}
+
+fn usage() -> ! {
+    eprintln!(
+        "usage: eval <all|accuracy|timing|throughput|quality|strips> [--datasets PATH] [--out DIR] [--quick]\n\
+         PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality)"
+    );
+    std::process::exit(2);
+}
+
+fn parse_args() -> Args {
+    let mut it = std::env::args().skip(1);
+    let command = it.next().unwrap_or_else(|| usage());
+    let mut a = Args {
+        command,
+        datasets: None,
+        out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/results")),
+        quick: false,
+    };
+    while let Some(x) = it.next() {
+        match x.as_str() {
+            "--datasets" => a.datasets = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
+            "--out" => a.out = PathBuf::from(it.next().unwrap_or_else(|| usage())),
+            "--quick" => a.quick = true,
+            _ => usage(),
+        }
+    }
+    a
+}
+
+fn main() {
+    let args = parse_args();
+    if let Err(e) = std::fs::create_dir_all(&args.out) {
+        eprintln!("error: cannot create {}: {e}", args.out.display());
+        std::process::exit(1);
+    }
+    let r = match args.command.as_str() {
+        "accuracy" => accuracy(&args),
+        "timing" => timing(&args),
+        "throughput" => throughput(&args),
+        "quality" => quality(&args),
+        "strips" => strips(&args),
+        "all" => accuracy(&args)
+            .and_then(|_| timing(&args))
+            .and_then(|_| throughput(&args))
+            .and_then(|_| quality(&args))
+            .and_then(|_| strips(&args)),
+        _ => usage(),
+    };
+    if let Err(e) = r {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+type Res<T> = Result<T, String>;
+
+/// A polygon read from a dataset file.
+struct NamedShape {
+    name: String,
+    class: String,
+    points: Vec<Point>,
+}
+
+fn datasets(args: &Args) -> Res<&Path> {
+    let d = args.datasets.as_deref().ok_or(
+        "this evaluation needs --datasets PATH (the folder holding mpeg7/ and kimia99/); none given",
+    )?;
+    if !d.join("mpeg7").is_dir() || !d.join("kimia99").is_dir() {
+        return Err(format!(
+            "dataset folder {} is missing or does not hold mpeg7/ and kimia99/",
+            d.display()
+        ));
+    }
+    Ok(d)
+}
+
+fn polygon_points(path: &kurbo::BezPath) -> Vec<Point> {
+    let mut v: Vec<Point> = path
+        .elements()
+        .iter()
+        .filter_map(|e| match e {
+            PathEl::MoveTo(p) | PathEl::LineTo(p) => Some(*p),
+            _ => None,
+        })
+        .collect();
+    if v.len() > 1 && v.first() == v.last() {
+        v.pop();
+    }
+    v
+}
+
+/// Loads the SVG polygons of `dir`, sorted by file name, through the project's SVG reader.
+fn load_dir(dir: &Path) -> Res<Vec<NamedShape>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for f in files {
+        let data = std::fs::read(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let shape = shapemorph_svg::read_svg(&data).map_err(|e| format!("{}: {e}", f.display()))?;
+        let name = f
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let class = match name.rfind('-') {
+            Some(k) => name[..k].to_owned(),
+            None => name
+                .trim_end_matches(|c: char| c.is_ascii_digit())
+                .to_owned(),
+        };
+        out.push(NamedShape {
+            name,
+            class,
+            points: polygon_points(&shape.path),
+        });
+    }
+    Ok(out)
+}
+
+/// MPEG-7 shapes: `per_class` from each class (the first by file name).
+fn mpeg7(d: &Path, per_class: usize) -> Res<Vec<NamedShape>> {
+    let all = load_dir(&d.join("mpeg7"))?;
+    let mut out: Vec<NamedShape> = Vec::new();
+    let mut count = std::collections::BTreeMap::<String, usize>::new();
+    for s in all {
+        let c = count.entry(s.class.clone()).or_insert(0);
+        if *c < per_class {
+            *c += 1;
+            out.push(s);
+        }
+    }
+    Ok(out)
+}
+
+fn paper() -> Pipeline {
+    shapemorph::default_pipeline()
+}
+
+fn flubber() -> Pipeline {
+    shapemorph::flubber_pipeline()
+}
+
+fn sample_dp(samples: usize) -> Res<Pipeline> {
+    Pipeline::from_toml(&format!(
+        "[sampling]\nsamples = {samples}\n[detector]\ntype = \"every-sample\"\n\
+         [descriptor]\ntype = \"turning-angle\"\n[matcher]\ntype = \"sample-dp\"\n[interpolator]\ntype = \"linear\"\n"
+    ))
+    .map_err(|e| format!("the sample-level DP baseline is not available: {e}"))
+}
+
+fn write(args: &Args, name: &str, text: &str) -> Res<()> {
+    let p = args.out.join(name);
+    std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    eprintln!("wrote {}", p.display());
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// 1. Correspondence accuracy with ground truth.
+
+#[derive(Clone, Copy)]
+struct Condition {
+    name: &'static str,
+    noise: f64,
+    warp: f64,
+}
+
+const CONDITIONS: [Condition; 4] = [
+    Condition {
+        name: "clean",
+        noise: 0.0,
+        warp: 0.0,
+    },
+    Condition {
+        name: "noise 0.5%",
+        noise: 0.005,
+        warp: 0.0,
+    },
+    Condition {
+        name: "noise 1%",
+        noise: 0.01,
+        warp: 0.0,
+    },
+    Condition {
+        name: "warp",
+        noise: 0.0,
+        warp: 0.02,
+    },
+];
+
+#[derive(Default, Clone, Copy)]
+struct Tally {
+    pairs: usize,
+    within_1: usize,
+    within_2_5: usize,
+    err_sum: f64,
+    failures: usize,
+}
+
+impl Tally {
+    fn row(&self) -> String {
+        if self.pairs == 0 {
+            return "n/a | n/a | n/a".into();
+        }
+        format!(
+            "{:.1} | {:.1} | {:.2}",
+            100.0 * self.within_1 as f64 / self.pairs as f64,
+            100.0 * self.within_2_5 as f64 / self.pairs as f64,
+            100.0 * self.err_sum / self.pairs as f64
+        )
+    }
+}
+
+/// A target made from `src`: resampled to another vertex count from another start, with
+/// normal noise, warped, then moved by a random similarity. Returns the target and the true
+/// map of source points onto it, and the clean target's perimeter.
+fn make_target(src: &[Point], cond: Condition, rng: &mut Lcg) -> (Vec<Point>, Warp, Affine, f64) {
+    let count = rng.below(250, 900);
+    let phase = rng.next_f64() * count as f64;
+    let clean = resample(src, count, phase);
+    let l = perimeter(src);
+    let noisy = if cond.noise > 0.0 {
+        add_normal_noise(&clean, cond.noise * l, rng)
+    } else {
+        clean.clone()
+    };
+    let warp = if cond.warp > 0.0 {
+        Warp::new(src, cond.warp, rng)
+    } else {
+        Warp::none()
+    };
+    let sim = random_similarity(rng);
+    let target: Vec<Point> = noisy.iter().map(|p| sim * warp.apply(*p)).collect();
+    let clean_t: Vec<Point> = clean.iter().map(|p| sim * warp.apply(*p)).collect();
+    (target, warp, sim, perimeter(&clean_t))
+}
+
+fn score(
+    p: &Pipeline,
+    src: &[Point],
+    tgt: &[Point],
+    warp: Warp,
+    sim: Affine,
+    tper: f64,
+    t: &mut Tally,
+) {
+    let (Ok(a), Ok(b)) = (Contour::polygon(src), Contour::polygon(tgt)) else {
+        t.failures += 1;
+        return;
+    };
+    let result = p.analyze(&a).and_then(|aa| {
+        let bb = p.analyze(&b)?;
+        let m = p.match_analyses(&aa, &bb)?;
+        Ok((aa, bb, m))
+    });
+    let Ok((aa, bb, m)) = result else {
+        t.failures += 1;
+        return;
+    };
+    for pair in one_to_one(&m.pairs) {
+        let ps = aa.feature_point(pair.source).point;
+        let q = bb.feature_point(pair.target).point;
+        let truth = sim * warp.apply(ps);
+        let e = truth.distance(q) / tper;
+        t.pairs += 1;
+        t.err_sum += e;
+        t.within_1 += usize::from(e <= 0.01);
+        t.within_2_5 += usize::from(e <= 0.025);
+    }
+}
+
+fn accuracy(args: &Args) -> Res<()> {
+    let d = datasets(args)?;
+    let mut shapes = load_dir(&d.join("kimia99"))?;
+    shapes.extend(mpeg7(d, if args.quick { 1 } else { 2 })?);
+    if args.quick {
+        shapes.truncate(40);
+    }
+    let methods: [(&str, Pipeline); 2] = [
+        ("paper (ipan + covariance + skip-dp)", paper()),
+        ("flubber-style baseline", flubber()),
+    ];
+    let mut tallies = vec![[Tally::default(); 4]; methods.len()];
+    for (k, s) in shapes.iter().enumerate() {
+        for (c, cond) in CONDITIONS.iter().enumerate() {
+            let mut rng = Lcg(1000 + 17 * k as u64 + c as u64);
+            let (tgt, warp, sim, tper) = make_target(&s.points, *cond, &mut rng);
+            for (mi, (_, p)) in methods.iter().enumerate() {
+                score(p, &s.points, &tgt, warp, sim, tper, &mut tallies[mi][c]);
+            }
+        }
+        if k % 20 == 0 {
+            eprintln!("accuracy: {}/{} shapes", k + 1, shapes.len());
+        }
+    }
+    let mut md = String::new();
+    let _ = writeln!(md, "# Correspondence accuracy with ground truth\n");
+    let _ = writeln!(
+        md,
+        "{} shapes (Kimia-99 and MPEG-7), each matched against a copy under a random rotation, scale \
+         (0.5-2), translation, start point and resampling to 250-900 vertices; then the same with \
+         Gaussian normal noise of 0.5% and 1% of the perimeter, and with a smooth sine warp of 2% \
+         of the bounding-box diagonal. For every one-to-one feature pair, the error is the distance \
+         between the source point's true image and its partner, over the target's perimeter.\n",
+        shapes.len()
+    );
+    let _ = writeln!(
+        md,
+        "| method | condition | pairs | within 1% | within 2.5% | mean error % | failed cases |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for (mi, (name, _)) in methods.iter().enumerate() {
+        for (c, cond) in CONDITIONS.iter().enumerate() {
+            let t = tallies[mi][c];
+            let _ = writeln!(
+                md,
+                "| {name} | {} | {} | {} | {} |",
+                cond.name,
+                t.pairs,
+                t.row(),
+                t.failures
+            );
+        }
+    }
+    let _ = writeln!(md, "\nRegenerate: `cargo run --release -p shapemorph-bench --bin eval -- accuracy --datasets PATH`");
+    write(args, "accuracy.md", &md)
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. The paper's Figure 8: correspondence time against the number of samples.
+
+fn time_once(p: &Pipeline, a: &Contour, b: &Contour) -> Res<f64> {
+    let t0 = Instant::now();
+    let aa = p.analyze(a).map_err(|e| e.to_string())?;
+    let bb = p.analyze(b).map_err(|e| e.to_string())?;
+    p.match_analyses(&aa, &bb).map_err(|e| e.to_string())?;
+    Ok(t0.elapsed().as_secs_f64())
+}
+
+fn timing(args: &Args) -> Res<()> {
+    let d = datasets(args)?;
+    let shapes = load_dir(&d.join("kimia99"))?;
+    let (a, b) = (&shapes[0], &shapes[1]);
+    let ca = Contour::polygon(&a.points).map_err(|e| e.to_string())?;
+    let cb = Contour::polygon(&b.points).map_err(|e| e.to_string())?;
+    let sizes: Vec<usize> = if args.quick {
+        vec![128, 256, 512, 1024]
+    } else {
+        vec![128, 256, 512, 1024, 2048, 4096, 8192]
+    };
+    let mut paper_pts = Vec::new();
+    let mut dp_pts = Vec::new();
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Correspondence time against the number of samples (the paper's Figure 8)\n"
+    );
+    let _ = writeln!(
+        md,
+        "Shapes {} and {} (Kimia-99). Time for sampling, features, descriptors and matching of both \
+         shapes; best of 3 runs below one second, one run above. A curve stops where one point takes \
+         over a minute.\n",
+        a.name, b.name
+    );
+    let _ = writeln!(
+        md,
+        "| samples | paper pipeline (s) | sample-level DP, Maes (s) | ratio |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|");
+    let mut dp_alive = true;
+    let mut paper_alive = true;
+    for &n in &sizes {
+        let mut p = paper();
+        p.sampling.samples = n;
+        let tp = if paper_alive {
+            Some(best_time(&p, &ca, &cb)?)
+        } else {
+            None
+        };
+        let tdp = if dp_alive {
+            match sample_dp(n) {
+                Ok(q) => Some(best_time(&q, &ca, &cb)?),
+                Err(e) => {
+                    eprintln!("{e}");
+                    dp_alive = false;
+                    None
+                }
+            }
+        } else {
+            None
+        };
+        if let Some(t) = tp {
+            paper_pts.push((n as f64, t));
+            paper_alive = t < 60.0;
+        }
+        if let Some(t) = tdp {
+            dp_pts.push((n as f64, t));
+            dp_alive = t < 60.0;
+        }
+        let f = |t: Option<f64>| t.map_or("-".to_owned(), |t| format!("{t:.4}"));
+        let ratio = match (tp, tdp) {
+            (Some(a), Some(b)) if a > 0.0 => format!("{:.1}x", b / a),
+            _ => "-".into(),
+        };
+        let _ = writeln!(md, "| {n} | {} | {} | {ratio} |", f(tp), f(tdp));
+        eprintln!("timing: {n} samples done");
+    }
+    let _ = writeln!(md, "\n![timing](timing.svg)\n\nRegenerate: `cargo run --release -p shapemorph-bench --bin eval -- timing --datasets PATH`");
+    write(args, "timing.md", &md)?;
+    let svg = loglog_svg(
+        "Correspondence time vs samples",
+        "samples per contour",
+        "seconds",
+        &[
+            Series {
+                label: "paper pipeline".into(),
+                points: paper_pts,
+            },
+            Series {
+                label: "sample-level DP (Maes)".into(),
+                points: dp_pts,
+            },
+        ],
+    );
+    write(args, "timing.svg", &svg)
+}
+
+fn best_time(p: &Pipeline, a: &Contour, b: &Contour) -> Res<f64> {
+    let mut best = time_once(p, a, b)?;
+    if best < 1.0 {
+        for _ in 0..2 {
+            best = best.min(time_once(p, a, b)?);
+        }
+    }
+    Ok(best)
+}
+
+// ---------------------------------------------------------------------------------------
+// 3. Interpolation throughput, with flubber timed in the same run.
+
+fn frame_ns(i: &dyn Interpolation, n: usize) -> f64 {
+    let mut out = Vec::with_capacity(n);
+    let mut frames = 0usize;
+    let t0 = Instant::now();
+    loop {
+        for k in 0..16 {
+            i.frame_into((k as f64 + 0.5) / 16.0, &mut out);
+            std::hint::black_box(&out);
+        }
+        frames += 16;
+        if t0.elapsed().as_secs_f64() > 0.3 {
+            break;
+        }
+    }
+    t0.elapsed().as_secs_f64() * 1e9 / frames as f64
+}
+
+fn throughput(args: &Args) -> Res<()> {
+    let sizes = [64usize, 256, 1024, 4096, 16384, 65536];
+    let mut rows = Vec::new();
+    let mut inputs = Vec::new();
+    for &n in &sizes {
+        let a = shapemorph_bench::wavy_polygon(n, 5);
+        let b = shapemorph_bench::spiky_polygon(n, 11);
+        let ii = shapemorph::intrinsic::Intrinsic::default()
+            .prepare(&a, &b, true)
+            .map_err(|e| e.to_string())?;
+        let li = shapemorph::linear::Linear::default()
+            .prepare(&a, &b, true)
+            .map_err(|e| e.to_string())?;
+        let ti = frame_ns(&*ii, n);
+        let tl = frame_ns(&*li, n);
+        rows.push((n, ti, tl));
+        inputs.push((a, b));
+    }
+    let flub = run_flubber(&inputs);
+    let mut md = String::new();
+    let _ = writeln!(md, "# Interpolation throughput\n");
+    let _ = writeln!(
+        md,
+        "One frame of two closed polygons of N corresponding vertices (a wavy blob and a star), \
+         prepared once; the time of a frame, per frame and per vertex. flubber (npm, run by node) \
+         is timed in the same run on the same polygons, with its interpolator returning point \
+         arrays (`string: false`, no added points).\n"
+    );
+    let _ = writeln!(md, "| N | intrinsic ns/frame | intrinsic ns/vertex | intrinsic fps | linear ns/vertex | flubber ns/vertex | flubber / intrinsic |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for (k, (n, ti, tl)) in rows.iter().enumerate() {
+        let f = flub.as_ref().ok().and_then(|v| v.get(k).copied());
+        let _ = writeln!(
+            md,
+            "| {n} | {ti:.0} | {:.2} | {:.0} | {:.2} | {} | {} |",
+            ti / *n as f64,
+            1e9 / ti,
+            tl / *n as f64,
+            f.map_or("-".into(), |x| format!("{:.2}", x / *n as f64)),
+            f.map_or("-".into(), |x| format!("{:.1}x", x / ti)),
+        );
+    }
+    if let Err(e) = &flub {
+        let _ = writeln!(md, "\nflubber was not timed: {e}");
+    }
+    let _ = writeln!(md, "\nRegenerate: `cargo run --release -p shapemorph-bench --bin eval -- throughput` (needs node and npm for the flubber column)");
+    write(args, "throughput.md", &md)
+}
+
+/// Installs flubber from the npm registry into a temporary folder and times its frames on
+/// the same polygons; nanoseconds per frame for each input.
+fn run_flubber(inputs: &[(Vec<Point>, Vec<Point>)]) -> Res<Vec<f64>> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("flubber/time-flubber.sh");
+    let dir = std::env::temp_dir().join(format!("shapemorph-flubber-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let mut json = String::from("[");
+    for (k, (a, b)) in inputs.iter().enumerate() {
+        if k > 0 {
+            json.push(',');
+        }
+        let f = |p: &[Point]| {
+            p.iter()
+                .map(|q| format!("[{},{}]", q.x, q.y))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let _ = write!(json, "[[{}],[{}]]", f(a), f(b));
+    }
+    json.push(']');
+    let input = dir.join("polygons.json");
+    std::fs::write(&input, json).map_err(|e| e.to_string())?;
+    let out = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(&dir)
+        .arg(&input)
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+    let _ = std::fs::remove_dir_all(&dir);
+    if !out.status.success() {
+        return Err(format!(
+            "flubber timing failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let v: Vec<f64> =
+        serde_json::from_str(text.trim()).map_err(|e| format!("flubber output: {e}"))?;
+    Ok(v)
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Morph quality: self-intersection and area shrinkage.
+
+#[derive(Default, Clone)]
+struct Quality {
+    frames: usize,
+    clean_frames: usize,
+    min_ratio_sum: f64,
+    worst_ratio: f64,
+    morphs: usize,
+    failures: usize,
+}
+
+fn measure(i: &dyn Interpolation, area_a: f64, area_b: f64, q: &mut Quality) {
+    let mut out = Vec::new();
+    let mut min_ratio = f64::INFINITY;
+    for k in 1..20 {
+        let t = k as f64 / 20.0;
+        i.frame_into(t, &mut out);
+        q.frames += 1;
+        q.clean_frames += usize::from(!self_intersects(&out));
+        let blend = (1.0 - t) * area_a + t * area_b;
+        if blend.abs() > 0.0 {
+            min_ratio = min_ratio.min(signed_area(&out).abs() / blend.abs());
+        }
+    }
+    q.morphs += 1;
+    q.min_ratio_sum += min_ratio;
+    q.worst_ratio = if q.morphs == 1 {
+        min_ratio
+    } else {
+        q.worst_ratio.min(min_ratio)
+    };
+}
+
+fn quality(args: &Args) -> Res<()> {
+    let d = datasets(args)?;
+    let shapes = mpeg7(d, 2)?;
+    let mut classes: Vec<(&NamedShape, &NamedShape)> = Vec::new();
+    let mut k = 0;
+    while k + 1 < shapes.len() {
+        if shapes[k].class == shapes[k + 1].class {
+            classes.push((&shapes[k], &shapes[k + 1]));
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
+    if args.quick {
+        classes.truncate(12);
+    }
+    let same: Vec<(&NamedShape, &NamedShape)> = classes.clone();
+    let cross: Vec<(&NamedShape, &NamedShape)> = (0..classes.len())
+        .map(|i| (classes[i].0, classes[(i + 1) % classes.len()].0))
+        .collect();
+    let mut md = String::new();
+    let _ = writeln!(md, "# Morph quality\n");
+    let _ = writeln!(
+        md,
+        "MPEG-7 pairs: {} same-class pairs (the first two shapes of each class) and {} cross-class \
+         pairs (the first shape of each class with the next class's). 19 in-between frames each \
+         (t = 0.05 .. 0.95). 'clean frames' is the share of frames that do not self-intersect; \
+         'area ratio' is the least ratio, over a morph's frames, of the frame's area to the linear \
+         blend of the two end areas (1 = no shrinking), averaged over morphs, and its worst case.\n",
+        same.len(),
+        cross.len()
+    );
+    let _ = writeln!(md, "| pairs | method | morphs | clean frames % | mean least area ratio | worst area ratio | failed |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for (label, pairs) in [("same class", &same), ("cross class", &cross)] {
+        let mut q = [Quality::default(), Quality::default(), Quality::default()];
+        for (a, b) in pairs.iter() {
+            let (Ok(ca), Ok(cb)) = (Contour::polygon(&a.points), Contour::polygon(&b.points))
+            else {
+                continue;
+            };
+            let (aa, ab) = (signed_area(&a.points).abs(), signed_area(&b.points).abs());
+            match paper().morph(&ca, &cb) {
+                Ok(m) => {
+                    let c = m.correspondence();
+                    let ii = shapemorph::intrinsic::Intrinsic::default()
+                        .prepare(&c.source, &c.target, true);
+                    let li =
+                        shapemorph::linear::Linear::default().prepare(&c.source, &c.target, true);
+                    match (ii, li) {
+                        (Ok(ii), Ok(li)) => {
+                            measure(&*ii, aa, ab, &mut q[0]);
+                            measure(&*li, aa, ab, &mut q[1]);
+                        }
+                        _ => {
+                            q[0].failures += 1;
+                            q[1].failures += 1;
+                        }
+                    }
+                }
+                Err(_) => {
+                    q[0].failures += 1;
+                    q[1].failures += 1;
+                }
+            }
+            match flubber().morph(&ca, &cb) {
+                Ok(m) => {
+                    let c = m.correspondence();
+                    match shapemorph::linear::Linear::default().prepare(&c.source, &c.target, true)
+                    {
+                        Ok(li) => measure(&*li, aa, ab, &mut q[2]),
+                        Err(_) => q[2].failures += 1,
+                    }
+                }
+                Err(_) => q[2].failures += 1,
+            }
+        }
+        for (name, q) in [
+            "paper correspondence + intrinsic",
+            "paper correspondence + linear",
+            "flubber-style baseline (offset + linear)",
+        ]
+        .iter()
+        .zip(&q)
+        {
+            let _ = writeln!(
+                md,
+                "| {label} | {name} | {} | {:.1} | {:.3} | {:.3} | {} |",
+                q.morphs,
+                100.0 * q.clean_frames as f64 / q.frames.max(1) as f64,
+                q.min_ratio_sum / q.morphs.max(1) as f64,
+                q.worst_ratio,
+                q.failures
+            );
+        }
+        eprintln!("quality: {label} done");
+    }
+    let _ = writeln!(md, "\nRegenerate: `cargo run --release -p shapemorph-bench --bin eval -- quality --datasets PATH`");
+    write(args, "quality.md", &md)
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Frame strips of a few morphs: paper pipeline vs flubber-style baseline.
+
+fn strips(args: &Args) -> Res<()> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/shapes");
+    let shapes = load_dir(&dir)?;
+    let find = |n: &str| shapes.iter().find(|s| s.name == n);
+    let wanted = [
+        ("cat", "horse"),
+        ("hand-open", "hand-spread"),
+        ("letter-L", "letter-V"),
+    ];
+    let mut pairs: Vec<(&NamedShape, &NamedShape)> = wanted
+        .iter()
+        .filter_map(|(a, b)| Some((find(a)?, find(b)?)))
+        .collect();
+    if pairs.is_empty() {
+        pairs = shapes
+            .chunks(2)
+            .filter(|c| c.len() == 2)
+            .map(|c| (&c[0], &c[1]))
+            .collect();
+    }
+    let ts = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let cell = 160.0;
+    let rows = pairs.len() * 2;
+    let mut svg = String::new();
+    let _ = write!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {} {}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#,
+        120.0 + cell * ts.len() as f64,
+        30.0 + cell * rows as f64
+    );
+    for (k, t) in ts.iter().enumerate() {
+        let _ = write!(
+            svg,
+            r#"<text x="{}" y="20" text-anchor="middle">t = {t}</text>"#,
+            120.0 + cell * (k as f64 + 0.5)
+        );
+    }
+    let mut row = 0;
+    for (a, b) in &pairs {
+        let ca = shapemorph_svg::read_svg(
+            &std::fs::read(dir.join(format!("{}.svg", a.name))).map_err(|e| e.to_string())?,
+        )
+        .map_err(|e| e.to_string())?
+        .contour()
+        .map_err(|e| e.to_string())?;
+        let cb = shapemorph_svg::read_svg(
+            &std::fs::read(dir.join(format!("{}.svg", b.name))).map_err(|e| e.to_string())?,
+        )
+        .map_err(|e| e.to_string())?
+        .contour()
+        .map_err(|e| e.to_string())?;
+        for (label, p) in [("paper", paper()), ("flubber-style", flubber())] {
+            let m = p
+                .morph(&ca, &cb)
+                .map_err(|e| format!("{} -> {}: {e}", a.name, b.name))?;
+            let frames: Vec<Vec<Point>> = ts.iter().map(|t| m.frame(*t)).collect();
+            let (mut lo, mut hi) = (frames[0][0], frames[0][0]);
+            for q in frames.iter().flatten() {
+                lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));
+                hi = Point::new(hi.x.max(q.x), hi.y.max(q.y));
+            }
+            let scale = (cell - 16.0) / (hi.x - lo.x).max(hi.y - lo.y).max(1e-9);
+            let y0 = 30.0 + cell * row as f64;
+            let _ = write!(
+                svg,
+                r#"<text x="8" y="{}">{} → {}</text><text x="8" y="{}">{label}</text>"#,
+                y0 + cell / 2.0 - 6.0,
+                a.name,
+                b.name,
+                y0 + cell / 2.0 + 10.0
+            );
+            for (k, f) in frames.iter().enumerate() {
+                let x0 = 120.0 + cell * k as f64 + 8.0;
+                let d: Vec<String> = f
+                    .iter()
+                    .map(|q| {
+                        format!(
+                            "{:.1},{:.1}",
+                            x0 + (q.x - lo.x) * scale,
+                            y0 + 8.0 + (q.y - lo.y) * scale
+                        )
+                    })
+                    .collect();
+                let _ = write!(
+                    svg,
+                    r##"<polygon points="{}" fill="#c6dbef" stroke="#08519c" stroke-width="1"/>"##,
+                    d.join(" ")
+                );
+                // Mark vertex 0 and the matched feature points' images so the correspondence shows.
+                if let Some(p0) = d.first() {
+                    let (x, y) = p0.split_once(',').unwrap_or(("0", "0"));
+                    let _ = write!(svg, r##"<circle cx="{x}" cy="{y}" r="3" fill="#d62728"/>"##);
+                }
+            }
+            row += 1;
+        }
+    }
+    svg.push_str("</svg>\n");
+    write(args, "strips.svg", &svg)
+}
