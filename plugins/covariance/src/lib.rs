@@ -49,6 +49,32 @@ pub const COLUMNS: [&str; 7] = [
 pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-9;
 
 /// The paper's covariance descriptor (paper §2.1, §2.2) and its costs (paper §3.1, §3.2).
+///
+/// ```
+/// use shapemorph_core::kurbo::Point;
+/// use shapemorph_core::{Contour, Descriptor, Feature, FeatureKind, SampledContour, SamplingParams};
+/// use shapemorph_covariance::CovarianceDescriptor;
+///
+/// // A square, features at its four corners.
+/// let square = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+/// let c = SampledContour::new(&Contour::polygon(&square).unwrap(), &SamplingParams::default()).unwrap();
+/// let features: Vec<Feature> = (0..c.len())
+///     .filter(|&k| c.samples()[k].kind.is_inserted())
+///     .map(|index| Feature { index, kind: FeatureKind::Corner, strength: 0.0 })
+///     .collect();
+/// let d = CovarianceDescriptor::default();
+/// let rows = d.describe(&c, &features).unwrap();
+/// let sigma = rows.column("feature_variation").unwrap();
+/// let size = rows.column("size").unwrap();
+/// for row in &rows.rows {
+///     // A convex right angle: r = 1 / (1 + 4 tan²(45°)) = 1/5; each side is a quarter.
+///     assert!((row[sigma] - 0.2).abs() < 1e-9);
+///     assert!((row[size] - 0.25).abs() < 1e-12);
+/// }
+/// // Matching the square against itself costs nothing.
+/// let costs = d.costs(&rows, &rows).unwrap();
+/// assert_eq!(costs.similarity.get(2, 2), 0.0);
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CovarianceDescriptor {

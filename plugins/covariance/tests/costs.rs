@@ -187,3 +187,42 @@ fn columns_are_looked_up_by_name() {
         (0, 1, 0)
     );
 }
+
+/// Not a test: a timing probe for the lead's benchmark (`cargo test --release -- --ignored
+/// --nocapture`). Prints the time to describe many features and to build large cost tables.
+#[test]
+#[ignore]
+fn timing_probe() {
+    use std::time::Instant;
+    let d = CovarianceDescriptor::default();
+    let path = fixtures::all()
+        .into_iter()
+        .find(|(n, _)| *n == "fish")
+        .unwrap()
+        .1;
+    let c = sampled_path(&path, 4096);
+    let idx: Vec<usize> = (0..c.len()).step_by(8).collect();
+    let f = features(&idx);
+    let t0 = Instant::now();
+    let reps = 20;
+    let mut desc = None;
+    for _ in 0..reps {
+        desc = Some(d.describe(&c, &f).unwrap());
+    }
+    let desc = desc.unwrap();
+    let per = t0.elapsed().as_secs_f64() / reps as f64;
+    eprintln!(
+        "describe: {} features on {} samples: {:.3} ms",
+        f.len(),
+        c.len(),
+        per * 1e3
+    );
+    let t0 = Instant::now();
+    let t = d.costs(&desc, &desc).unwrap();
+    eprintln!(
+        "costs: {}x{}: {:.3} ms",
+        t.similarity.rows,
+        t.similarity.cols,
+        t0.elapsed().as_secs_f64() * 1e3
+    );
+}
