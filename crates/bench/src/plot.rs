@@ -139,7 +139,7 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 fn tick(v: f64) -> String {
-    if v >= 1.0 && v < 1e6 {
+    if (1.0..1e6).contains(&v) {
         format!("{v:.0}")
     } else {
         format!("{v:.0e}")
