@@ -205,9 +205,7 @@ impl PolylineMoments {
     /// The point at arc length `a` in `[0, total]`.
     #[must_use]
     pub fn point_at(&self, a: f64) -> Point {
-        let (k, p) = self.locate(a);
-        let _ = k;
-        p
+        self.locate(a).1
     }
 
     fn locate(&self, a: f64) -> (usize, Point) {
