@@ -1,0 +1,355 @@
+//! IPAN99 corner detection (Chetverikov & Szabo 1999) over every sample, on the smoothed
+//! positions, with the snap to inserted points (paper §2).
+
+use std::cmp::Ordering;
+use std::f64::consts::{PI, TAU};
+
+use kurbo::{Point, Vec2};
+use shapemorph_core::SampledContour;
+
+use crate::smooth::step;
+
+/// IPAN's parameters in the normalised frame (perimeter 1).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct IpanParams {
+    pub d_min: f64,
+    pub d_max: f64,
+    /// Largest admissible opening angle, radians.
+    pub alpha_max: f64,
+}
+
+/// A corner found by IPAN: sample index and sharpness `π - α`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Corner {
+    pub index: usize,
+    pub sharpness: f64,
+}
+
+/// Largest arc length (perimeter fraction) a side's search may walk on a closed contour, so
+/// the two sides never overlap.
+const HALF_TURN: f64 = 0.5;
+
+/// Pass 1 of IPAN99: the sharpness `π - α` of every sample with an admissible triangle.
+///
+/// For sample `p` the search walks outward on each side and collects the samples `p±` with
+/// `d_min <= |p - p±| <= d_max`, stopping at the first sample farther than `d_max`, plus
+/// the point where the polyline between the last sample inside and that one crosses the
+/// circle of radius `d_max` (so the widest triangle does not depend on where the samples
+/// happen to fall: without it a triangle's sharpness moves by several degrees between 256 and
+/// 1024 samples); `α` is
+/// the smallest opening angle over all pairs, admissible when `α <= α_max`. The cost is
+/// `O(n k log k)` with `k` the samples within `d_max`.
+pub(crate) fn sharpness(c: &SampledContour, q: &[Point], p: &IpanParams) -> Vec<Option<f64>> {
+    let n = q.len();
+    let closed = c.is_closed();
+    let mut minus: Vec<f64> = Vec::new();
+    let mut plus: Vec<f64> = Vec::new();
+    (0..n)
+        .map(|i| {
+            if !closed && (i == 0 || i + 1 == n) {
+                // An end has only one side (it is a feature anyway).
+                return None;
+            }
+            side(c, q, i, true, p, &mut plus);
+            if plus.is_empty() {
+                return None;
+            }
+            side(c, q, i, false, p, &mut minus);
+            if minus.is_empty() {
+                return None;
+            }
+            let alpha = min_angle(&mut plus, &minus);
+            (alpha <= p.alpha_max).then_some(PI - alpha)
+        })
+        .collect()
+}
+
+/// Directions (angles in `(-π, π]`) from `q[i]` to the admissible samples on one side.
+fn side(
+    c: &SampledContour,
+    q: &[Point],
+    i: usize,
+    forward: bool,
+    p: &IpanParams,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    let n = q.len();
+    let closed = c.is_closed();
+    let mut j = i;
+    let mut prev = q[i];
+    for _ in 1..n {
+        j = match step(j, n, closed, forward) {
+            Some(j) => j,
+            None => break,
+        };
+        if closed {
+            let arc = if forward {
+                c.forward_distance(i, j)
+            } else {
+                c.forward_distance(j, i)
+            };
+            if arc >= HALF_TURN {
+                break;
+            }
+        }
+        let v: Vec2 = q[j] - q[i];
+        let d = v.hypot();
+        if d > p.d_max {
+            // Where the polyline leaves the disc of radius d_max: the widest triangle side
+            // no longer depends on how densely the contour is sampled.
+            if let Some(w) = leave_disc(prev - q[i], v, p.d_max) {
+                if w.hypot() >= p.d_min {
+                    out.push(w.y.atan2(w.x));
+                }
+            }
+            break;
+        }
+        if d >= p.d_min {
+            out.push(v.y.atan2(v.x));
+        }
+        prev = q[j];
+    }
+}
+
+/// The point where the segment from `a` (inside the disc of radius `r` about the origin) to
+/// `b` (outside it) crosses the circle.
+fn leave_disc(a: Vec2, b: Vec2, r: f64) -> Option<Vec2> {
+    let ab = b - a;
+    let qa = ab.hypot2();
+    if qa <= 0.0 {
+        return None;
+    }
+    // |a + t ab| = r: qa t² + 2 (a·ab) t + (|a|² - r²) = 0, the root in [0, 1].
+    let half_b = a.dot(ab);
+    let c = a.hypot2() - r * r;
+    let disc = half_b * half_b - qa * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = ((-half_b + disc.sqrt()) / qa).clamp(0.0, 1.0);
+    Some(a + t * ab)
+}
+
+/// Circular distance between two angles, in `[0, π]`.
+#[inline]
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).abs();
+    if d > PI {
+        TAU - d
+    } else {
+        d
+    }
+}
+
+/// The smallest angle between a direction of `a` and one of `b` (both non-empty). Sorts `a`.
+fn min_angle(a: &mut [f64], b: &[f64]) -> f64 {
+    let mut best = PI;
+    if a.len() * b.len() <= 64 {
+        for &x in a.iter() {
+            for &y in b {
+                best = best.min(angle_between(x, y));
+            }
+        }
+        return best;
+    }
+    // The nearest direction of `a` to `y` on the circle is a cyclic neighbour of `y`'s
+    // insertion point in the sorted angles.
+    a.sort_by(f64::total_cmp);
+    let m = a.len();
+    for &y in b {
+        let k = a.partition_point(|x| *x < y);
+        best = best.min(angle_between(a[k % m], y));
+        best = best.min(angle_between(a[(k + m - 1) % m], y));
+    }
+    best
+}
+
+/// Whether candidate `j` beats candidate `i` in non-maximum suppression: sharper, then an
+/// inserted point, then the lower index (a total order, so exactly one candidate of any
+/// cluster survives).
+fn beats(c: &SampledContour, sharp: &[Option<f64>], j: usize, i: usize) -> bool {
+    let (Some(sj), Some(si)) = (sharp[j], sharp[i]) else {
+        return false;
+    };
+    let smp = c.samples();
+    sj.total_cmp(&si)
+        .then(smp[j].kind.is_inserted().cmp(&smp[i].kind.is_inserted()))
+        .then(i.cmp(&j))
+        == Ordering::Greater
+}
+
+/// Walks from `i` in one direction while the arc length stays within `reach`, calling `f`
+/// with each sample and its arc distance; stops early when `f` returns `false`.
+fn walk(
+    c: &SampledContour,
+    i: usize,
+    forward: bool,
+    reach: f64,
+    mut f: impl FnMut(usize, f64) -> bool,
+) {
+    let n = c.len();
+    let closed = c.is_closed();
+    let mut j = i;
+    for _ in 1..n {
+        j = match step(j, n, closed, forward) {
+            Some(j) => j,
+            None => break,
+        };
+        let d = if forward {
+            c.forward_distance(i, j)
+        } else {
+            c.forward_distance(j, i)
+        };
+        if d > reach || (closed && d >= HALF_TURN) || !f(j, d) {
+            break;
+        }
+    }
+}
+
+/// Pass 2 of IPAN99: a candidate survives unless a candidate within `d_max` of arc length is
+/// sharper (suppressed candidates still suppress others).
+pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) -> Vec<Corner> {
+    let mut out = Vec::new();
+    for (i, s) in sharp.iter().enumerate() {
+        let Some(sharpness) = *s else { continue };
+        let mut keep = true;
+        for forward in [true, false] {
+            walk(c, i, forward, d_max, |j, _| {
+                if beats(c, sharp, j, i) {
+                    keep = false;
+                }
+                keep
+            });
+        }
+        if keep {
+            out.push(Corner {
+                index: i,
+                sharpness,
+            });
+        }
+    }
+    out
+}
+
+/// Two snap targets whose distances from a corner differ by less than this fraction of
+/// `d_min` are a tie, which goes to the one behind (earlier in processing order). A corner
+/// merged from two mirror-image corners closer than `d_max` (a narrow leg of a silhouette)
+/// peaks half-way between them; its exact position then moves by a hair with the sampling,
+/// and "the nearest" alone would flip between the two.
+const SNAP_TIE: f64 = 0.1;
+
+/// The peak of the sharpness around local maximum `m`, as an offset in arc length from
+/// sample `m` (a parabola through `m` and its two neighbours; 0 when a neighbour is not a
+/// candidate). Sub-sample accuracy makes the snap below independent of the sampling density.
+fn refine(c: &SampledContour, sharp: &[Option<f64>], m: usize) -> f64 {
+    let n = c.len();
+    let closed = c.is_closed();
+    let (Some(l), Some(r)) = (step(m, n, closed, false), step(m, n, closed, true)) else {
+        return 0.0;
+    };
+    let (Some(y0), Some(y1), Some(y2)) = (sharp[l], sharp[m], sharp[r]) else {
+        return 0.0;
+    };
+    let a = c.forward_distance(l, m);
+    let b = c.forward_distance(m, r);
+    if a <= 0.0 || b <= 0.0 {
+        return 0.0;
+    }
+    // y = y1 + c1 x + c2 x² through (-a, y0), (0, y1), (b, y2).
+    let c2 = (b * (y0 - y1) + a * (y2 - y1)) / (a * b * (a + b));
+    if c2 >= 0.0 || !c2.is_finite() {
+        return 0.0;
+    }
+    let c1 = (y2 - y1 - c2 * b * b) / b;
+    (-c1 / (2.0 * c2)).clamp(-0.5 * a, 0.5 * b)
+}
+
+/// Where corner `m` (a local maximum of the sharpness) is reported: the nearest inserted
+/// sample (polygon vertex, curve join, cusp, inflection) within `d_min` of arc length of its
+/// refined peak, or else the sample nearest the peak. Near-ties go to the one behind.
+pub(crate) fn snap(c: &SampledContour, sharp: &[Option<f64>], m: usize, d_min: f64) -> usize {
+    let smp = c.samples();
+    let x = refine(c, sharp, m);
+    // Nearest inserted sample on each side of the peak: (distance, index).
+    let mut behind: Option<(f64, usize)> = None;
+    let mut ahead: Option<(f64, usize)> = None;
+    let mut offer = |t: f64, j: usize| {
+        let slot = if t <= 0.0 { &mut behind } else { &mut ahead };
+        if t.abs() <= d_min && slot.is_none_or(|(e, _)| t.abs() < e) {
+            *slot = Some((t.abs(), j));
+        }
+    };
+    if smp[m].kind.is_inserted() {
+        offer(-x, m);
+    }
+    for forward in [false, true] {
+        walk(c, m, forward, d_min + x.abs(), |j, d| {
+            if smp[j].kind.is_inserted() {
+                // Signed arc offset of sample `j` from the peak.
+                offer(if forward { d - x } else { -d - x }, j);
+            }
+            true
+        });
+    }
+    match (behind, ahead) {
+        (Some((eb, b)), Some((ea, a))) => {
+            if ea < eb - SNAP_TIE * d_min {
+                a
+            } else {
+                b
+            }
+        }
+        (Some((_, b)), None) => b,
+        (None, Some((_, a))) => a,
+        (None, None) => nearest_sample(c, m, x),
+    }
+}
+
+/// The sample nearest the point at arc offset `x` from sample `m`.
+fn nearest_sample(c: &SampledContour, m: usize, x: f64) -> usize {
+    let n = c.len();
+    let closed = c.is_closed();
+    if x > 0.0 {
+        if let Some(r) = step(m, n, closed, true) {
+            if c.forward_distance(m, r) - x < x {
+                return r;
+            }
+        }
+    } else if x < 0.0 {
+        if let Some(l) = step(m, n, closed, false) {
+            if c.forward_distance(l, m) + x < -x {
+                return l;
+            }
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_angle_sorted_agrees_with_brute_force() {
+        let mut rng = shapemorph_core::fixtures::Lcg(7);
+        for _ in 0..200 {
+            let na = rng.below(1, 30);
+            let nb = rng.below(1, 30);
+            let a: Vec<f64> = (0..na).map(|_| rng.range(-PI, PI)).collect();
+            let b: Vec<f64> = (0..nb).map(|_| rng.range(-PI, PI)).collect();
+            let brute = a
+                .iter()
+                .flat_map(|x| b.iter().map(move |y| angle_between(*x, *y)))
+                .fold(PI, f64::min);
+            let mut a2 = a.clone();
+            assert_eq!(min_angle(&mut a2, &b), brute);
+        }
+    }
+
+    #[test]
+    fn angle_between_wraps() {
+        assert!((angle_between(3.0, -3.0) - (TAU - 6.0)).abs() < 1e-15);
+        assert_eq!(angle_between(0.5, 0.25), 0.25);
+    }
+}
