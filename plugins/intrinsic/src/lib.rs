@@ -1,18 +1,579 @@
-//! `"intrinsic"`: placeholder until the stage lands (replaced by its issue's work).
+//! `"intrinsic"`: Sederberg, Gao, Wang & Mu's intrinsic interpolation (SIGGRAPH 1993), the
+//! vertex-path method the paper uses to generate its in-between shapes (paper §4).
+//!
+//! Instead of blending vertex positions, a frame blends the *intrinsic* description of the two
+//! polygons: edge lengths `L_i` and signed turning angles `θ_i` are interpolated linearly, the
+//! heading of the first edge along the shorter arc, and the polygon is rebuilt from the
+//! headings (running sums of the turning angles) and the lengths. A closed polygon rebuilt that
+//! way does not close in general: the edge lengths are tweaked by the least weighted change that
+//! closes it (closed form below). The frame is then placed by its vertex centroid (default) or
+//! its first vertex.
+//!
+//! Conventions settled here (Sederberg et al. leave them open):
+//! - **Zero-length edges** (duplicate consecutive vertices, which a correspondence produces):
+//!   an edge shorter than `1e-12` of the polygon's longest edge has no direction of its own and
+//!   takes the direction of the previous edge that has one (cyclically for a closed polygon; the
+//!   leading edges of an open polygon take the next one's; all edges degenerate: `+x`). Its
+//!   turning angle in is then 0 and the whole turn happens after it, so no angle is undefined.
+//! - **Turning-angle totals** of a closed polygon are `2π` times its turning number. When the
+//!   totals of the two polygons differ (an angle wrapped past `±π`, or the turning numbers
+//!   differ), the target's angles are shifted by `±2π` at as many vertices as needed, each time
+//!   at the vertex whose turning angle then sweeps the least (`|θ^A - θ^B|` after the shift;
+//!   that is the vertex that wrapped, e.g. `+170°` against `-170°` becomes a 20° sweep). Without
+//!   this the closing vertex would spin a full turn. Open polygons have no closure constraint:
+//!   their totals are left as they are (a different total is a real bend).
+//! - **Singular closing system** (all headings parallel, or nearly so: the determinant of the
+//!   2x2 normal matrix below `1e-12 (E + G)²`, a rotation-invariant measure): that frame is the
+//!   per-vertex linear blend.
 
+use std::f64::consts::{PI, TAU};
+
+use kurbo::{Point, Vec2};
 use serde::{Deserialize, Serialize};
-use shapemorph_core::*;
+use shapemorph_core::{Error, Interpolation, PathInterpolator};
 
-/// Placeholder.
+const TAG: &str = "intrinsic";
+
+/// An edge shorter than this fraction of the polygon's longest edge has no direction of its own.
+const ZERO_EDGE: f64 = 1e-12;
+
+/// Edge lengths of the two polygons "agree" (uniform weights) when no edge length changes by
+/// more than this fraction of the longest edge.
+const LENGTHS_AGREE: f64 = 1e-12;
+
+/// `L_tol` as a fraction of the largest edge-length change (Sederberg et al. 1993).
+const L_TOL: f64 = 1e-4;
+
+/// The closing system is singular when `E G - F² <= SINGULAR (E + G)²`.
+const SINGULAR: f64 = 1e-12;
+
+/// Where a frame is placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Anchor {
+    /// The frame's vertex centroid is the linear blend of the two polygons' vertex centroids.
+    #[default]
+    Centroid,
+    /// Vertex 0 moves linearly from the source's vertex 0 to the target's (Sederberg et al.).
+    FirstVertex,
+}
+
+/// Intrinsic interpolation of edge lengths and turning angles (Sederberg et al. 1993).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Intrinsic {}
+#[serde(default, deny_unknown_fields)]
+pub struct Intrinsic {
+    /// Placement of every frame: `"centroid"` (default) or `"first-vertex"`.
+    pub anchor: Anchor,
+}
 
-shapemorph_core::register_stage!(Interpolator, "intrinsic", "placeholder");
+shapemorph_core::register_stage!(
+    Interpolator,
+    "intrinsic",
+    "Sederberg's intrinsic interpolation of edge lengths and turning angles"
+);
 
 #[typetag::serde(name = "intrinsic")]
 impl PathInterpolator for Intrinsic {
-    fn prepare(&self, _s: &[kurbo::Point], _t: &[kurbo::Point], _c: bool) -> Result<Box<dyn Interpolation>, Error> {
-        Err(Error::Stage { stage: "intrinsic".into(), message: "not built yet".into() })
+    fn prepare(
+        &self,
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+    ) -> Result<Box<dyn Interpolation>, Error> {
+        Ok(Box::new(IntrinsicInterpolation::new(
+            source,
+            target,
+            closed,
+            self.anchor,
+        )?))
+    }
+}
+
+/// What a frame needs of one edge, all computed once: heading `α_i(t) = a + t b`, length
+/// `L_i(t) = l + t dl`, closing weight `W_i²` (normalised so the largest is 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Edge {
+    a: f64,
+    b: f64,
+    l: f64,
+    dl: f64,
+    w2: f64,
+}
+
+/// A prepared intrinsic interpolation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntrinsicInterpolation {
+    source: Vec<Point>,
+    target: Vec<Point>,
+    closed: bool,
+    anchor: Anchor,
+    edges: Vec<Edge>,
+    centroid_source: Point,
+    centroid_target: Point,
+    /// Number of `±2π` shifts made to reconcile the turning-angle totals (signed).
+    shifts: i64,
+}
+
+/// The intrinsic description of one polygon.
+struct Intrinsics {
+    len: Vec<f64>,
+    /// Edge headings in `[-π, π]` (zero-length edges inherit theirs).
+    heading: Vec<f64>,
+    /// `θ_i`: turn from edge `i - 1` to edge `i`, in `(-π, π]` (closed: `θ_0` from the last
+    /// edge; open: `θ_0 = 0`, unused).
+    turn: Vec<f64>,
+}
+
+fn stage_error(message: String) -> Error {
+    Error::Stage {
+        stage: TAG.into(),
+        message,
+    }
+}
+
+/// `x` (in `[-2π, 2π]`) moved into `(-π, π]`: the shorter arc.
+fn shorter_arc(x: f64) -> f64 {
+    if x > PI {
+        x - TAU
+    } else if x <= -PI {
+        x + TAU
+    } else {
+        x
+    }
+}
+
+/// The signed angle from unit vector `u` to unit vector `v`, in `(-π, π]`.
+fn turn(u: Vec2, v: Vec2) -> f64 {
+    let a = u.cross(v).atan2(u.dot(v));
+    if a <= -PI {
+        PI
+    } else {
+        a
+    }
+}
+
+fn intrinsics(points: &[Point], closed: bool) -> Intrinsics {
+    let n = points.len();
+    let m = if closed { n } else { n - 1 };
+    let vec: Vec<Vec2> = (0..m).map(|i| points[(i + 1) % n] - points[i]).collect();
+    let len: Vec<f64> = vec.iter().map(|d| d.hypot()).collect();
+    let longest = len.iter().copied().fold(0.0, f64::max);
+    let has_dir = |i: usize| len[i] > ZERO_EDGE * longest && len[i] > 0.0;
+    let mut dir: Vec<Option<Vec2>> = (0..m)
+        .map(|i| has_dir(i).then(|| vec[i] / len[i]))
+        .collect();
+    // Zero-length edges take the previous direction (module docs).
+    match (0..m).find(|&i| dir[i].is_some()) {
+        None => dir.iter_mut().for_each(|d| *d = Some(Vec2::new(1.0, 0.0))),
+        Some(first) => {
+            let mut last = dir[first];
+            let start = if closed { first } else { 0 };
+            for k in 0..m {
+                let i = (start + k) % m;
+                if !closed && i < first {
+                    dir[i] = dir[first];
+                } else if dir[i].is_none() {
+                    dir[i] = last;
+                } else {
+                    last = dir[i];
+                }
+            }
+        }
+    }
+    let dir: Vec<Vec2> = dir
+        .into_iter()
+        .map(|d| d.unwrap_or(Vec2::new(1.0, 0.0)))
+        .collect();
+    let heading = dir.iter().map(|u| u.y.atan2(u.x)).collect();
+    let turn = (0..m)
+        .map(|i| match i {
+            0 if closed => turn(dir[m - 1], dir[0]),
+            0 => 0.0,
+            _ => turn(dir[i - 1], dir[i]),
+        })
+        .collect();
+    Intrinsics { len, heading, turn }
+}
+
+/// Shifts target turning angles by `±2π` until the totals agree (closed polygons, module
+/// docs); returns the signed number of shifts. Each vertex is shifted at most once (enough:
+/// `|Σθ^A - Σθ^B| < 2π m`), the vertices whose shifted angle sweeps least first.
+fn reconcile(turn_a: &[f64], turn_b: &mut [f64]) -> i64 {
+    let total_a: f64 = turn_a.iter().sum();
+    let total_b: f64 = turn_b.iter().sum();
+    let k = ((total_a - total_b) / TAU).round();
+    if k == 0.0 || !k.is_finite() {
+        return 0;
+    }
+    let step = TAU * k.signum();
+    let count = (k.abs() as usize).min(turn_b.len());
+    let sweep = |j: usize| (turn_b[j] + step - turn_a[j]).abs();
+    let mut order: Vec<usize> = (0..turn_b.len()).collect();
+    order.sort_by(|&i, &j| sweep(i).total_cmp(&sweep(j)).then(i.cmp(&j)));
+    for &j in &order[..count] {
+        turn_b[j] += step;
+    }
+    count as i64 * k.signum() as i64
+}
+
+/// Heading `h` unwrapped to the branch nearest `near` (`h + 2πk`).
+fn unwrap_near(h: f64, near: f64) -> f64 {
+    h + TAU * ((near - h) / TAU).round()
+}
+
+fn centroid(points: &[Point]) -> Point {
+    let sum = points.iter().fold(Vec2::ZERO, |s, p| s + p.to_vec2());
+    (sum / points.len() as f64).to_point()
+}
+
+/// Sums over the edges of one frame, gathered in the first pass. `E, F, G` and the length sums
+/// `Σ L cos`, `Σ L sin` close the polygon; the same sums weighted by `k_i = N - 1 - i` (the
+/// number of vertices after edge `i`) give the vertex centroid of the rebuilt polygon without a
+/// pass over the vertices.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sums {
+    e: f64,
+    f: f64,
+    g: f64,
+    lc: f64,
+    ls: f64,
+    ew: f64,
+    fw: f64,
+    gw: f64,
+    lcw: f64,
+    lsw: f64,
+}
+
+/// The closing multipliers and the position of vertex 0.
+#[derive(Clone, Copy, Debug)]
+struct Solution {
+    lambda1: f64,
+    lambda2: f64,
+    origin: Point,
+}
+
+impl IntrinsicInterpolation {
+    /// Checks the polygons (same vertex count, at least 3 closed / 2 open, finite coordinates)
+    /// and computes everything a frame needs.
+    pub fn new(
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+        anchor: Anchor,
+    ) -> Result<Self, Error> {
+        let min = if closed { 3 } else { 2 };
+        if source.len() != target.len() || source.len() < min {
+            return Err(stage_error(format!(
+                "needs two polygons of the same vertex count (at least {min} {}), got {} and {}",
+                if closed { "closed" } else { "open" },
+                source.len(),
+                target.len()
+            )));
+        }
+        for (name, poly) in [("source", source), ("target", target)] {
+            if let Some(i) = poly
+                .iter()
+                .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+            {
+                return Err(stage_error(format!(
+                    "{name} vertex {i} has a non-finite coordinate ({}, {})",
+                    poly[i].x, poly[i].y
+                )));
+            }
+        }
+        let n = source.len();
+        let a = intrinsics(source, closed);
+        let mut b = intrinsics(target, closed);
+        // Centroid sums weight lengths by up to `n`: keep them finite.
+        let perimeter = a.len.iter().chain(&b.len).sum::<f64>();
+        if !(perimeter * n as f64).is_finite() {
+            return Err(stage_error(
+                "the polygons' size overflows double precision".into(),
+            ));
+        }
+        let shifts = if closed {
+            reconcile(&a.turn, &mut b.turn)
+        } else {
+            0
+        };
+
+        // Headings: α_0 along the shorter arc, then running sums of the turning angles. Each
+        // running sum is snapped to the branch of the edge's own heading at t = 0 and t = 1, so
+        // the prefix sums' rounding does not drift and the ends reproduce the inputs.
+        let m = a.len.len();
+        let delta0 = shorter_arc(b.heading[0] - a.heading[0]);
+        let (mut sum_a, mut sum_b) = (a.heading[0], a.heading[0] + delta0);
+        let longest = a.len.iter().chain(&b.len).copied().fold(0.0, f64::max);
+        let max_change = (0..m)
+            .map(|i| (b.len[i] - a.len[i]).abs())
+            .fold(0.0, f64::max);
+        let uniform = max_change <= LENGTHS_AGREE * longest;
+        let edges = (0..m)
+            .map(|i| {
+                if i > 0 {
+                    sum_a += a.turn[i];
+                    sum_b += b.turn[i];
+                }
+                let ha = unwrap_near(a.heading[i], sum_a);
+                let hb = unwrap_near(b.heading[i], sum_b);
+                let dl = b.len[i] - a.len[i];
+                // W_i = max(|ΔL_i|, L_tol), L_tol = 1e-4 max |ΔL| (Sederberg et al. 1993),
+                // divided by max |ΔL|; uniform when the lengths agree.
+                let w2 = if uniform {
+                    1.0
+                } else {
+                    (dl.abs() / max_change).max(L_TOL).powi(2)
+                };
+                Edge {
+                    a: ha,
+                    b: hb - ha,
+                    l: a.len[i],
+                    dl,
+                    w2,
+                }
+            })
+            .collect();
+        Ok(IntrinsicInterpolation {
+            source: source.to_vec(),
+            target: target.to_vec(),
+            closed,
+            anchor,
+            edges,
+            centroid_source: centroid(source),
+            centroid_target: centroid(target),
+            shifts,
+        })
+    }
+
+    /// The signed number of `±2π` shifts that reconciled the turning-angle totals (0 when the
+    /// totals agreed; always 0 for open polygons).
+    #[must_use]
+    pub fn angle_shifts(&self) -> i64 {
+        self.shifts
+    }
+
+    /// The frame at `t` by the formula, also at `t = 0` and `t = 1` (where
+    /// [`Interpolation::frame_into`] returns the stored inputs exactly). Does not allocate once
+    /// `out` has room for the vertices.
+    pub fn formula_frame_into(&self, t: f64, out: &mut Vec<Point>) {
+        let sums = self.first_pass(t, out);
+        match self.solve(t, &sums) {
+            Some(solution) => self.second_pass(t, &solution, out),
+            None => self.linear_into(t, out),
+        }
+    }
+
+    /// The edges of the frame at `t` as `(heading, length)`, lengths after the closing tweak
+    /// (closed polygons: the edge vectors sum to zero), or `None` where the frame is the linear
+    /// blend (singular closing system). For tests and diagnostics: this allocates.
+    #[must_use]
+    pub fn frame_edges(&self, t: f64) -> Option<Vec<(f64, f64)>> {
+        let mut scratch = Vec::new();
+        let sums = self.first_pass(t, &mut scratch);
+        let s = self.solve(t, &sums)?;
+        Some(
+            self.edges
+                .iter()
+                .map(|e| {
+                    let (sin, cos) = (e.a + t * e.b).sin_cos();
+                    (e.a + t * e.b, self.length(e, t, &s, cos, sin))
+                })
+                .collect(),
+        )
+    }
+
+    /// The length of edge `e` at `t` after the closing tweak
+    /// `S_i = -½ W_i² (λ1 cos α_i + λ2 sin α_i)` (zero for open polygons).
+    #[inline]
+    fn length(&self, e: &Edge, t: f64, s: &Solution, cos: f64, sin: f64) -> f64 {
+        e.l + t * e.dl - 0.5 * e.w2 * (s.lambda1 * cos + s.lambda2 * sin)
+    }
+
+    /// Pass 1: writes the unit vector of every heading into `out` (scratch) and gathers the
+    /// sums.
+    fn first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
+        let n = self.source.len();
+        out.clear();
+        out.reserve(n);
+        let mut s = Sums::default();
+        for (i, e) in self.edges.iter().enumerate() {
+            let (sin, cos) = (e.a + t * e.b).sin_cos();
+            out.push(Point::new(cos, sin));
+            let l = e.l + t * e.dl;
+            let k = (n - 1 - i) as f64;
+            let (lc, ls) = (l * cos, l * sin);
+            s.lc += lc;
+            s.ls += ls;
+            s.lcw += k * lc;
+            s.lsw += k * ls;
+            if self.closed {
+                let (wc, ws) = (e.w2 * cos, e.w2 * sin);
+                let (cc, sc, ss) = (wc * cos, ws * cos, ws * sin);
+                s.e += cc;
+                s.f += sc;
+                s.g += ss;
+                s.ew += k * cc;
+                s.fw += k * sc;
+                s.gw += k * ss;
+            }
+        }
+        s
+    }
+
+    /// The closing multipliers and the origin (vertex 0) of the frame, or `None` when the
+    /// closing system is singular.
+    ///
+    /// Closing (Sederberg et al. 1993): minimise `Σ S_i² / W_i²` subject to
+    /// `Σ (L_i + S_i) cos α_i = 0` and `Σ (L_i + S_i) sin α_i = 0`. With the Lagrangian
+    /// `Σ S²/W² + λ1 Σ (L + S) cos α + λ2 Σ (L + S) sin α`, `∂/∂S_i = 0` gives
+    /// `2 S_i / W_i² + λ1 cos α_i + λ2 sin α_i = 0`, i.e. `S_i = -½ W_i² (λ1 cos α_i + λ2 sin
+    /// α_i)`. Putting that into the constraints: `Σ L cos = ½ (λ1 E + λ2 F)` and
+    /// `Σ L sin = ½ (λ1 F + λ2 G)`, i.e. `[E F; F G] [λ1 λ2]ᵀ = [U V]ᵀ` with `U = 2 Σ L cos`,
+    /// `V = 2 Σ L sin`; Cramer: `λ1 = (U G - V F) / (E G - F²)`, `λ2 = (E V - F U) / (E G - F²)`.
+    /// Check: `λ1 E + λ2 F = (U G E - V F E + E V F - F² U) / det = U`, and likewise for `V`,
+    /// so the tweaked edges sum to zero (the tests check it on every frame).
+    ///
+    /// Placement: vertex `j` is `origin + Σ_{i<j} e_i`, so the vertex centroid is
+    /// `origin + Σ_i k_i e_i / N` with `k_i = N - 1 - i`, and
+    /// `Σ k_i S_i cos α_i = -½ (λ1 E_w + λ2 F_w)`, `Σ k_i S_i sin α_i = -½ (λ1 F_w + λ2 G_w)`.
+    fn solve(&self, t: f64, s: &Sums) -> Option<Solution> {
+        let (mut lambda1, mut lambda2) = (0.0, 0.0);
+        if self.closed {
+            let det = s.e * s.g - s.f * s.f;
+            let trace = s.e + s.g;
+            // Also singular when NaN.
+            if det.is_nan() || det <= SINGULAR * trace * trace {
+                return None;
+            }
+            let (u, v) = (2.0 * s.lc, 2.0 * s.ls);
+            lambda1 = (u * s.g - v * s.f) / det;
+            lambda2 = (s.e * v - s.f * u) / det;
+            if !(lambda1.is_finite() && lambda2.is_finite()) {
+                return None;
+            }
+        }
+        let origin = match self.anchor {
+            Anchor::FirstVertex => self.source[0].lerp(self.target[0], t),
+            Anchor::Centroid => {
+                let n = self.source.len() as f64;
+                let mx = s.lcw - 0.5 * (lambda1 * s.ew + lambda2 * s.fw);
+                let my = s.lsw - 0.5 * (lambda1 * s.fw + lambda2 * s.gw);
+                self.centroid_source.lerp(self.centroid_target, t) - Vec2::new(mx, my) / n
+            }
+        };
+        Some(Solution {
+            lambda1,
+            lambda2,
+            origin,
+        })
+    }
+
+    /// Pass 2: replaces each unit vector in `out` by its edge's start vertex (and, open, adds
+    /// the last vertex).
+    fn second_pass(&self, t: f64, s: &Solution, out: &mut Vec<Point>) {
+        let mut cur = s.origin;
+        for (slot, e) in out.iter_mut().zip(&self.edges) {
+            let (cos, sin) = (slot.x, slot.y);
+            *slot = cur;
+            let l = self.length(e, t, s, cos, sin);
+            cur.x += l * cos;
+            cur.y += l * sin;
+        }
+        if !self.closed {
+            out.push(cur);
+        }
+    }
+
+    fn linear_into(&self, t: f64, out: &mut Vec<Point>) {
+        out.clear();
+        out.extend(
+            self.source
+                .iter()
+                .zip(&self.target)
+                .map(|(a, b)| a.lerp(*b, t)),
+        );
+    }
+}
+
+impl Interpolation for IntrinsicInterpolation {
+    fn vertex_count(&self) -> usize {
+        self.source.len()
+    }
+
+    fn frame_into(&self, t: f64, out: &mut Vec<Point>) {
+        // Exact at both ends (the formula reproduces them to rounding; the tests check that).
+        if t == 0.0 || t == 1.0 {
+            out.clear();
+            out.extend_from_slice(if t == 0.0 { &self.source } else { &self.target });
+            return;
+        }
+        self.formula_frame_into(t, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shorter_arc_is_in_range() {
+        assert_eq!(shorter_arc(1.5 * PI), -0.5 * PI);
+        assert_eq!(shorter_arc(-1.5 * PI), 0.5 * PI);
+        assert_eq!(shorter_arc(PI), PI);
+        assert_eq!(shorter_arc(-PI), PI);
+        assert_eq!(shorter_arc(0.25), 0.25);
+    }
+
+    #[test]
+    fn turn_is_signed_and_half_open() {
+        let x = Vec2::new(1.0, 0.0);
+        assert!((turn(x, Vec2::new(0.0, 1.0)) - PI / 2.0).abs() < 1e-15);
+        assert!((turn(x, Vec2::new(0.0, -1.0)) + PI / 2.0).abs() < 1e-15);
+        assert_eq!(turn(x, Vec2::new(-1.0, 0.0)), PI);
+        assert_eq!(turn(x, Vec2::new(-1.0, -0.0)), PI);
+    }
+
+    #[test]
+    fn reconcile_shifts_the_wrapped_angle() {
+        let d = PI / 180.0;
+        // A: +170° at vertex 2; B: -170° there (totals differ by 2π).
+        let a = [95.0 * d, 95.0 * d, 170.0 * d, 0.0];
+        let mut b = [95.0 * d, 95.0 * d, -170.0 * d, 0.0];
+        assert_eq!(reconcile(&a, &mut b), 1);
+        assert!((b[2] - 190.0 * d).abs() < 1e-12, "{b:?}");
+        assert_eq!(b[0], 95.0 * d);
+        // Agreeing totals: nothing moves.
+        let mut c = a;
+        assert_eq!(reconcile(&a, &mut c), 0);
+        assert_eq!(c, a);
+        // Two turns apart (a mirror image): two vertices, the two least sweeps.
+        let a = [PI / 2.0; 4];
+        let mut b = [-0.5 * PI, -0.5 * PI, -0.4 * PI, -0.6 * PI];
+        assert_eq!(reconcile(&a, &mut b), 2);
+        let total_a: f64 = a.iter().sum();
+        let total_b: f64 = b.iter().sum();
+        assert!((total_a - total_b).abs() < 1e-12);
+        // Sweeps after the shift: π, π, 1.1π, 0.9π: vertex 3, then vertex 0 (the lower index).
+        assert!((b[3] - 1.4 * PI).abs() < 1e-12, "{b:?}");
+        assert!((b[0] - 1.5 * PI).abs() < 1e-12, "{b:?}");
+        assert_eq!(b[1], -0.5 * PI);
+    }
+
+    #[test]
+    fn zero_length_edges_inherit_the_previous_direction() {
+        let p = |x, y| Point::new(x, y);
+        let closed = intrinsics(&[p(0.0, 0.0), p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0)], true);
+        assert_eq!(closed.len[0], 0.0);
+        // Edge 0 is degenerate: it takes the direction of edge 3 (the previous, cyclically).
+        assert!((closed.heading[0] - closed.heading[3]).abs() < 1e-15);
+        assert_eq!(closed.turn[0], 0.0);
+        let total: f64 = closed.turn.iter().sum();
+        assert!((total - TAU).abs() < 1e-12);
+        let open = intrinsics(&[p(0.0, 0.0), p(0.0, 0.0), p(0.0, 1.0), p(0.0, 1.0)], false);
+        assert!((open.heading[0] - PI / 2.0).abs() < 1e-15);
+        assert!((open.heading[2] - PI / 2.0).abs() < 1e-15);
+        assert!(open.turn.iter().all(|&a| a == 0.0));
+        let point = intrinsics(&[p(1.0, 1.0); 3], true);
+        assert!(point.heading.iter().chain(&point.turn).all(|&a| a == 0.0));
     }
 }
