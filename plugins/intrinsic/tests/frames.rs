@@ -678,3 +678,32 @@ fn spec_fields() {
         .iter()
         .any(|s| s.tag == "intrinsic"));
 }
+
+#[test]
+fn large_polygons_reproduce_the_ends_and_close() {
+    let mut rng = Lcg(65536);
+    let n = 16384;
+    let blob = |rng: &mut Lcg, rx: f64, ry: f64| -> Vec<Point> {
+        (0..n)
+            .map(|k| {
+                let a = 2.0 * PI * k as f64 / n as f64;
+                let r = 1.0 + 0.05 * (7.0 * a).sin() + rng.range(-1e-3, 1e-3);
+                Point::new(rx * r * a.cos(), ry * r * a.sin())
+            })
+            .collect()
+    };
+    let a = blob(&mut rng, 50.0, 30.0);
+    let b: Vec<Point> = blob(&mut rng, 20.0, 60.0)
+        .into_iter()
+        .map(|p| Affine::rotate(2.5) * p + Vec2::new(100.0, 0.0))
+        .collect();
+    let i = prepare(&a, &b, true, Anchor::Centroid);
+    let s = size(&a, &b);
+    for (t, want) in [(0.0, &a), (1.0, &b)] {
+        let d = max_dist(&formula(&i, t), want);
+        assert!(d <= 1e-9 * s, "t={t}: off by {d}");
+    }
+    for t in [0.1, 0.5, 0.7] {
+        assert!(assert_closes(&i, t, s, "blob"));
+    }
+}
