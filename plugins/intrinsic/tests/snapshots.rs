@@ -4,8 +4,9 @@ use std::fmt::Write;
 
 use kurbo::Point;
 use shapemorph_core::fixtures;
-use shapemorph_core::{Interpolation, PathInterpolator};
-use shapemorph_intrinsic::Intrinsic;
+use shapemorph_core::PathInterpolator;
+// Linked for its typetag registration (the stage is built from its spec).
+use shapemorph_intrinsic as _;
 
 fn round(x: f64) -> f64 {
     let r = (x * 1e6).round() / 1e6;
