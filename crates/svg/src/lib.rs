@@ -1,1 +1,22 @@
-//! placeholder
+//! SVG and JSON in and out for shapemorph.
+//!
+//! Reading: SVG files through usvg (transforms, CSS, `use` and basic shapes resolved, arcs
+//! turned into curves), of which the outer outline is taken, and JSON point lists
+//! `[[x, y], ...]`. Writing: an animated SVG (SMIL), one SVG per frame, a self-contained HTML
+//! preview, JSON frames, and the paper's feature and correspondence plots. Every writer is a
+//! pure function: the same input gives the same bytes, coordinates rounded to a chosen
+//! number of decimals.
+
+mod error;
+mod number;
+mod output;
+mod plot;
+mod read;
+
+pub use error::InputError;
+pub use number::{bezpath_d, fmt_num, polygon_d, push_num, xml_escape};
+pub use output::{
+    animated_svg, frame_svgs, frames_json, html_preview, Frame, Frames, WriteOptions,
+};
+pub use plot::{correspondence_plot, feature_plot, PlotShape};
+pub use read::{read_point_list, read_shape, read_svg, sniff, InputKind, Shape, Subpath};

@@ -1,0 +1,611 @@
+//! The subcommands.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use serde::Serialize;
+use shapemorph::{Alignment, Analysis, Contour, Error, FeatureKind, FeaturePoint, Pipeline};
+use shapemorph_svg::{
+    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
+    PlotShape, Shape, WriteOptions,
+};
+
+use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
+use crate::Failure;
+
+const EXAMPLES: &str = "\
+Examples:
+  shapemorph morph examples/shapes/cat.svg examples/shapes/horse.svg -o cat-horse.svg
+  shapemorph morph hand-open.svg hand-spread.svg -o preview.html --format html --frames 60
+  shapemorph morph a.svg b.svg -o frames/ --format frames     (frames/frame-000.svg, ...)
+  shapemorph morph a.json b.json -o morph.json --format json --spec my-spec.toml
+  shapemorph match cat.svg horse.svg --json --plot correspondence.svg
+  shapemorph features letter-L.svg --plot features.svg
+  shapemorph spec --default > my-spec.toml
+  shapemorph stages
+
+Inputs are SVG files (the outline with the largest area is taken, transforms applied) or
+JSON point lists [[x, y], ...] (closed polygons unless --open).
+Exit codes: 0 success, 2 bad input (unreadable file, not a shape, bad spec, output equal to
+an input, bad arguments), 1 any other failure. A failed run leaves no output file behind.";
+
+/// Perceptually based shape morphing: features, covariance descriptors, skip DP,
+/// intrinsic interpolation.
+#[derive(Debug, Parser)]
+#[command(name = "shapemorph", version, about, after_help = EXAMPLES)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Morph SRC into TGT: an animated SVG (default), frame files, an HTML preview or JSON.
+    #[command(after_help = "\
+Formats:
+  svg     one animated SVG (SMIL on the path's d, source to target and back, forever)
+  frames  OUT is a directory (created if missing) that receives frame-000.svg, frame-001.svg,
+          ... one SVG per frame, all with the same view box; existing files of those names
+          are replaced
+  html    one self-contained page with a slider and a play button (page.html?t=0.5 opens at
+          the frame nearest t = 0.5)
+  json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...]]}, ...]}
+
+Examples:
+  shapemorph morph cat.svg horse.svg -o cat-horse.svg
+  shapemorph morph cat.svg horse.svg -o frames --format frames --frames 12
+  shapemorph morph cat.svg horse.svg -o preview.html --format html")]
+    Morph {
+        /// The source shape (SVG or JSON point list).
+        src: PathBuf,
+        /// The target shape (SVG or JSON point list).
+        tgt: PathBuf,
+        /// Output file (a directory for --format frames).
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Number of frames, both ends included.
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(2..=10000))]
+        frames: u32,
+        /// What to write.
+        #[arg(long, value_enum, default_value_t = Format::Svg)]
+        format: Format,
+        /// Seconds from source to target in the animation and the preview's playback.
+        #[arg(long, default_value_t = 2.0, value_parser = parse_duration)]
+        duration: f64,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// The feature correspondence of SRC and TGT (paper Figure 5 with --plot).
+    #[command(after_help = "\
+With --json, prints
+  {\"cost\": f64, \"pairs\": [{\"source\": {\"x\", \"y\", \"s\", \"kind\", \"feature\"},
+   \"target\": {...}, \"cost\": f64}, ...], \"discarded_source\": [...], \"discarded_target\": [...], ...}
+with x, y in each input's own user space and s the arc-length fraction from the input's start.
+
+Examples:
+  shapemorph match cat.svg horse.svg
+  shapemorph match cat.svg horse.svg --json --plot match.svg")]
+    Match {
+        /// The source shape (SVG or JSON point list).
+        src: PathBuf,
+        /// The target shape (SVG or JSON point list).
+        tgt: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Also draw both shapes side by side with corresponding features numbered alike.
+        #[arg(long, value_name = "OUT.svg")]
+        plot: Option<PathBuf>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// The feature points of SHAPE (paper Figure 1 with --plot).
+    #[command(after_help = "\
+With --json, prints {\"features\": [{\"x\", \"y\", \"s\", \"kind\", \"strength\"}, ...], ...}.
+
+Examples:
+  shapemorph features cat.svg
+  shapemorph features cat.svg --json --plot cat-features.svg")]
+    Features {
+        /// The shape (SVG or JSON point list).
+        shape: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Also draw the shape with its features.
+        #[arg(long, value_name = "OUT.svg")]
+        plot: Option<PathBuf>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Print the default spec (TOML), a starting point for --spec.
+    #[command(after_help = "\
+Examples:
+  shapemorph spec --default > my-spec.toml
+  shapemorph spec --spec my-spec.toml     (the spec with every default filled in)")]
+    Spec {
+        /// Print the default spec (also what plain `shapemorph spec` prints).
+        #[arg(long, conflicts_with = "spec")]
+        default: bool,
+        /// Print this spec file in full instead (TOML, or JSON by extension).
+        #[arg(long, value_name = "FILE")]
+        spec: Option<PathBuf>,
+        /// Print JSON instead of TOML.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the stage types a spec can name, sorted by kind and tag.
+    Stages {
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Debug, Args)]
+struct Common {
+    /// Pipeline spec (TOML, or JSON by extension); the default is the paper's pipeline.
+    #[arg(long, value_name = "FILE")]
+    spec: Option<PathBuf>,
+    /// Read JSON point lists as open polylines (SVG outlines are closed when filled or
+    /// ended with Z).
+    #[arg(long)]
+    open: bool,
+    /// Decimals kept in output coordinates.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=12))]
+    precision: u8,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// One animated SVG.
+    Svg,
+    /// A directory of SVG files, one per frame.
+    Frames,
+    /// A self-contained HTML preview.
+    Html,
+    /// JSON frames.
+    Json,
+}
+
+fn parse_duration(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number of seconds"))?;
+    if v.is_finite() && v > 0.0 && v <= 3600.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be in (0, 3600] seconds, got {s}"))
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Morph {
+            src,
+            tgt,
+            out,
+            frames,
+            format,
+            duration,
+            common,
+        } => morph(&src, &tgt, &out, frames as usize, format, duration, &common),
+        Command::Match {
+            src,
+            tgt,
+            json,
+            plot,
+            common,
+        } => match_cmd(&src, &tgt, json, plot.as_deref(), &common),
+        Command::Features {
+            shape,
+            json,
+            plot,
+            common,
+        } => features_cmd(&shape, json, plot.as_deref(), &common),
+        Command::Spec {
+            default,
+            spec,
+            json,
+        } => spec_cmd(default, spec.as_deref(), json),
+        Command::Stages { json } => stages_cmd(json),
+    }
+}
+
+/// The pipeline of `--spec`, or the paper's default one.
+fn pipeline(spec: Option<&Path>) -> Result<Pipeline, Failure> {
+    let Some(path) = spec else {
+        return Ok(shapemorph::default_pipeline());
+    };
+    let bytes = read_bytes(path)?;
+    let text = std::str::from_utf8(&bytes).map_err(|_| {
+        Failure::BadInput(format!("{}: the spec is not UTF-8 text", path.display()))
+    })?;
+    let p = if ext(path).as_deref() == Some("json") {
+        Pipeline::from_json(text)
+    } else {
+        Pipeline::from_toml(text)
+    };
+    p.map_err(|e| Failure::BadInput(format!("{}: invalid spec: {e}", path.display())))
+}
+
+/// Sorts a pipeline error into bad input (exit 2) or another failure (exit 1).
+fn failure(e: Error) -> Failure {
+    match e {
+        Error::Contour(_) | Error::Spec(_) | Error::Incompatible(_) => {
+            Failure::BadInput(e.to_string())
+        }
+        other => Failure::Other(other.to_string()),
+    }
+}
+
+fn contour(path: &Path, shape: &Shape) -> Result<Contour, Failure> {
+    shape
+        .contour()
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))
+}
+
+fn display_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+fn morph(
+    src: &Path,
+    tgt: &Path,
+    out: &Path,
+    count: usize,
+    format: Format,
+    duration: f64,
+    common: &Common,
+) -> Result<(), Failure> {
+    let mut inputs = vec![src, tgt];
+    if let Some(s) = &common.spec {
+        inputs.push(s);
+    }
+    if format != Format::Frames {
+        refuse_overwrite(out, &inputs)?;
+    }
+    let pipe = pipeline(common.spec.as_deref())?;
+    let a_shape = read_input(src, common.open)?;
+    let b_shape = read_input(tgt, common.open)?;
+    let a = contour(src, &a_shape)?;
+    let b = contour(tgt, &b_shape)?;
+    let morph = pipe.morph(&a, &b).map_err(failure)?;
+    let frames = Frames::uniform(count, morph.is_closed(), |t| morph.frame(t));
+    if !frames.is_finite() {
+        return Err(Failure::Other(
+            "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
+        ));
+    }
+    let opts = WriteOptions {
+        precision: common.precision,
+        duration,
+    };
+    match format {
+        Format::Svg => write_atomic(out, animated_svg(&frames, &opts).as_bytes()),
+        Format::Json => write_atomic(out, frames_json(&frames, &opts).as_bytes()),
+        Format::Html => {
+            let title = format!("shapemorph: {} to {}", display_name(src), display_name(tgt));
+            write_atomic(out, html_preview(&frames, &title, &opts).as_bytes())
+        }
+        Format::Frames => {
+            let svgs = frame_svgs(&frames, &opts);
+            let width = (svgs.len() - 1).to_string().len().max(3);
+            let files: Vec<(String, String)> = svgs
+                .into_iter()
+                .enumerate()
+                .map(|(k, s)| (format!("frame-{k:0width$}.svg"), s))
+                .collect();
+            write_dir_atomic(out, &files, &inputs)
+        }
+    }
+}
+
+/// A coordinate rounded to `precision` decimals (never `-0`).
+fn round(x: f64, precision: u8) -> f64 {
+    let scale = 10f64.powi(i32::from(precision));
+    let r = (x * scale).round() / scale;
+    if r == 0.0 || !r.is_finite() {
+        0.0
+    } else {
+        r
+    }
+}
+
+#[derive(Serialize)]
+struct JsonFeature {
+    x: f64,
+    y: f64,
+    /// Arc-length fraction from the input's start, in the input's direction.
+    s: f64,
+    kind: FeatureKind,
+    /// Index in processing order.
+    feature: usize,
+}
+
+impl JsonFeature {
+    fn new(f: &FeaturePoint, precision: u8) -> Self {
+        JsonFeature {
+            x: round(f.point.x, precision),
+            y: round(f.point.y, precision),
+            s: round(f.s, precision.max(6)),
+            kind: f.kind,
+            feature: f.feature,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonPair {
+    source: JsonFeature,
+    target: JsonFeature,
+    cost: f64,
+}
+
+#[derive(Serialize)]
+struct MatchJson {
+    cost: f64,
+    pairs: Vec<JsonPair>,
+    discarded_source: Vec<JsonFeature>,
+    discarded_target: Vec<JsonFeature>,
+    source_features: usize,
+    target_features: usize,
+    alignment: Alignment,
+}
+
+fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
+    serde_json::to_string_pretty(v)
+        .map(|s| s + "\n")
+        .map_err(|e| Failure::Other(format!("internal error: JSON output failed: {e}")))
+}
+
+fn unpaired(analysis: &Analysis, used: &[bool], precision: u8) -> Vec<JsonFeature> {
+    analysis
+        .feature_points()
+        .iter()
+        .filter(|f| !used[f.feature])
+        .map(|f| JsonFeature::new(f, precision))
+        .collect()
+}
+
+fn match_cmd(
+    src: &Path,
+    tgt: &Path,
+    json: bool,
+    plot: Option<&Path>,
+    common: &Common,
+) -> Result<(), Failure> {
+    let mut inputs = vec![src, tgt];
+    if let Some(s) = &common.spec {
+        inputs.push(s);
+    }
+    if let Some(p) = plot {
+        refuse_overwrite(p, &inputs)?;
+    }
+    let pipe = pipeline(common.spec.as_deref())?;
+    let a_shape = read_input(src, common.open)?;
+    let b_shape = read_input(tgt, common.open)?;
+    let a_contour = contour(src, &a_shape)?;
+    let b_contour = contour(tgt, &b_shape)?;
+    if a_contour.is_closed() != b_contour.is_closed() {
+        return Err(failure(Error::Incompatible(format!(
+            "{} is {} and {} is {}; both must be closed or both open",
+            src.display(),
+            if a_contour.is_closed() {
+                "closed"
+            } else {
+                "open"
+            },
+            tgt.display(),
+            if b_contour.is_closed() {
+                "closed"
+            } else {
+                "open"
+            },
+        ))));
+    }
+    let a = pipe.analyze(&a_contour).map_err(failure)?;
+    let b = pipe.analyze(&b_contour).map_err(failure)?;
+    let matching = pipe.match_analyses(&a, &b).map_err(failure)?;
+    // The one-to-one pairs the vertex correspondence uses (paper §4), in path order.
+    let pairs = shapemorph::one_to_one(&matching.pairs);
+    let a_points = a.feature_points();
+    let b_points = b.feature_points();
+    let mut used_a = vec![false; a_points.len()];
+    let mut used_b = vec![false; b_points.len()];
+    for p in &pairs {
+        used_a[p.source] = true;
+        used_b[p.target] = true;
+    }
+    let prec = common.precision;
+    let output = if json {
+        to_json(&MatchJson {
+            cost: matching.cost,
+            pairs: pairs
+                .iter()
+                .map(|p| JsonPair {
+                    source: JsonFeature::new(&a_points[p.source], prec),
+                    target: JsonFeature::new(&b_points[p.target], prec),
+                    cost: p.cost,
+                })
+                .collect(),
+            discarded_source: unpaired(&a, &used_a, prec),
+            discarded_target: unpaired(&b, &used_b, prec),
+            source_features: a_points.len(),
+            target_features: b_points.len(),
+            alignment: matching.alignment,
+        })?
+    } else {
+        let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
+        let mut s = format!(
+            "cost {}\n{} pairs of {} source and {} target features:\n",
+            matching.cost,
+            pairs.len(),
+            a_points.len(),
+            b_points.len()
+        );
+        for (k, p) in pairs.iter().enumerate() {
+            let (u, v) = (&a_points[p.source], &b_points[p.target]);
+            s.push_str(&format!(
+                "{:>4}  ({}, {}) -> ({}, {})  cost {}\n",
+                k + 1,
+                f(u.point.x),
+                f(u.point.y),
+                f(v.point.x),
+                f(v.point.y),
+                p.cost
+            ));
+        }
+        s.push_str(&format!(
+            "discarded: {} source, {} target features\n",
+            used_a.iter().filter(|u| !**u).count(),
+            used_b.iter().filter(|u| !**u).count()
+        ));
+        s
+    };
+    if let Some(p) = plot {
+        let svg = correspondence_plot(
+            &PlotShape {
+                path: &a_shape.path,
+                features: &a_points,
+                label: &display_name(src),
+            },
+            &PlotShape {
+                path: &b_shape.path,
+                features: &b_points,
+                label: &display_name(tgt),
+            },
+            &pairs
+                .iter()
+                .map(|p| (p.source, p.target))
+                .collect::<Vec<_>>(),
+            &WriteOptions {
+                precision: prec,
+                ..WriteOptions::default()
+            },
+        );
+        write_atomic(p, svg.as_bytes())?;
+    }
+    print!("{output}");
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct FeatureJson {
+    features: Vec<FeatureEntry>,
+    closed: bool,
+    samples: usize,
+}
+
+#[derive(Serialize)]
+struct FeatureEntry {
+    #[serde(flatten)]
+    point: JsonFeature,
+    strength: f64,
+}
+
+fn features_cmd(
+    shape_path: &Path,
+    json: bool,
+    plot: Option<&Path>,
+    common: &Common,
+) -> Result<(), Failure> {
+    let mut inputs = vec![shape_path];
+    if let Some(s) = &common.spec {
+        inputs.push(s);
+    }
+    if let Some(p) = plot {
+        refuse_overwrite(p, &inputs)?;
+    }
+    let pipe = pipeline(common.spec.as_deref())?;
+    let shape = read_input(shape_path, common.open)?;
+    let c = contour(shape_path, &shape)?;
+    let a = pipe.analyze(&c).map_err(failure)?;
+    let points = a.feature_points();
+    let prec = common.precision;
+    let output = if json {
+        to_json(&FeatureJson {
+            features: points
+                .iter()
+                .map(|f| FeatureEntry {
+                    point: JsonFeature::new(f, prec),
+                    strength: round(a.features[f.feature].strength, prec.max(6)),
+                })
+                .collect(),
+            closed: c.is_closed(),
+            samples: a.sampled.len(),
+        })?
+    } else {
+        let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
+        let mut s = format!("{} features ({} samples):\n", points.len(), a.sampled.len());
+        for p in &points {
+            let kind = match p.kind {
+                FeatureKind::Corner => "corner",
+                FeatureKind::Endpoint => "endpoint",
+                FeatureKind::Virtual => "virtual",
+            };
+            s.push_str(&format!(
+                "{:>4}  ({}, {})  s {}  {kind}\n",
+                p.feature,
+                f(p.point.x),
+                f(p.point.y),
+                shapemorph_svg::fmt_num(p.s, 6)
+            ));
+        }
+        s
+    };
+    if let Some(p) = plot {
+        let svg = feature_plot(
+            &PlotShape {
+                path: &shape.path,
+                features: &points,
+                label: &display_name(shape_path),
+            },
+            &WriteOptions {
+                precision: prec,
+                ..WriteOptions::default()
+            },
+        );
+        write_atomic(p, svg.as_bytes())?;
+    }
+    print!("{output}");
+    Ok(())
+}
+
+fn spec_cmd(_default: bool, spec: Option<&Path>, json: bool) -> Result<(), Failure> {
+    let p = match spec {
+        Some(path) => pipeline(Some(path))?,
+        None => Pipeline::try_default().map_err(|e| {
+            Failure::Other(format!(
+                "internal error: the default spec does not build: {e}"
+            ))
+        })?,
+    };
+    let text = if json {
+        p.to_json().map(|s| s + "\n")
+    } else {
+        p.to_toml()
+    };
+    print!("{}", text.map_err(|e| Failure::Other(e.to_string()))?);
+    Ok(())
+}
+
+fn stages_cmd(json: bool) -> Result<(), Failure> {
+    // Name both bundled pipelines so that every bundled stage crate is linked in.
+    let _ = std::hint::black_box(shapemorph::flubber_pipeline as fn() -> Pipeline);
+    let _ = std::hint::black_box(shapemorph::default_pipeline as fn() -> Pipeline);
+    let stages = shapemorph::stages();
+    if json {
+        print!("{}", to_json(&stages)?);
+        return Ok(());
+    }
+    let width = stages.iter().map(|s| s.tag.len()).max().unwrap_or(0);
+    for s in &stages {
+        println!("{:<12} {:<width$}  {}", s.kind.section(), s.tag, s.summary);
+    }
+    Ok(())
+}

@@ -1,0 +1,186 @@
+//! Reading inputs and writing outputs: every output goes to a temporary file in the same
+//! directory first and is renamed into place, so a failure leaves nothing behind.
+
+use std::fs;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use shapemorph_svg::{read_shape, InputKind, Shape};
+
+use crate::Failure;
+
+/// Reads a shape file: SVG or JSON point list by extension (`.svg`, `.json`), otherwise by
+/// its first character.
+pub fn read_input(path: &Path, open: bool) -> Result<Shape, Failure> {
+    let data = read_bytes(path)?;
+    let kind = match ext(path).as_deref() {
+        Some("json") => Some(InputKind::PointList),
+        Some("svg") => Some(InputKind::Svg),
+        _ => None,
+    };
+    let shape = read_shape(&data, kind, open)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    if let Some(note) = shape.left_out_note() {
+        eprintln!("shapemorph: note: {}: {note}", path.display());
+    }
+    Ok(shape)
+}
+
+/// Reads a file; a missing or unreadable file is bad input.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Failure> {
+    if path.is_dir() {
+        return Err(Failure::BadInput(format!(
+            "{}: is a directory, not a file",
+            path.display()
+        )));
+    }
+    fs::read(path).map_err(|e| {
+        Failure::BadInput(format!("cannot read {}: {}", path.display(), io_reason(&e)))
+    })
+}
+
+/// The lower-case extension of a path.
+pub fn ext(path: &Path) -> Option<String> {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+}
+
+fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => e.to_string(),
+    }
+}
+
+/// Refuses an output path that is one of the inputs (compared as canonical paths).
+pub fn refuse_overwrite(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
+    let Ok(o) = fs::canonicalize(out) else {
+        // An output that does not exist yet cannot be an input.
+        return Ok(());
+    };
+    for i in inputs {
+        if let Ok(c) = fs::canonicalize(i) {
+            if c == o {
+                return Err(Failure::BadInput(format!(
+                    "the output {} is the input {}; refusing to overwrite an input",
+                    out.display(),
+                    i.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+fn temp_name(dir: &Path, name: &str) -> PathBuf {
+    let k = COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(".{name}.tmp-{}-{k}", std::process::id()))
+}
+
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+fn file_name(path: &Path) -> Result<String, Failure> {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| Failure::BadInput(format!("{}: not a file name", path.display())))
+}
+
+fn write_temp(tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut f = fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(tmp)?;
+    f.write_all(bytes)?;
+    f.sync_all()
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    if path.is_dir() {
+        return Err(Failure::BadInput(format!(
+            "the output {} is a directory",
+            path.display()
+        )));
+    }
+    let tmp = temp_name(parent_of(path), &file_name(path)?);
+    let res = write_temp(&tmp, bytes).and_then(|()| fs::rename(&tmp, path));
+    res.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        Failure::Other(format!(
+            "cannot write {}: {}",
+            path.display(),
+            io_reason(&e)
+        ))
+    })
+}
+
+/// Writes named files into the directory `dir` (created when missing). A new directory is
+/// built under a temporary name and renamed into place; into an existing one every file is
+/// written to a temporary name first and renamed only once all of them are written.
+pub fn write_dir_atomic(
+    dir: &Path,
+    files: &[(String, String)],
+    inputs: &[&Path],
+) -> Result<(), Failure> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Failure::BadInput(format!(
+            "the output {} exists and is not a directory (--format frames writes a directory)",
+            dir.display()
+        )));
+    }
+    if dir.is_dir() {
+        for (name, _) in files {
+            refuse_overwrite(&dir.join(name), inputs)?;
+        }
+        let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
+        for (name, text) in files {
+            let tmp = temp_name(dir, name);
+            if let Err(e) = write_temp(&tmp, text.as_bytes()) {
+                let _ = fs::remove_file(&tmp);
+                for (t, _) in &temps {
+                    let _ = fs::remove_file(t);
+                }
+                return Err(Failure::Other(format!(
+                    "cannot write {}: {}",
+                    dir.join(name).display(),
+                    io_reason(&e)
+                )));
+            }
+            temps.push((tmp, dir.join(name)));
+        }
+        for (k, (tmp, dest)) in temps.iter().enumerate() {
+            if let Err(e) = fs::rename(tmp, dest) {
+                for (t, _) in &temps[k..] {
+                    let _ = fs::remove_file(t);
+                }
+                return Err(Failure::Other(format!(
+                    "cannot write {}: {}",
+                    dest.display(),
+                    io_reason(&e)
+                )));
+            }
+        }
+        return Ok(());
+    }
+    let tmp = temp_name(parent_of(dir), &file_name(dir)?);
+    let res = (|| -> std::io::Result<()> {
+        fs::create_dir(&tmp)?;
+        for (name, text) in files {
+            write_temp(&tmp.join(name), text.as_bytes())?;
+        }
+        fs::rename(&tmp, dir)
+    })();
+    res.map_err(|e| {
+        let _ = fs::remove_dir_all(&tmp);
+        Failure::Other(format!("cannot write {}: {}", dir.display(), io_reason(&e)))
+    })
+}

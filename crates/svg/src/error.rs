@@ -1,0 +1,89 @@
+//! The crate's error type: what was wrong with an input, and where.
+
+use std::fmt;
+
+use shapemorph::ContourError;
+
+/// Why an input shape could not be read.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum InputError {
+    /// The bytes are not UTF-8 text.
+    NotUtf8 {
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
+    /// The text is not an SVG document usvg can read.
+    NotSvg(String),
+    /// The SVG holds no path or basic shape (only text, images, or nothing).
+    NoShape,
+    /// The text is neither an SVG document nor a JSON point list.
+    UnknownFormat,
+    /// The point list is not well-formed JSON of the expected shape.
+    PointList {
+        /// Index of the point at fault, when one is.
+        point: Option<usize>,
+        /// Line and column (from 1) where the problem was found.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+        /// What was wrong.
+        message: String,
+    },
+    /// A point list coordinate is `NaN`, an infinity, or too large for a double.
+    NonFinite {
+        /// Index of the point.
+        point: usize,
+        /// `"x"` or `"y"`.
+        coordinate: &'static str,
+        /// The token as written.
+        token: String,
+    },
+    /// The chosen outline is not a usable contour.
+    Contour(ContourError),
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InputError::NotUtf8 { offset } => {
+                write!(f, "not UTF-8 text (invalid byte at offset {offset})")
+            }
+            InputError::NotSvg(m) => write!(f, "not a valid SVG file: {m}"),
+            InputError::NoShape => write!(
+                f,
+                "the SVG has no shape to morph (no path, rect, circle, ellipse, polygon or polyline; text and images are ignored)"
+            ),
+            InputError::UnknownFormat => write!(
+                f,
+                "neither an SVG file nor a JSON point list [[x, y], ...]"
+            ),
+            InputError::PointList {
+                point,
+                line,
+                column,
+                message,
+            } => match point {
+                Some(p) => write!(f, "point list, point {p} (line {line}, column {column}): {message}"),
+                None => write!(f, "point list (line {line}, column {column}): {message}"),
+            },
+            InputError::NonFinite {
+                point,
+                coordinate,
+                token,
+            } => write!(
+                f,
+                "point list, point {point}: the {coordinate} coordinate is `{token}`, not a finite number"
+            ),
+            InputError::Contour(e) => write!(f, "not a usable contour: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}
+
+impl From<ContourError> for InputError {
+    fn from(e: ContourError) -> Self {
+        InputError::Contour(e)
+    }
+}

@@ -1,0 +1,422 @@
+//! Morph outputs: animated SVG, one SVG per frame, the HTML preview and JSON frames. Pure
+//! functions of their inputs: the same frames give the same bytes.
+
+use shapemorph::kurbo::{Point, Rect};
+
+use crate::number::{fmt_num, polygon_d, push_num, xml_escape};
+
+/// Formatting options shared by every writer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WriteOptions {
+    /// Decimals kept in coordinates (default 3).
+    pub precision: u8,
+    /// Seconds for one pass from the source to the target in the animated SVG and the preview's
+    /// play button (default 2; the animation then plays back, so a loop takes twice as long).
+    pub duration: f64,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions {
+            precision: 3,
+            duration: 2.0,
+        }
+    }
+}
+
+/// One in-between shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Time in `[0, 1]`: 0 is the source, 1 the target.
+    pub t: f64,
+    /// The polygon (or polyline) of the frame, in the source's user space.
+    pub points: Vec<Point>,
+}
+
+/// The frames of a morph.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frames {
+    /// Whether every frame is a closed polygon (an open polyline otherwise).
+    pub closed: bool,
+    /// The frames, by increasing `t`.
+    pub frames: Vec<Frame>,
+}
+
+impl Frames {
+    /// `count` frames at evenly spaced `t` from 0 to 1 (`count` at least 2; a smaller
+    /// count gives the two ends), each made by `frame(t)`.
+    pub fn uniform(count: usize, closed: bool, mut frame: impl FnMut(f64) -> Vec<Point>) -> Frames {
+        let count = count.max(2);
+        let frames = (0..count)
+            .map(|k| {
+                let t = if k + 1 == count {
+                    1.0
+                } else {
+                    k as f64 / (count - 1) as f64
+                };
+                Frame {
+                    t,
+                    points: frame(t),
+                }
+            })
+            .collect();
+        Frames { closed, frames }
+    }
+
+    /// Whether every coordinate of every frame is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.frames
+            .iter()
+            .all(|f| f.t.is_finite() && f.points.iter().all(|p| p.is_finite()))
+    }
+
+    /// The bounding box of all frames (`None` when there is no point).
+    #[must_use]
+    pub fn bounds(&self) -> Option<Rect> {
+        bounds(self.frames.iter().flat_map(|f| f.points.iter().copied()))
+    }
+
+    fn d(&self, k: usize, precision: u8) -> String {
+        polygon_d(&self.frames[k].points, self.closed, precision)
+    }
+}
+
+/// Bounding box of some points.
+pub(crate) fn bounds(points: impl Iterator<Item = Point>) -> Option<Rect> {
+    let mut r: Option<Rect> = None;
+    for p in points {
+        r = Some(match r {
+            None => Rect::from_points(p, p),
+            Some(r) => r.union_pt(p),
+        });
+    }
+    r
+}
+
+/// The view box around `r` with a margin of 5% of its larger side (at least 1 unit), and a
+/// stroke width that reads well at that size.
+pub(crate) struct View {
+    pub x: f64,
+    pub y: f64,
+    pub w: f64,
+    pub h: f64,
+    pub stroke: f64,
+}
+
+impl View {
+    pub(crate) fn around(r: Option<Rect>) -> View {
+        let r = r.unwrap_or(Rect::new(0.0, 0.0, 1.0, 1.0));
+        let size = r.width().max(r.height());
+        let margin = (size * 0.05).max(1.0);
+        View {
+            x: r.x0 - margin,
+            y: r.y0 - margin,
+            w: r.width() + 2.0 * margin,
+            h: r.height() + 2.0 * margin,
+            stroke: (size / 200.0).max(0.25),
+        }
+    }
+
+    fn attrs(&self, precision: u8) -> String {
+        // Round the box outwards so that it still covers every frame after rounding.
+        let scale = 10f64.powi(i32::from(precision));
+        let x = (self.x * scale).floor() / scale;
+        let y = (self.y * scale).floor() / scale;
+        let w = ((self.x + self.w) * scale).ceil() / scale - x;
+        let h = ((self.y + self.h) * scale).ceil() / scale - y;
+        let mut s = String::from("viewBox=\"");
+        for (i, v) in [x, y, w, h].into_iter().enumerate() {
+            if i > 0 {
+                s.push(' ');
+            }
+            push_num(&mut s, v, precision);
+        }
+        s.push_str("\" width=\"");
+        s.push_str(&fmt_num(w.ceil(), 0));
+        s.push_str("\" height=\"");
+        s.push_str(&fmt_num(h.ceil(), 0));
+        s.push('"');
+        s
+    }
+}
+
+fn path_style(closed: bool, stroke: f64, precision: u8) -> String {
+    let fill = if closed {
+        "fill=\"#4f7cc9\" fill-opacity=\"0.85\""
+    } else {
+        "fill=\"none\""
+    };
+    format!(
+        "{fill} stroke=\"#1d3557\" stroke-width=\"{}\" stroke-linejoin=\"round\"",
+        fmt_num(stroke, precision.max(2))
+    )
+}
+
+const SVG_HEAD: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+
+/// An animated SVG: one path whose `d` runs through every frame and back (SMIL `<animate>`
+/// with the frames as `values`), repeating forever. Plays in any current browser.
+#[must_use]
+pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
+    let view = View::around(frames.bounds());
+    let p = opts.precision;
+    let n = frames.frames.len();
+    let mut values = String::new();
+    let order = (0..n).chain((0..n.saturating_sub(1)).rev());
+    for (i, k) in order.enumerate() {
+        if i > 0 {
+            values.push(';');
+        }
+        values.push_str(&frames.d(k, p));
+    }
+    let first = if n > 0 { frames.d(0, p) } else { String::new() };
+    let dur = if n > 1 {
+        2.0 * opts.duration
+    } else {
+        opts.duration
+    };
+    format!(
+        "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {view}>\n<title>shapemorph: {n} frames, source to target and back</title>\n<path {style} d=\"{first}\">\n<animate attributeName=\"d\" dur=\"{dur}s\" repeatCount=\"indefinite\" calcMode=\"linear\" values=\"{values}\"/>\n</path>\n</svg>\n",
+        view = view.attrs(p),
+        style = path_style(frames.closed, view.stroke, p),
+        dur = fmt_num(dur.max(0.001), 3),
+    )
+}
+
+/// One static SVG per frame, all with the same view box (so that they line up).
+#[must_use]
+pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
+    let view = View::around(frames.bounds());
+    let p = opts.precision;
+    let attrs = view.attrs(p);
+    let style = path_style(frames.closed, view.stroke, p);
+    (0..frames.frames.len())
+        .map(|k| {
+            format!(
+                "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {attrs}>\n<title>shapemorph: frame {k} of {n}, t = {t}</title>\n<path {style} d=\"{d}\"/>\n</svg>\n",
+                n = frames.frames.len(),
+                t = fmt_num(frames.frames[k].t, p.max(6)),
+                d = frames.d(k, p),
+            )
+        })
+        .collect()
+}
+
+/// The JSON frames: `{"frames": [{"t": f64, "contours": [[[x, y], ...]]}, ...]}`, one frame a
+/// line.
+#[must_use]
+pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
+    let p = opts.precision;
+    let mut out = String::from("{\"frames\": [\n");
+    for (k, f) in frames.frames.iter().enumerate() {
+        out.push_str("{\"t\": ");
+        push_num(&mut out, f.t, p.max(6));
+        out.push_str(", \"contours\": [[");
+        for (i, q) in f.points.iter().enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            out.push('[');
+            push_num(&mut out, q.x, p);
+            out.push_str(", ");
+            push_num(&mut out, q.y, p);
+            out.push(']');
+        }
+        out.push_str("]]}");
+        if k + 1 < frames.frames.len() {
+            out.push(',');
+        }
+        out.push('\n');
+    }
+    out.push_str("]}\n");
+    out
+}
+
+/// A self-contained HTML page: the morph as an inline SVG, a slider over the frames and a
+/// play button (back and forth). No external resources. The address may pick the first frame
+/// shown: `page.html?t=0.7` or `page.html#t=0.7` shows the frame nearest `t = 0.7`, as if the
+/// slider had been moved there.
+#[must_use]
+pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String {
+    let view = View::around(frames.bounds());
+    let p = opts.precision;
+    let n = frames.frames.len();
+    let mut data = String::from("{\"frames\": [\n");
+    for k in 0..n {
+        data.push_str("{\"t\": ");
+        push_num(&mut data, frames.frames[k].t, p.max(6));
+        data.push_str(", \"d\": \"");
+        data.push_str(&frames.d(k, p));
+        data.push_str("\"}");
+        if k + 1 < n {
+            data.push(',');
+        }
+        data.push('\n');
+    }
+    data.push_str("]}");
+    let first = if n > 0 { frames.d(0, p) } else { String::new() };
+    let step_ms = if n > 1 {
+        (opts.duration * 1000.0 / (n - 1) as f64).round().max(1.0)
+    } else {
+        100.0
+    };
+    let title = xml_escape(title);
+    format!(
+        r##"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<style>
+body {{ font-family: sans-serif; margin: 1em; color: #222; }}
+svg {{ display: block; max-width: 100%; height: auto; border: 1px solid #ccc; background: #fff; }}
+.controls {{ display: flex; gap: 1em; align-items: center; margin-top: 0.5em; }}
+#slider {{ flex: 1; max-width: 40em; }}
+</style>
+</head>
+<body>
+<h1 style="font-size: 1.1em">{title}</h1>
+<svg id="view" xmlns="http://www.w3.org/2000/svg" {view}>
+<path id="shape" {style} d="{first}"/>
+</svg>
+<div class="controls">
+<button id="play" type="button">Play</button>
+<input id="slider" type="range" min="0" max="{max}" step="1" value="0" aria-label="frame">
+<output id="t" for="slider">t = 0.000</output>
+</div>
+<script type="application/json" id="frames">{data}</script>
+<script>
+(function () {{
+  "use strict";
+  var frames = JSON.parse(document.getElementById("frames").textContent).frames;
+  var path = document.getElementById("shape");
+  var slider = document.getElementById("slider");
+  var out = document.getElementById("t");
+  var button = document.getElementById("play");
+  function show(i) {{
+    i = Math.max(0, Math.min(frames.length - 1, Math.round(i)));
+    slider.value = String(i);
+    path.setAttribute("d", frames[i].d);
+    path.setAttribute("data-frame", String(i));
+    out.textContent = "t = " + frames[i].t.toFixed(3);
+  }}
+  slider.addEventListener("input", function () {{ show(Number(slider.value)); }});
+  var timer = null;
+  var dir = 1;
+  function step() {{
+    var i = Number(slider.value) + dir;
+    if (i < 0 || i >= frames.length) {{ dir = -dir; i = Number(slider.value) + dir; }}
+    show(i);
+  }}
+  button.addEventListener("click", function () {{
+    if (timer === null) {{ timer = setInterval(step, {step_ms}); button.textContent = "Pause"; }}
+    else {{ clearInterval(timer); timer = null; button.textContent = "Play"; }}
+  }});
+  // page.html?t=0.7 or #t=0.7: start at the frame nearest that t, through the slider.
+  var m = /[?#&]t=([0-9.eE+-]+)/.exec(window.location.search + window.location.hash);
+  var start = 0;
+  if (m && isFinite(parseFloat(m[1]))) {{
+    var t = parseFloat(m[1]);
+    for (var k = 1; k < frames.length; k++) {{
+      if (Math.abs(frames[k].t - t) < Math.abs(frames[start].t - t)) {{ start = k; }}
+    }}
+  }}
+  slider.value = String(start);
+  slider.dispatchEvent(new Event("input"));
+}})();
+</script>
+</body>
+</html>
+"##,
+        view = view.attrs(p),
+        style = path_style(frames.closed, view.stroke, p),
+        max = n.saturating_sub(1),
+        step_ms = fmt_num(step_ms, 0),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_frames() -> Frames {
+        Frames::uniform(3, true, |t| {
+            let s = 1.0 + t;
+            vec![
+                Point::new(0.0, 0.0),
+                Point::new(s, 0.0),
+                Point::new(s, s),
+                Point::new(0.0, s),
+            ]
+        })
+    }
+
+    #[test]
+    fn uniform_times() {
+        let f = square_frames();
+        let t: Vec<f64> = f.frames.iter().map(|f| f.t).collect();
+        assert_eq!(t, vec![0.0, 0.5, 1.0]);
+        assert!(f.is_finite());
+    }
+
+    #[test]
+    fn animated_values_go_forward_then_back() {
+        let s = animated_svg(&square_frames(), &WriteOptions::default());
+        let values = s
+            .split("values=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        let v: Vec<&str> = values.split(';').collect();
+        assert_eq!(v.len(), 5);
+        assert_eq!(v[0], "M0 0 L1 0 L1 1 L0 1 Z");
+        assert_eq!(v[2], "M0 0 L2 0 L2 2 L0 2 Z");
+        assert_eq!(v[0], v[4]);
+        assert_eq!(v[1], v[3]);
+        assert!(s.contains("repeatCount=\"indefinite\""));
+        assert!(s.contains("dur=\"4s\""));
+        // View box: bounds [0, 2] with a margin of max(0.1, 1) = 1.
+        assert!(s.contains("viewBox=\"-1 -1 4 4\""), "{s}");
+    }
+
+    #[test]
+    fn frames_json_shape() {
+        let j = frames_json(&square_frames(), &WriteOptions::default());
+        assert!(j.starts_with(
+            "{\"frames\": [\n{\"t\": 0, \"contours\": [[[0, 0], [1, 0], [1, 1], [0, 1]]]},\n"
+        ));
+        let v: serde_json::Value = serde_json::from_str(&j).unwrap();
+        assert_eq!(v["frames"].as_array().unwrap().len(), 3);
+        assert_eq!(v["frames"][1]["t"], 0.5);
+        assert_eq!(v["frames"][2]["contours"][0][2][0], 2.0);
+    }
+
+    #[test]
+    fn html_is_self_contained() {
+        let h = html_preview(&square_frames(), "a <b>", &WriteOptions::default());
+        assert!(!h.contains("src="));
+        assert!(!h.contains("href="));
+        assert!(h.contains("<title>a &lt;b&gt;</title>"));
+        assert!(h.contains("type=\"range\" min=\"0\" max=\"2\""));
+        let data = h
+            .split("<script type=\"application/json\" id=\"frames\">")
+            .nth(1)
+            .unwrap();
+        let data = data.split("</script>").next().unwrap();
+        let v: serde_json::Value = serde_json::from_str(data).unwrap();
+        assert_eq!(v["frames"][2]["d"], "M0 0 L2 0 L2 2 L0 2 Z");
+    }
+
+    #[test]
+    fn frame_files_share_a_view_box() {
+        let f = frame_svgs(&square_frames(), &WriteOptions::default());
+        assert_eq!(f.len(), 3);
+        for s in &f {
+            assert!(s.contains("viewBox=\"-1 -1 4 4\""));
+        }
+        assert!(f[1].contains("d=\"M0 0 L1.5 0 L1.5 1.5 L0 1.5 Z\""));
+    }
+}

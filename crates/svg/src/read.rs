@@ -1,0 +1,622 @@
+//! Reading shapes: SVG files through usvg, and JSON point lists.
+
+use shapemorph::kurbo::{self, BezPath, PathEl, Point, Shape as _};
+use shapemorph::{polygon_path, Contour};
+use usvg::tiny_skia_path::PathSegment;
+
+use crate::error::InputError;
+
+/// Accuracy of subpath perimeters, in input units (only used to rank open subpaths).
+const LENGTH_ACCURACY: f64 = 1e-6;
+
+/// What kind of file an input is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputKind {
+    /// An SVG document.
+    Svg,
+    /// A JSON point list `[[x, y], ...]`.
+    PointList,
+}
+
+/// One subpath found in an input, as a summary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Subpath {
+    /// Index among the file's subpaths, in document order, from 0.
+    pub index: usize,
+    /// Whether it is closed (a `Z`, or a filled shape, which SVG closes implicitly).
+    pub closed: bool,
+    /// Unsigned enclosed area in user units (0 for open subpaths).
+    pub area: f64,
+    /// Length in user units.
+    pub length: f64,
+}
+
+/// A shape read from a file: the one outline that will be morphed, in the file's user space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape {
+    /// The outline, with transforms applied (y-down as in the file).
+    pub path: BezPath,
+    /// Whether the outline is closed.
+    pub closed: bool,
+    /// The point list it came from, for point-list inputs.
+    pub points: Option<Vec<Point>>,
+    /// Summary of the outline that was taken.
+    pub taken: Subpath,
+    /// Subpaths that were left out (every subpath but the taken one), in document order.
+    pub left_out: Vec<Subpath>,
+}
+
+impl Shape {
+    /// The outline as a validated contour.
+    pub fn contour(&self) -> Result<Contour, InputError> {
+        let c = match &self.points {
+            Some(p) => Contour::from_points(p, self.closed)?,
+            None => Contour::from_bezpath_as(&self.path, self.closed)?,
+        };
+        Ok(c)
+    }
+
+    /// How many subpaths the input had in all.
+    #[must_use]
+    pub fn subpath_count(&self) -> usize {
+        self.left_out.len() + 1
+    }
+
+    /// A one-line note on what was left out, e.g. `left out 2 of 3 subpaths (areas 12.5,
+    /// 3.25)`, or `None` when the input had one subpath.
+    #[must_use]
+    pub fn left_out_note(&self) -> Option<String> {
+        if self.left_out.is_empty() {
+            return None;
+        }
+        let what: Vec<String> = self
+            .left_out
+            .iter()
+            .map(|s| {
+                if s.closed {
+                    format!("#{} area {}", s.index, crate::number::fmt_num(s.area, 3))
+                } else {
+                    format!(
+                        "#{} open, length {}",
+                        s.index,
+                        crate::number::fmt_num(s.length, 3)
+                    )
+                }
+            })
+            .collect();
+        Some(format!(
+            "left out {} of {} subpaths ({}); took #{} ({}, {} {})",
+            self.left_out.len(),
+            self.subpath_count(),
+            what.join(", "),
+            self.taken.index,
+            if self.taken.closed { "closed" } else { "open" },
+            if self.taken.closed { "area" } else { "length" },
+            crate::number::fmt_num(
+                if self.taken.closed {
+                    self.taken.area
+                } else {
+                    self.taken.length
+                },
+                3
+            ),
+        ))
+    }
+}
+
+/// Guesses the kind of a file from its first non-blank character: `<` for SVG, `[` for a
+/// point list.
+#[must_use]
+pub fn sniff(data: &[u8]) -> Option<InputKind> {
+    let data = data.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(data);
+    match data.iter().find(|b| !b.is_ascii_whitespace()) {
+        Some(b'<') => Some(InputKind::Svg),
+        Some(b'[') => Some(InputKind::PointList),
+        _ => None,
+    }
+}
+
+/// Reads a shape of the given kind (or the sniffed one when `kind` is `None`). `open` makes a
+/// point list an open polyline; it does not affect SVG input.
+pub fn read_shape(data: &[u8], kind: Option<InputKind>, open: bool) -> Result<Shape, InputError> {
+    match kind.or_else(|| sniff(data)) {
+        Some(InputKind::Svg) => read_svg(data),
+        Some(InputKind::PointList) => {
+            let text = utf8(data)?;
+            read_point_list(text, !open)
+        }
+        None => Err(InputError::UnknownFormat),
+    }
+}
+
+fn utf8(data: &[u8]) -> Result<&str, InputError> {
+    std::str::from_utf8(data).map_err(|e| InputError::NotUtf8 {
+        offset: e.valid_up_to(),
+    })
+}
+
+/// Reads an SVG document with usvg (CSS, `use`, transforms and basic shapes resolved; arcs
+/// become curves) and takes its outer outline: the closed subpath with the largest area, or
+/// when none is closed the longest open one. Coordinates are in the root's user space (the
+/// `viewBox` coordinates), y-down as in the file.
+pub fn read_svg(data: &[u8]) -> Result<Shape, InputError> {
+    let text = utf8(data)?;
+    let opts = usvg::Options::default();
+    let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
+    let to_user = viewport_to_user(text, tree.size());
+    let mut subpaths: Vec<(BezPath, bool)> = Vec::new();
+    collect_group(tree.root(), &to_user, &mut subpaths);
+    choose(subpaths)
+}
+
+fn choose(subpaths: Vec<(BezPath, bool)>) -> Result<Shape, InputError> {
+    let infos: Vec<Subpath> = subpaths
+        .iter()
+        .enumerate()
+        .map(|(index, (p, closed))| Subpath {
+            index,
+            closed: *closed,
+            area: if *closed { closed_area(p).abs() } else { 0.0 },
+            length: p.perimeter(LENGTH_ACCURACY),
+        })
+        .collect();
+    // The largest closed area wins; without closed subpaths the longest open one. Ties: the
+    // earlier subpath.
+    let mut best: Option<usize> = None;
+    for (i, s) in infos.iter().enumerate() {
+        let better = match best {
+            None => true,
+            Some(b) => {
+                let cur = &infos[b];
+                match (s.closed, cur.closed) {
+                    (true, false) => true,
+                    (false, true) => false,
+                    (true, true) => s.area > cur.area,
+                    (false, false) => s.length > cur.length,
+                }
+            }
+        };
+        if better {
+            best = Some(i);
+        }
+    }
+    let Some(b) = best else {
+        return Err(InputError::NoShape);
+    };
+    let (path, closed) = subpaths[b].clone();
+    let taken = infos[b].clone();
+    let left_out = infos.into_iter().filter(|s| s.index != b).collect();
+    Ok(Shape {
+        path,
+        closed,
+        points: None,
+        taken,
+        left_out,
+    })
+}
+
+/// Signed area of a subpath, closing it with a line when its end is not its start.
+fn closed_area(p: &BezPath) -> f64 {
+    let mut q = p.clone();
+    if !matches!(q.elements().last(), Some(PathEl::ClosePath)) {
+        q.close_path();
+    }
+    q.area()
+}
+
+/// An affine map `[a, b, c, d, e, f]`: `x' = a x + c y + e`, `y' = b x + d y + f`.
+type Affine = kurbo::Affine;
+
+fn collect_group(g: &usvg::Group, to_user: &Affine, out: &mut Vec<(BezPath, bool)>) {
+    for node in g.children() {
+        match node {
+            usvg::Node::Group(child) => collect_group(child, to_user, out),
+            usvg::Node::Path(p) => {
+                if !p.is_visible() {
+                    continue;
+                }
+                let ts = p.abs_transform();
+                let m = *to_user
+                    * Affine::new([
+                        clean(ts.sx),
+                        clean(ts.ky),
+                        clean(ts.kx),
+                        clean(ts.sy),
+                        clean(ts.tx),
+                        clean(ts.ty),
+                    ]);
+                let filled = p.fill().is_some();
+                split_subpaths(p.data(), m, filled, out);
+            }
+            // Images and text carry no outline.
+            _ => {}
+        }
+    }
+}
+
+/// An f32 as the f64 with the same shortest decimal form (`0.1f32` becomes `0.1`), so that
+/// coordinates written as decimals in the file come back as written.
+fn clean(x: f32) -> f64 {
+    x.to_string().parse::<f64>().unwrap_or(f64::from(x))
+}
+
+fn pt(p: usvg::tiny_skia_path::Point, m: Affine) -> Point {
+    let q = Point::new(clean(p.x), clean(p.y));
+    if m == Affine::IDENTITY {
+        q
+    } else {
+        m * q
+    }
+}
+
+fn split_subpaths(
+    data: &usvg::tiny_skia_path::Path,
+    m: Affine,
+    filled: bool,
+    out: &mut Vec<(BezPath, bool)>,
+) {
+    let mut cur = BezPath::new();
+    let mut drawn = false;
+    let mut flush = |cur: &mut BezPath, drawn: &mut bool, closed: bool| {
+        if *drawn {
+            let mut p = std::mem::take(cur);
+            let closed = closed || filled;
+            if closed && !matches!(p.elements().last(), Some(PathEl::ClosePath)) {
+                p.close_path();
+            }
+            out.push((p, closed));
+        } else {
+            cur.truncate(0);
+        }
+        *drawn = false;
+    };
+    for seg in data.segments() {
+        match seg {
+            PathSegment::MoveTo(p) => {
+                flush(&mut cur, &mut drawn, false);
+                cur.move_to(pt(p, m));
+            }
+            PathSegment::LineTo(p) => {
+                cur.line_to(pt(p, m));
+                drawn = true;
+            }
+            PathSegment::QuadTo(a, b) => {
+                cur.quad_to(pt(a, m), pt(b, m));
+                drawn = true;
+            }
+            PathSegment::CubicTo(a, b, c) => {
+                cur.curve_to(pt(a, m), pt(b, m), pt(c, m));
+                drawn = true;
+            }
+            PathSegment::Close => {
+                cur.close_path();
+                flush(&mut cur, &mut drawn, true);
+            }
+        }
+    }
+    flush(&mut cur, &mut drawn, false);
+}
+
+/// The inverse of the root `viewBox` mapping usvg applies (viewport pixels to the root's
+/// user space), so that points come back in the coordinates the file was written in.
+fn viewport_to_user(text: &str, size: usvg::Size) -> Affine {
+    let Some((vb, align, slice)) = root_view_box(text) else {
+        return Affine::IDENTITY;
+    };
+    let (w, h) = (f64::from(size.width()), f64::from(size.height()));
+    let (sx, sy) = (w / vb[2], h / vb[3]);
+    let (sx, sy) = match align {
+        None => (sx, sy),
+        Some(_) => {
+            let s = if slice { sx.max(sy) } else { sx.min(sy) };
+            (s, s)
+        }
+    };
+    let x = -vb[0] * sx;
+    let y = -vb[1] * sy;
+    let rw = w - vb[2] * sx;
+    let rh = h - vb[3] * sy;
+    let (ax, ay) = align.unwrap_or((0, 0));
+    let tx = x + rw * f64::from(ax) / 2.0;
+    let ty = y + rh * f64::from(ay) / 2.0;
+    let forward = Affine::new([sx, 0.0, 0.0, sy, tx, ty]);
+    if forward.determinant().abs() > 0.0 && forward.is_finite() {
+        forward.inverse()
+    } else {
+        Affine::IDENTITY
+    }
+}
+
+/// A root `viewBox` `[x, y, w, h]`, its alignment (`None` for `preserveAspectRatio="none"`,
+/// else (0|1|2, 0|1|2) for min/mid/max) and whether it slices.
+type RootViewBox = ([f64; 4], Option<(u8, u8)>, bool);
+
+/// The root element's view box, when it has a valid one.
+fn root_view_box(text: &str) -> Option<RootViewBox> {
+    let opts = usvg::roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = usvg::roxmltree::Document::parse_with_options(text, opts).ok()?;
+    let root = doc.root_element();
+    let vb: Vec<f64> = root
+        .attribute("viewBox")?
+        .split(|c: char| c.is_ascii_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse::<f64>())
+        .collect::<Result<_, _>>()
+        .ok()?;
+    if vb.len() != 4 || !(vb[2] > 0.0 && vb[3] > 0.0) || vb.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let mut align = Some((1, 1));
+    let mut slice = false;
+    if let Some(par) = root.attribute("preserveAspectRatio") {
+        for tok in par.split_ascii_whitespace() {
+            match tok {
+                "none" => align = None,
+                "slice" => slice = true,
+                "meet" | "defer" => {}
+                t if t.len() == 8 => {
+                    let part = |s: &str| match s {
+                        "Min" => Some(0),
+                        "Mid" => Some(1),
+                        "Max" => Some(2),
+                        _ => None,
+                    };
+                    if let (Some(ax), Some(ay)) = (part(&t[1..4]), part(&t[5..8])) {
+                        align = Some((ax, ay));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Some(([vb[0], vb[1], vb[2], vb[3]], align, slice))
+}
+
+/// Reads a JSON point list `[[x, y], ...]`: a closed polygon when `closed`, else an open
+/// polyline. `NaN` and `Infinity` tokens (which JSON does not allow but some tools write) are
+/// reported as non-finite coordinates of their point.
+pub fn read_point_list(text: &str, closed: bool) -> Result<Shape, InputError> {
+    let points = PointParser::new(text).parse()?;
+    let path = polygon_path(&points, closed);
+    let length = path.perimeter(LENGTH_ACCURACY);
+    let area = if closed {
+        closed_area(&path).abs()
+    } else {
+        0.0
+    };
+    Ok(Shape {
+        path,
+        closed,
+        points: Some(points),
+        taken: Subpath {
+            index: 0,
+            closed,
+            area,
+            length,
+        },
+        left_out: Vec::new(),
+    })
+}
+
+struct PointParser<'a> {
+    text: &'a str,
+    pos: usize,
+}
+
+impl<'a> PointParser<'a> {
+    fn new(text: &'a str) -> Self {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        PointParser { text, pos: 0 }
+    }
+
+    fn line_col(&self, pos: usize) -> (usize, usize) {
+        let before = &self.text[..pos.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before
+            .rfind('\n')
+            .map_or(before.chars().count(), |k| before[k + 1..].chars().count())
+            + 1;
+        (line, column)
+    }
+
+    fn err(&self, point: Option<usize>, message: impl Into<String>) -> InputError {
+        let (line, column) = self.line_col(self.pos);
+        InputError::PointList {
+            point,
+            line,
+            column,
+            message: message.into(),
+        }
+    }
+
+    fn skip_ws(&mut self) {
+        let rest = &self.text[self.pos..];
+        let trimmed = rest.trim_start_matches([' ', '\t', '\n', '\r']);
+        self.pos += rest.len() - trimmed.len();
+    }
+
+    fn peek(&self) -> Option<char> {
+        self.text[self.pos..].chars().next()
+    }
+
+    /// A short description of what starts at the cursor, for messages.
+    fn found(&self) -> String {
+        match self.peek() {
+            None => "the end of the text".into(),
+            Some(_) => {
+                let tok: String = self.text[self.pos..]
+                    .chars()
+                    .take(12)
+                    .take_while(|c| *c != '\n')
+                    .collect();
+                format!("`{tok}`")
+            }
+        }
+    }
+
+    fn parse(mut self) -> Result<Vec<Point>, InputError> {
+        self.skip_ws();
+        if self.peek() != Some('[') {
+            return Err(self.err(
+                None,
+                format!(
+                    "expected a JSON array of points `[[x, y], ...]`, found {}",
+                    self.found()
+                ),
+            ));
+        }
+        self.pos += 1;
+        let mut points = Vec::new();
+        self.skip_ws();
+        if self.peek() == Some(']') {
+            self.pos += 1;
+        } else {
+            loop {
+                self.skip_ws();
+                let index = points.len();
+                points.push(self.point(index)?);
+                self.skip_ws();
+                match self.peek() {
+                    Some(',') => self.pos += 1,
+                    Some(']') => {
+                        self.pos += 1;
+                        break;
+                    }
+                    _ => {
+                        return Err(self.err(
+                            Some(index),
+                            format!(
+                                "expected `,` or `]` after the point, found {}",
+                                self.found()
+                            ),
+                        ))
+                    }
+                }
+            }
+        }
+        self.skip_ws();
+        if self.pos < self.text.len() {
+            return Err(self.err(
+                None,
+                format!("unexpected text after the point list: {}", self.found()),
+            ));
+        }
+        if points.is_empty() {
+            return Err(InputError::Contour(shapemorph::ContourError::Empty));
+        }
+        Ok(points)
+    }
+
+    fn point(&mut self, index: usize) -> Result<Point, InputError> {
+        if self.peek() != Some('[') {
+            return Err(self.err(
+                Some(index),
+                format!("expected a point `[x, y]`, found {}", self.found()),
+            ));
+        }
+        self.pos += 1;
+        let mut coords: Vec<f64> = Vec::with_capacity(2);
+        self.skip_ws();
+        if self.peek() == Some(']') {
+            return Err(self.err(Some(index), "the point is empty; expected `[x, y]`"));
+        }
+        loop {
+            self.skip_ws();
+            let k = coords.len();
+            let coordinate = match k {
+                0 => "x",
+                1 => "y",
+                _ => "extra",
+            };
+            coords.push(self.number(index, coordinate)?);
+            self.skip_ws();
+            match self.peek() {
+                Some(',') => self.pos += 1,
+                Some(']') => {
+                    self.pos += 1;
+                    break;
+                }
+                _ => {
+                    return Err(self.err(
+                        Some(index),
+                        format!(
+                            "expected `,` or `]` inside the point, found {}",
+                            self.found()
+                        ),
+                    ))
+                }
+            }
+        }
+        if coords.len() != 2 {
+            return Err(self.err(
+                Some(index),
+                format!(
+                    "a point has 2 coordinates `[x, y]`, this one has {}",
+                    coords.len()
+                ),
+            ));
+        }
+        Ok(Point::new(coords[0], coords[1]))
+    }
+
+    fn number(&mut self, index: usize, coordinate: &'static str) -> Result<f64, InputError> {
+        let rest = &self.text[self.pos..];
+        let len = rest
+            .find(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '-' | '+' | '.')))
+            .unwrap_or(rest.len());
+        let tok = &rest[..len];
+        if tok.is_empty() {
+            return Err(self.err(
+                Some(index),
+                format!("expected a number for {coordinate}, found {}", self.found()),
+            ));
+        }
+        let bare = tok.trim_start_matches(['-', '+']);
+        if bare.eq_ignore_ascii_case("nan")
+            || bare.eq_ignore_ascii_case("infinity")
+            || bare.eq_ignore_ascii_case("inf")
+        {
+            return Err(InputError::NonFinite {
+                point: index,
+                coordinate: if coordinate == "extra" {
+                    "y"
+                } else {
+                    coordinate
+                },
+                token: tok.to_owned(),
+            });
+        }
+        // serde_json holds the exact JSON number grammar.
+        match serde_json::from_str::<f64>(tok) {
+            Ok(v) if v.is_finite() => {
+                self.pos += len;
+                Ok(v)
+            }
+            Ok(_) => Err(InputError::NonFinite {
+                point: index,
+                coordinate: if coordinate == "extra" {
+                    "y"
+                } else {
+                    coordinate
+                },
+                token: tok.to_owned(),
+            }),
+            Err(e) if e.to_string().contains("out of range") => Err(InputError::NonFinite {
+                point: index,
+                coordinate: if coordinate == "extra" {
+                    "y"
+                } else {
+                    coordinate
+                },
+                token: tok.to_owned(),
+            }),
+            Err(_) => Err(self.err(
+                Some(index),
+                format!("`{tok}` is not a number (for {coordinate})"),
+            )),
+        }
+    }
+}
