@@ -17,15 +17,18 @@
 //! the source with start `a` in `0..=min(C, m - 1)`: a path never discards more than `C`
 //! source features in a row, so one of `S_0 .. S_C` is always matched and every cyclic
 //! alignment is found from some such start. The answer is the global optimum; ties go to the
-//! lowest `a`, then the lowest `b`, then the earliest step in a fixed order (fewest discards,
-//! one-to-one before one-to-many, ascending `k`, ascending `l`). A later start is pruned as
+//! lowest `a`, then the lowest `b` (a later start replaces an earlier one only when cheaper by
+//! more than [`TIE_RELATIVE`] of the cost, since one alignment summed from two starts may
+//! differ by rounding), then the earliest step in a fixed order (fewest discards, one-to-one
+//! before one-to-many, ascending `k`, ascending `l`). A later start is pruned as
 //! soon as it cannot end strictly below the best cost so far, which never changes the answer.
 //!
 //! **Open contours.** The ends correspond (paper §3.5): a path runs from `(0, 0)` to
 //! `(m - 1, n - 1)` and its start node pays its own pair, `node(0, 0) = λ · SimCost(S_0, T_0)`,
 //! so the total is `λ · Σ SimCost(pairs) + Σ DisCost(discarded)`. It runs on the forward cost
 //! tables and on the tables of the reversed target (`S_0 ↔ T_{n-1}`, `S_{m-1} ↔ T_0`) and keeps
-//! the cheaper (ties: forward). Reported target indices are always in the target's own order.
+//! the cheaper (ties, within [`TIE_RELATIVE`]: forward). Reported target indices are always
+//! in the target's own order.
 //!
 //! With `λ = 0` a pair costs nothing, also when its `SimCost` is infinite (no `0 · ∞`).
 //! Infinite discard costs are fine: such features are never discarded while another path
@@ -163,7 +166,8 @@ impl SkipDp {
                 for (j, c) in cols.iter_mut().enumerate() {
                     *c = (b + j) % n;
                 }
-                if let Some(cost) = grid.run(prep, &rows, &cols, 0.0, best.map(|b| b.0)) {
+                if let Some(cost) = grid.run(prep, &rows, &cols, 0.0, best.map(|b| tie_bound(b.0)))
+                {
                     grid.trace(&mut path);
                     best_path.clear();
                     best_path.extend(path.iter().map(|&(i, j)| (rows[i], cols[j])));
@@ -224,7 +228,7 @@ fn open(
     let mut cost = fwd_cost;
     let mut is_reversed = false;
     if let Some((rt, rp)) = reversed {
-        if let Some(c) = grid.run(rp, &rows, &cols, start(rp), Some(fwd_cost)) {
+        if let Some(c) = grid.run(rp, &rows, &cols, start(rp), Some(tie_bound(fwd_cost))) {
             grid.trace(&mut path);
             pairs = path
                 .iter()
@@ -247,6 +251,19 @@ fn open(
             reversed: is_reversed,
         },
     )
+}
+
+/// Costs closer than this, relative to their size, are ties between starts or orientations:
+/// the same alignment summed from another start may differ by rounding.
+pub const TIE_RELATIVE: f64 = 1e-12;
+
+/// A later candidate must end strictly below this to replace the best cost `c`.
+fn tie_bound(c: f64) -> f64 {
+    if c.is_finite() {
+        c - TIE_RELATIVE * c.abs()
+    } else {
+        c
+    }
 }
 
 /// The matching, with every feature no pair names listed as discarded.
