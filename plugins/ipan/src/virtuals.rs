@@ -29,19 +29,36 @@ fn interior(c: &SampledContour, i: usize, j: usize) -> impl Iterator<Item = usiz
     (1..=count).map(move |k| (i + k) % n)
 }
 
-/// The interior sample of gap `i -> j` farthest from the chord, and its distance; ties go
-/// to the first along the gap (a rule that does not depend on where the contour starts).
+/// Two bumps of a gap whose deviations from the chord differ by less than this fraction of
+/// the largest are a tie. Sampled maxima are off the true ones by up to about 1e-4 of the
+/// perimeter at 256 samples, so without it a mirror-symmetric gap (the two lobes of a bean)
+/// would split at whichever lobe the samples happen to favour.
+const BUMP_TIE: f64 = 1e-3;
+
+/// The interior sample of gap `i -> j` farthest from the chord, and its distance: the first
+/// along the gap (a rule that does not depend on where the contour starts) of the local
+/// maxima of the distance that come within [`BUMP_TIE`] of the largest.
 fn farthest(c: &SampledContour, i: usize, j: usize) -> Option<(usize, f64)> {
     let pts = c.points();
     let (a, b) = (pts[i], pts[j]);
-    let mut best: Option<(usize, f64)> = None;
-    for k in interior(c, i, j) {
-        let d = segment_distance(pts[k], a, b);
-        if best.is_none_or(|(_, bd)| d > bd + TIE) {
-            best = Some((k, d));
-        }
+    let dev: Vec<(usize, f64)> = interior(c, i, j)
+        .map(|k| (k, segment_distance(pts[k], a, b)))
+        .collect();
+    let top = dev.iter().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max);
+    if dev.is_empty() {
+        return None;
     }
-    best
+    let floor = top - (BUMP_TIE * top).max(TIE);
+    // The chord's ends have deviation 0, so a maximum next to them is still a local one.
+    let m = dev.len();
+    (0..m)
+        .find(|&k| {
+            let d = dev[k].1;
+            let left = if k > 0 { dev[k - 1].1 } else { 0.0 };
+            let right = if k + 1 < m { dev[k + 1].1 } else { 0.0 };
+            d >= floor && d >= left && d >= right
+        })
+        .map(|k| dev[k])
 }
 
 /// Douglas-Peucker on gap `i -> j`: the samples it adds, in no particular order.
@@ -61,9 +78,8 @@ fn douglas_peucker(c: &SampledContour, i: usize, j: usize, tol: f64, out: &mut V
 /// The virtual features to add to `features` (sorted sample indices; on an open contour they
 /// include both ends), sorted.
 ///
-/// A closed contour with no feature is anchored at its sample farthest from its centroid
-/// (ties: an inserted point, then the lowest index), one with a single feature also at the
-/// sample farthest from it; every gap between consecutive features then gets Douglas-Peucker
+/// A closed contour with no feature is anchored at the two inserted points farthest apart
+/// (see [`diameter`]), one with a single feature also at the sample farthest from it; every gap between consecutive features then gets Douglas-Peucker
 /// with tolerance `tol`. A closed contour left with fewer than `min_features` features has its
 /// longest gap (by arc length) split at the sample farthest from its chord, or at its arc
 /// midpoint when the gap is straight, until it has enough.
@@ -74,7 +90,6 @@ pub(crate) fn virtual_features(
     min_features: usize,
 ) -> Vec<usize> {
     let n = c.len();
-    let pts = c.points();
     let mut added = Vec::new();
     if !c.is_closed() {
         for w in features.windows(2) {
@@ -85,16 +100,12 @@ pub(crate) fn virtual_features(
     }
     let mut anchors = features.to_vec();
     if anchors.is_empty() {
-        let centre = c.moments().range(0.0, c.polyline_len()).mean();
-        let smp = c.samples();
-        let dist: Vec<f64> = pts.iter().map(|p| p.distance(centre)).collect();
-        let far = dist.iter().copied().fold(0.0, f64::max);
-        let first = (0..n)
-            .filter(|&k| dist[k] >= far - TIE)
-            .min_by_key(|&k| (!smp[k].kind.is_inserted(), k))
-            .unwrap_or(0);
-        anchors.push(first);
-        added.push(first);
+        for k in diameter(c) {
+            anchors.push(k);
+            added.push(k);
+        }
+        anchors.sort_unstable();
+        anchors.dedup();
     }
     if anchors.len() == 1 {
         let a = anchors[0];
@@ -130,6 +141,59 @@ pub(crate) fn virtual_features(
     added.sort_unstable();
     added.dedup();
     added
+}
+
+/// Above this many inserted points the farthest pair is approximated in two linear passes.
+const EXACT_DIAMETER: usize = 2048;
+
+/// Two anchors for a closed contour without features: the two inserted points (polygon
+/// vertices, curve joins) farthest apart. Inserted points sit at the same place at every
+/// sampling density and start point, and the pair is symmetric, so a mirror-symmetric blob
+/// does not flip between two equally good anchors. Ties (a circle, a regular polygon) go to
+/// the lowest indices. With a single inserted point, it and the sample farthest from it.
+fn diameter(c: &SampledContour) -> Vec<usize> {
+    let pts = c.points();
+    let ins: Vec<usize> = (0..c.len())
+        .filter(|&k| c.samples()[k].kind.is_inserted())
+        .collect();
+    let far_from = |a: usize, among: &mut dyn Iterator<Item = usize>| {
+        let mut best: Option<(usize, f64)> = None;
+        for k in among {
+            let d = pts[k].distance(pts[a]);
+            if best.is_none_or(|(_, bd)| d > bd + TIE) {
+                best = Some((k, d));
+            }
+        }
+        best.map(|(k, _)| k)
+    };
+    match ins.len() {
+        0 => vec![0],
+        1 => {
+            let a = ins[0];
+            far_from(a, &mut (0..c.len()).filter(|&k| k != a)).map_or(vec![a], |b| vec![a, b])
+        }
+        m if m <= EXACT_DIAMETER => {
+            let mut best = (ins[0], ins[1], f64::NEG_INFINITY);
+            for (x, &i) in ins.iter().enumerate() {
+                for &j in &ins[x + 1..] {
+                    let d = pts[i].distance(pts[j]);
+                    if d > best.2 + TIE {
+                        best = (i, j, d);
+                    }
+                }
+            }
+            vec![best.0, best.1]
+        }
+        _ => {
+            let a = far_from(ins[0], &mut ins.iter().copied()).unwrap_or(ins[0]);
+            let b = far_from(a, &mut ins.iter().copied()).unwrap_or(a);
+            if a == b {
+                vec![a]
+            } else {
+                vec![a, b]
+            }
+        }
+    }
 }
 
 /// The sample that splits the longest gap between consecutive features of `all` (sorted, at

@@ -4,12 +4,16 @@ mod common;
 
 use common::*;
 use kurbo::{BezPath, Point};
-use shapemorph_core::{fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
+use shapemorph_core::{
+    fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams,
+};
 use shapemorph_ipan::Ipan;
 
 /// Indices of the inserted samples (polygon vertices here).
 fn vertex_indices(s: &SampledContour) -> Vec<usize> {
-    (0..s.len()).filter(|&k| s.samples()[k].kind.is_inserted()).collect()
+    (0..s.len())
+        .filter(|&k| s.samples()[k].kind.is_inserted())
+        .collect()
 }
 
 #[test]
@@ -22,7 +26,11 @@ fn square_gives_exactly_its_corners() {
             assert_eq!(x.kind, FeatureKind::Corner);
             // A right angle: sharpness π/2, a little less on the smoothed copy (the corner is
             // rounded over 2.5 sigma).
-            assert!(x.strength > 1.2 && x.strength <= std::f64::consts::FRAC_PI_2, "{}", x.strength);
+            assert!(
+                x.strength > 1.2 && x.strength <= std::f64::consts::FRAC_PI_2,
+                "{}",
+                x.strength
+            );
         }
     }
 }
@@ -63,10 +71,17 @@ fn rounded_rect_perimeter() -> f64 {
 fn rounded_rect_gives_three_corners_and_no_corner_on_the_round() {
     let (s, f) = detect(&fixtures::rounded_rect(), 512);
     let per = rounded_rect_perimeter();
-    let corners: Vec<f64> =
-        f.iter().filter(|x| x.kind == FeatureKind::Corner).map(|x| s.input_fraction(x.index)).collect();
+    let corners: Vec<f64> = f
+        .iter()
+        .filter(|x| x.kind == FeatureKind::Corner)
+        .map(|x| s.input_fraction(x.index))
+        .collect();
     // The three sharp corners (0,0), (100,0), (0,60), exactly at their vertices.
-    let want = [0.0, 100.0 / per, (200.0 + 15.0 * std::f64::consts::PI) / per];
+    let want = [
+        0.0,
+        100.0 / per,
+        (200.0 + 15.0 * std::f64::consts::PI) / per,
+    ];
     assert_eq!(corners.len(), 3, "{f:?}");
     for (a, b) in corners.iter().zip(want) {
         // (the perimeter is that of the cubic, 1e-5 off the quarter circle's)
@@ -79,17 +94,29 @@ fn rounded_rect_gives_three_corners_and_no_corner_on_the_round() {
     // still misses the arc by 30 (1 - cos 45°) = 8.8 units, and one point on the arc leaves
     // the chord to (100,0) or to (0,60) at least 8.6 units from the arc. Douglas-Peucker adds
     // exactly two, both on the arc.
-    let virt: Vec<Point> =
-        f.iter().filter(|x| x.kind == FeatureKind::Virtual).map(|x| s.input_point(x.index)).collect();
+    let virt: Vec<Point> = f
+        .iter()
+        .filter(|x| x.kind == FeatureKind::Virtual)
+        .map(|x| s.input_point(x.index))
+        .collect();
     assert_eq!(virt.len(), 2, "{f:?}");
     for p in &virt {
         let r = (*p - Point::new(70.0, 30.0)).hypot();
-        assert!((r - 30.0).abs() < 0.01 && p.x >= 70.0 && p.y >= 30.0, "{p:?} is not on the arc");
+        assert!(
+            (r - 30.0).abs() < 0.01 && p.x >= 70.0 && p.y >= 30.0,
+            "{p:?} is not on the arc"
+        );
     }
     // And a looser tolerance gives at most one there (the 3 corners plus one).
-    let loose = Ipan { virtual_tolerance: 0.05, ..Ipan::default() };
+    let loose = Ipan {
+        virtual_tolerance: 0.05,
+        ..Ipan::default()
+    };
     let f2 = loose.detect(&s).unwrap();
-    assert_eq!(f2.iter().filter(|x| x.kind == FeatureKind::Corner).count(), 3);
+    assert_eq!(
+        f2.iter().filter(|x| x.kind == FeatureKind::Corner).count(),
+        3
+    );
     assert!(f2.len() <= 4, "{f2:?}");
 }
 
@@ -104,7 +131,10 @@ fn circle_gets_evenly_spread_virtual_features() {
         let ideal = 1.0 / k as f64;
         for i in 0..k {
             let gap = (fr[(i + 1) % k] - fr[i]).rem_euclid(1.0);
-            assert!((gap - ideal).abs() <= 0.1 * ideal, "gap {gap} vs {ideal}: {fr:?}");
+            assert!(
+                (gap - ideal).abs() <= 0.1 * ideal,
+                "gap {gap} vs {ideal}: {fr:?}"
+            );
         }
         // The polygon through them approximates the circle within the tolerance:
         // r (1 - cos(π / k)) <= 0.02 * 2πr.
@@ -140,12 +170,19 @@ fn open_polyline_gives_ends_and_sharp_turns() {
     let dir = |deg: f64| kurbo::Vec2::new(deg.to_radians().cos(), deg.to_radians().sin());
     let bend = Point::new(100.0, 80.0) + 60.0 * dir(210.0);
     let last = bend + 50.0 * dir(220.0);
-    let pts = [Point::new(0.0, 0.0), Point::new(100.0, 0.0), Point::new(100.0, 80.0), bend, last];
+    let pts = [
+        Point::new(0.0, 0.0),
+        Point::new(100.0, 0.0),
+        Point::new(100.0, 80.0),
+        bend,
+        last,
+    ];
     let c = Contour::polyline(&pts).unwrap();
     let s = SampledContour::new(&c, &SamplingParams::default()).unwrap();
     let f = Ipan::default().detect(&s).unwrap();
     check_well_formed(&s, &f);
-    let got: Vec<(Point, FeatureKind)> = f.iter().map(|x| (s.input_point(x.index), x.kind)).collect();
+    let got: Vec<(Point, FeatureKind)> =
+        f.iter().map(|x| (s.input_point(x.index), x.kind)).collect();
     let want = [
         (pts[0], FeatureKind::Endpoint),
         (pts[1], FeatureKind::Corner),
@@ -157,8 +194,16 @@ fn open_polyline_gives_ends_and_sharp_turns() {
         assert!((*p - q).hypot() < 1e-9 && *k == l, "{got:?}");
     }
     // Without smoothing the result is the same (the ends stay put either way).
-    let raw = Ipan { smoothing: 0.0, ..Ipan::default() }.detect(&s).unwrap();
-    assert_eq!(raw.iter().map(|x| x.index).collect::<Vec<_>>(), f.iter().map(|x| x.index).collect::<Vec<_>>());
+    let raw = Ipan {
+        smoothing: 0.0,
+        ..Ipan::default()
+    }
+    .detect(&s)
+    .unwrap();
+    assert_eq!(
+        raw.iter().map(|x| x.index).collect::<Vec<_>>(),
+        f.iter().map(|x| x.index).collect::<Vec<_>>()
+    );
 }
 
 #[test]
@@ -201,7 +246,10 @@ fn polygon_through_features_is_within_tolerance_on_every_fixture() {
             let mut k = (a + 1) % n;
             while k != b {
                 let d = seg_dist(pts[k], pts[a], pts[b]);
-                assert!(d <= 0.02 + 1e-12, "{name}: sample {k} is {d} from the polygon");
+                assert!(
+                    d <= 0.02 + 1e-12,
+                    "{name}: sample {k} is {d} from the polygon"
+                );
                 k = (k + 1) % n;
             }
         }
@@ -211,10 +259,20 @@ fn polygon_through_features_is_within_tolerance_on_every_fixture() {
 
 #[test]
 fn triangle_gets_a_fourth_feature_mid_edge() {
-    let pts = [Point::new(0.0, 0.0), Point::new(100.0, 0.0), Point::new(30.0, 60.0)];
+    let pts = [
+        Point::new(0.0, 0.0),
+        Point::new(100.0, 0.0),
+        Point::new(30.0, 60.0),
+    ];
     let (s, f) = detect(&poly(&pts), 512);
-    assert_eq!(f.iter().filter(|x| x.kind == FeatureKind::Corner).count(), 3);
-    let v: Vec<&shapemorph_core::Feature> = f.iter().filter(|x| x.kind == FeatureKind::Virtual).collect();
+    assert_eq!(
+        f.iter().filter(|x| x.kind == FeatureKind::Corner).count(),
+        3
+    );
+    let v: Vec<&shapemorph_core::Feature> = f
+        .iter()
+        .filter(|x| x.kind == FeatureKind::Virtual)
+        .collect();
     assert_eq!(v.len(), 1, "{f:?}");
     // On the longest edge, (0,0)-(100,0), at its middle (within a sample spacing).
     let p = s.input_point(v[0].index);
@@ -253,7 +311,12 @@ fn zigzag_below_d_min_adds_no_feature() {
         let (path, a) = zigzag_square(amp);
         let (s, f) = detect(&path, 512);
         let got: Vec<Point> = f.iter().map(|x| s.input_point(x.index)).collect();
-        let want = [Point::new(0.0, 0.0), Point::new(100.0, 0.0), Point::new(100.0, 100.0), Point::new(0.0, 100.0)];
+        let want = [
+            Point::new(0.0, 0.0),
+            Point::new(100.0, 0.0),
+            Point::new(100.0, 100.0),
+            Point::new(0.0, 100.0),
+        ];
         assert_eq!(got.len(), 4, "amplitude {a}: {got:?} {f:?}");
         for (p, q) in got.iter().zip(want) {
             assert!((*p - q).hypot() < 1e-9, "amplitude {a}: {got:?}");
@@ -263,7 +326,12 @@ fn zigzag_below_d_min_adds_no_feature() {
     // The smoothing is what does it: on the raw samples the teeth are corners.
     let (path, _) = zigzag_square(0.005);
     let s = sampled(&path, 512);
-    let raw = Ipan { smoothing: 0.0, ..Ipan::default() }.detect(&s).unwrap();
+    let raw = Ipan {
+        smoothing: 0.0,
+        ..Ipan::default()
+    }
+    .detect(&s)
+    .unwrap();
     assert!(raw.len() > 4, "{raw:?}");
 }
 
@@ -272,23 +340,125 @@ fn bad_parameters_name_the_field() {
     let d = Ipan::default();
     assert!(d.validate().is_ok());
     let cases: Vec<(Ipan, &str)> = vec![
-        (Ipan { d_min: 0.0, ..d.clone() }, "d_min"),
-        (Ipan { d_min: -0.1, ..d.clone() }, "d_min"),
-        (Ipan { d_min: 0.02, ..d.clone() }, "d_min"),
-        (Ipan { d_min: 0.03, ..d.clone() }, "d_min"),
-        (Ipan { d_min: f64::NAN, ..d.clone() }, "d_min"),
-        (Ipan { d_max: 0.6, ..d.clone() }, "d_max"),
-        (Ipan { d_max: f64::INFINITY, ..d.clone() }, "d_max"),
-        (Ipan { d_max: 0.0, ..d.clone() }, "d_max"),
-        (Ipan { alpha_max: 0.0, ..d.clone() }, "alpha_max"),
-        (Ipan { alpha_max: 180.0, ..d.clone() }, "alpha_max"),
-        (Ipan { alpha_max: f64::NAN, ..d.clone() }, "alpha_max"),
-        (Ipan { smoothing: -0.001, ..d.clone() }, "smoothing"),
-        (Ipan { smoothing: 0.2, ..d.clone() }, "smoothing"),
-        (Ipan { smoothing: f64::NAN, ..d.clone() }, "smoothing"),
-        (Ipan { virtual_tolerance: 0.0, ..d.clone() }, "virtual_tolerance"),
-        (Ipan { virtual_tolerance: f64::INFINITY, ..d.clone() }, "virtual_tolerance"),
-        (Ipan { min_features: 2, ..d.clone() }, "min_features"),
+        (
+            Ipan {
+                d_min: 0.0,
+                ..d.clone()
+            },
+            "d_min",
+        ),
+        (
+            Ipan {
+                d_min: -0.1,
+                ..d.clone()
+            },
+            "d_min",
+        ),
+        (
+            Ipan {
+                d_min: 0.02,
+                ..d.clone()
+            },
+            "d_min",
+        ),
+        (
+            Ipan {
+                d_min: 0.03,
+                ..d.clone()
+            },
+            "d_min",
+        ),
+        (
+            Ipan {
+                d_min: f64::NAN,
+                ..d.clone()
+            },
+            "d_min",
+        ),
+        (
+            Ipan {
+                d_max: 0.6,
+                ..d.clone()
+            },
+            "d_max",
+        ),
+        (
+            Ipan {
+                d_max: f64::INFINITY,
+                ..d.clone()
+            },
+            "d_max",
+        ),
+        (
+            Ipan {
+                d_max: 0.0,
+                ..d.clone()
+            },
+            "d_max",
+        ),
+        (
+            Ipan {
+                alpha_max: 0.0,
+                ..d.clone()
+            },
+            "alpha_max",
+        ),
+        (
+            Ipan {
+                alpha_max: 180.0,
+                ..d.clone()
+            },
+            "alpha_max",
+        ),
+        (
+            Ipan {
+                alpha_max: f64::NAN,
+                ..d.clone()
+            },
+            "alpha_max",
+        ),
+        (
+            Ipan {
+                smoothing: -0.001,
+                ..d.clone()
+            },
+            "smoothing",
+        ),
+        (
+            Ipan {
+                smoothing: 0.2,
+                ..d.clone()
+            },
+            "smoothing",
+        ),
+        (
+            Ipan {
+                smoothing: f64::NAN,
+                ..d.clone()
+            },
+            "smoothing",
+        ),
+        (
+            Ipan {
+                virtual_tolerance: 0.0,
+                ..d.clone()
+            },
+            "virtual_tolerance",
+        ),
+        (
+            Ipan {
+                virtual_tolerance: f64::INFINITY,
+                ..d.clone()
+            },
+            "virtual_tolerance",
+        ),
+        (
+            Ipan {
+                min_features: 2,
+                ..d.clone()
+            },
+            "min_features",
+        ),
     ];
     let s = sampled(&poly(&fixtures::square(1.0)), 64);
     for (bad, field) in cases {
@@ -300,11 +470,26 @@ fn bad_parameters_name_the_field() {
     }
     // Edges of the allowed ranges are accepted.
     for ok in [
-        Ipan { smoothing: 0.0, ..d.clone() },
-        Ipan { smoothing: 0.1, ..d.clone() },
-        Ipan { d_max: 0.5, ..d.clone() },
-        Ipan { min_features: 3, ..d.clone() },
-        Ipan { alpha_max: 179.9, ..d.clone() },
+        Ipan {
+            smoothing: 0.0,
+            ..d.clone()
+        },
+        Ipan {
+            smoothing: 0.1,
+            ..d.clone()
+        },
+        Ipan {
+            d_max: 0.5,
+            ..d.clone()
+        },
+        Ipan {
+            min_features: 3,
+            ..d.clone()
+        },
+        Ipan {
+            alpha_max: 179.9,
+            ..d.clone()
+        },
     ] {
         assert!(ok.validate().is_ok(), "{ok:?}");
         assert!(ok.detect(&s).is_ok());
@@ -320,17 +505,36 @@ fn serde_defaults_and_unknown_fields() {
     assert_eq!(p.d_min, 0.01);
     assert!(serde_json::from_str::<Ipan>(r#"{"dmax": 0.03}"#).is_err());
     // Through the trait object, with its tag.
-    let b: Box<dyn FeatureDetector> = serde_json::from_str(r#"{"type": "ipan", "alpha_max": 120}"#).unwrap();
+    let b: Box<dyn FeatureDetector> =
+        serde_json::from_str(r#"{"type": "ipan", "alpha_max": 120}"#).unwrap();
     let s = sampled(&poly(&fixtures::square(1.0)), 64);
     assert_eq!(b.detect(&s).unwrap().len(), 4);
 }
 
 #[test]
 fn extreme_parameters_do_not_panic() {
-    let shapes = [poly(&fixtures::star(5, 50.0, 20.0)), fixtures::circle(10.0), fixtures::fish()];
+    let shapes = [
+        poly(&fixtures::star(5, 50.0, 20.0)),
+        fixtures::circle(10.0),
+        fixtures::fish(),
+    ];
     let params = [
-        Ipan { d_min: 1e-6, d_max: 0.5, alpha_max: 179.0, smoothing: 0.1, virtual_tolerance: 1e-6, min_features: 1000 },
-        Ipan { d_min: 0.49, d_max: 0.5, alpha_max: 1.0, smoothing: 0.0, virtual_tolerance: 1.0, min_features: 3 },
+        Ipan {
+            d_min: 1e-6,
+            d_max: 0.5,
+            alpha_max: 179.0,
+            smoothing: 0.1,
+            virtual_tolerance: 1e-6,
+            min_features: 1000,
+        },
+        Ipan {
+            d_min: 0.49,
+            d_max: 0.5,
+            alpha_max: 1.0,
+            smoothing: 0.0,
+            virtual_tolerance: 1.0,
+            min_features: 3,
+        },
     ];
     for path in &shapes {
         for p in &params {
@@ -341,7 +545,14 @@ fn extreme_parameters_do_not_panic() {
         }
     }
     // A polyline of two points: just its ends.
-    let s = SampledContour::new(&Contour::polyline(&[Point::ZERO, Point::new(1.0, 0.0)]).unwrap(), &SamplingParams { samples: 8 }).unwrap();
+    let s = SampledContour::new(
+        &Contour::polyline(&[Point::ZERO, Point::new(1.0, 0.0)]).unwrap(),
+        &SamplingParams { samples: 8 },
+    )
+    .unwrap();
     let f = Ipan::default().detect(&s).unwrap();
-    assert_eq!(f.iter().map(|x| x.index).collect::<Vec<_>>(), vec![0, s.len() - 1]);
+    assert_eq!(
+        f.iter().map(|x| x.index).collect::<Vec<_>>(),
+        vec![0, s.len() - 1]
+    );
 }

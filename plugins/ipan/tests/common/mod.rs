@@ -9,7 +9,11 @@ use shapemorph_ipan::Ipan;
 
 /// Samples a path with `samples` uniform samples (the defaults otherwise).
 pub fn sampled(path: &BezPath, samples: usize) -> SampledContour {
-    SampledContour::new(&Contour::from_bezpath(path).unwrap(), &SamplingParams { samples }).unwrap()
+    SampledContour::new(
+        &Contour::from_bezpath(path).unwrap(),
+        &SamplingParams { samples },
+    )
+    .unwrap()
 }
 
 /// The default detector's features.
@@ -37,7 +41,10 @@ pub fn check_well_formed(s: &SampledContour, f: &[Feature]) {
 
 /// Features as (input fraction, kind), sorted by fraction.
 pub fn fractions(s: &SampledContour, f: &[Feature]) -> Vec<(f64, FeatureKind)> {
-    let mut v: Vec<(f64, FeatureKind)> = f.iter().map(|x| (s.input_fraction(x.index), x.kind)).collect();
+    let mut v: Vec<(f64, FeatureKind)> = f
+        .iter()
+        .map(|x| (s.input_fraction(x.index), x.kind))
+        .collect();
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
     v
 }
@@ -60,13 +67,19 @@ pub fn match_sets(a: &[f64], b: &[f64], tol: f64, closed: bool) -> Result<(), St
     a.sort_by(f64::total_cmp);
     b.sort_by(f64::total_cmp);
     if a.len() != b.len() {
-        return Err(format!("{} vs {} features: {a:?} vs {b:?}", a.len(), b.len()));
+        return Err(format!(
+            "{} vs {} features: {a:?} vs {b:?}",
+            a.len(),
+            b.len()
+        ));
     }
     let n = a.len();
     let shifts = if closed { n } else { 1 };
     let dist = |x: f64, y: f64| if closed { cyc(x, y) } else { (x - y).abs() };
     for sh in 0..shifts {
-        let worst = (0..n).map(|i| dist(a[i], b[(i + sh) % n])).fold(0.0, f64::max);
+        let worst = (0..n)
+            .map(|i| dist(a[i], b[(i + sh) % n]))
+            .fold(0.0, f64::max);
         if worst <= tol {
             return Ok(());
         }
@@ -107,7 +120,10 @@ pub fn rotate_start(path: &BezPath, k: usize) -> (BezPath, f64) {
     let total: f64 = lens.iter().sum();
     let k = k % segs.len();
     let rotated: Vec<PathSeg> = segs[k..].iter().chain(&segs[..k]).copied().collect();
-    (from_segments(&rotated), lens[..k].iter().sum::<f64>() / total)
+    (
+        from_segments(&rotated),
+        lens[..k].iter().sum::<f64>() / total,
+    )
 }
 
 /// The same closed path traversed the other way (same start point).
@@ -119,7 +135,10 @@ pub fn reverse(path: &BezPath) -> BezPath {
 
 /// Every fixture as a closed path.
 pub fn shapes() -> Vec<(String, BezPath)> {
-    fixtures::all().into_iter().map(|(n, p)| (n.to_string(), p)).collect()
+    fixtures::all()
+        .into_iter()
+        .map(|(n, p)| (n.to_string(), p))
+        .collect()
 }
 
 /// A closed polygon path.
