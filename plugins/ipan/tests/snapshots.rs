@@ -32,29 +32,40 @@ fn fixture_features() {
     });
 }
 
-/// Detection time at 500, 2000 and 8000 vertices (a random star-shaped polygon of that many
-/// vertices, sampled with as many uniform samples): run with
+/// Detection time at 500, 2000 and 8000 vertices: the fish outline as a polygon of that many
+/// vertices (evenly spaced in its cubics' parameter), and a random star-shaped polygon (a
+/// jagged worst case), each sampled with as many uniform samples as it has vertices. Run with
 /// `cargo test --release -p shapemorph-ipan --test snapshots -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn timing() {
+    use kurbo::ParamCurve;
     use shapemorph_core::{fixtures, Contour, FeatureDetector, SampledContour, SamplingParams};
     let mut rng = fixtures::Lcg(1);
     for n in [500, 2000, 8000] {
-        let pts = fixtures::random_polygon(&mut rng, n, 100.0);
-        let c = Contour::polygon(&pts).unwrap();
-        let s = SampledContour::new(&c, &SamplingParams { samples: n }).unwrap();
-        let d = shapemorph_ipan::Ipan::default();
-        let t = std::time::Instant::now();
-        let reps = 5;
-        let mut count = 0;
-        for _ in 0..reps {
-            count = d.detect(&s).unwrap().len();
+        let segs: Vec<kurbo::PathSeg> = fixtures::fish().segments().collect();
+        let per = n / segs.len();
+        let fish: Vec<kurbo::Point> = segs
+            .iter()
+            .flat_map(|s| (0..per).map(move |k| s.eval(k as f64 / per as f64)))
+            .collect();
+        let star = fixtures::random_polygon(&mut rng, n, 100.0);
+        for (name, pts) in [("fish", fish), ("random", star)] {
+            let c = Contour::polygon(&pts).unwrap();
+            let s = SampledContour::new(&c, &SamplingParams { samples: n }).unwrap();
+            let d = shapemorph_ipan::Ipan::default();
+            let t = std::time::Instant::now();
+            let reps = 5;
+            let mut count = 0;
+            for _ in 0..reps {
+                count = d.detect(&s).unwrap().len();
+            }
+            println!(
+                "{name} {} vertices, {} samples: {:?} per detect, {count} features",
+                pts.len(),
+                s.len(),
+                t.elapsed() / reps
+            );
         }
-        println!(
-            "{n} vertices, {} samples: {:?} per detect, {count} features",
-            s.len(),
-            t.elapsed() / reps
-        );
     }
 }
