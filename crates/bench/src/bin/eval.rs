@@ -198,10 +198,20 @@ struct Condition {
     warp: f64,
 }
 
-const CONDITIONS: [Condition; 4] = [
+const CONDITIONS: [Condition; 6] = [
     Condition {
         name: "clean",
         noise: 0.0,
+        warp: 0.0,
+    },
+    Condition {
+        name: "noise 0.1%",
+        noise: 0.001,
+        warp: 0.0,
+    },
+    Condition {
+        name: "noise 0.3%",
+        noise: 0.003,
         warp: 0.0,
     },
     Condition {
@@ -313,7 +323,7 @@ fn accuracy(args: &Args) -> Res<()> {
         ("paper (ipan + covariance + skip-dp)", paper()),
         ("flubber-style baseline", flubber()),
     ];
-    let mut tallies = vec![[Tally::default(); 4]; methods.len()];
+    let mut tallies = vec![[Tally::default(); CONDITIONS.len()]; methods.len()];
     for (k, s) in shapes.iter().enumerate() {
         for (c, cond) in CONDITIONS.iter().enumerate() {
             let mut rng = Lcg(1000 + 17 * k as u64 + c as u64);
@@ -332,7 +342,7 @@ fn accuracy(args: &Args) -> Res<()> {
         md,
         "{} shapes (Kimia-99 and MPEG-7), each matched against a copy under a random rotation, scale \
          (0.5-2), translation, start point and resampling to 250-900 vertices; then the same with \
-         Gaussian normal noise of 0.5% and 1% of the perimeter, and with a smooth sine warp of 2% \
+         Gaussian normal noise (standard deviation 0.1%, 0.3%, 0.5% and 1% of the perimeter, on every vertex), and with a smooth sine warp of 2% \
          of the bounding-box diagonal. For every one-to-one feature pair, the error is the distance \
          between the source point's true image and its partner, over the target's perimeter.\n",
         shapes.len()
