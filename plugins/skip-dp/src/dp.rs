@@ -19,6 +19,9 @@ pub(crate) struct Prepared {
     between_s: Vec<f64>,
     /// The same for the target.
     between_t: Vec<f64>,
+    /// The largest finite cost (weighted similarity or discard), 0 if there is none: the
+    /// scale of the rounding errors in the tables.
+    pub scale: f64,
 }
 
 impl Prepared {
@@ -28,13 +31,20 @@ impl Prepared {
     pub(crate) fn new(tables: &CostTables, lambda: f64, k_max: usize) -> Prepared {
         let m = tables.discard_source.len();
         let n = tables.discard_target.len();
-        let weighted = tables
+        let weighted: Vec<f64> = tables
             .similarity
             .data
             .iter()
             .map(|&c| if lambda == 0.0 { 0.0 } else { lambda * c })
             .collect();
+        let scale = weighted
+            .iter()
+            .chain(&tables.discard_source)
+            .chain(&tables.discard_target)
+            .filter(|c| c.is_finite())
+            .fold(0.0, |a: f64, &c| a.max(c));
         Prepared {
+            scale,
             m,
             n,
             weighted,
@@ -108,13 +118,17 @@ impl Grid {
     ///
     /// `node(0, 0) = start`; `node(i, j) = min over steps of node(i - k, j - l) + δ` with
     /// `δ = Σ DisCost(skipped S) + Σ DisCost(skipped T) + λ SimCost(S_i, T_j)` (paper §3.5,
-    /// Equation 2). Ties keep the earliest step of [`step_order`].
+    /// Equation 2). Ties keep the earliest step of [`step_order`]; a later step must be
+    /// cheaper by more than `step_tolerance`, so that rounding noise in equal costs (a
+    /// symmetric shape against itself) cannot pick one-to-many detours over the diagonal. Each
+    /// node is then within `step_tolerance` of its exact minimum, the end within
+    /// `(m + n) · step_tolerance`.
     ///
-    /// With `bound = Some(b)` the run only matters if it ends strictly below `b`: a node at or
-    /// above `b` cannot lie on such a path (costs are not negative), so it is dropped, and once
-    /// `C + 1` consecutive rows are all dropped (every path visits one of any `C + 1`
-    /// consecutive rows) the run stops. Returns the end node's cost, or `None` when it is not
-    /// below `bound`. The pruning never changes a path that ends below `bound`.
+    /// With `bound = Some(b)` the run only matters if it ends strictly below `b`. Node values
+    /// only grow along a path (costs are not negative), and every path visits one of any
+    /// `C + 1` consecutive rows, so once `C + 1` consecutive rows hold no node below `b` the run
+    /// stops. Returns the end node's cost, or `None` when it is not below `bound`; the bound
+    /// never changes a run that ends below it.
     pub(crate) fn run(
         &mut self,
         prep: &Prepared,
@@ -122,6 +136,7 @@ impl Grid {
         cols: &[usize],
         start: f64,
         bound: Option<f64>,
+        step_tolerance: f64,
     ) -> Option<f64> {
         let (r, c) = (rows.len(), cols.len());
         self.rows = r;
@@ -133,6 +148,7 @@ impl Grid {
         let w = self.k_max + 1;
         let limit = bound.unwrap_or(f64::INFINITY);
         let dead = |v: f64| bound.is_some() && v >= limit;
+        let eps = step_tolerance;
         let mut dead_rows = 0;
         for (i, &row) in rows.iter().enumerate() {
             let sb = &prep.between_s[row * w..(row + 1) * w];
@@ -140,7 +156,7 @@ impl Grid {
             let mut alive = false;
             for (j, &col) in cols.iter().enumerate() {
                 if i == 0 && j == 0 {
-                    self.cost[0] = if dead(start) { f64::INFINITY } else { start };
+                    self.cost[0] = start;
                     alive |= !dead(start);
                     continue;
                 }
@@ -153,19 +169,15 @@ impl Grid {
                         continue;
                     }
                     let cand = self.cost[(i - k) * c + (j - l)] + ((sb[k] + tb[l]) + sim);
-                    if best_step == u8::MAX || cand < best {
+                    if best_step == u8::MAX || cand < best - eps {
                         best = cand;
                         best_step = s as u8;
                     }
                 }
                 let node = i * c + j;
                 self.from[node] = best_step;
-                if dead(best) {
-                    self.cost[node] = f64::INFINITY;
-                } else {
-                    self.cost[node] = best;
-                    alive = true;
-                }
+                self.cost[node] = best;
+                alive |= !dead(best);
             }
             dead_rows = if alive { 0 } else { dead_rows + 1 };
             if dead_rows >= self.k_max {

@@ -17,17 +17,21 @@
 //! the source with start `a` in `0..=min(C, m - 1)`: a path never discards more than `C`
 //! source features in a row, so one of `S_0 .. S_C` is always matched and every cyclic
 //! alignment is found from some such start. The answer is the global optimum; ties go to the
-//! lowest `a`, then the lowest `b` (a later start replaces an earlier one only when cheaper by
-//! more than [`TIE_RELATIVE`] of the cost, since one alignment summed from two starts may
-//! differ by rounding), then the earliest step in a fixed order (fewest discards, one-to-one
-//! before one-to-many, ascending `k`, ascending `l`). A later start is pruned as
-//! soon as it cannot end strictly below the best cost so far, which never changes the answer.
+//! lowest `a`, then the lowest `b`, then the earliest step in a fixed order (fewest discards,
+//! one-to-one before one-to-many, ascending `k`, ascending `l`). A later step or start wins
+//! only when cheaper by more than rounding noise: [`TIE_RELATIVE`] times the largest finite
+//! cost in the tables for a step, that times `m + n + 2` for a start or an orientation (one
+//! alignment summed from two starts differs by rounding, and a symmetric shape matched
+//! against itself has many alignments whose costs differ only by rounding). The answer is
+//! therefore optimal to within `(m + n)` step tolerances; exact ties and clear differences
+//! are resolved exactly. A later start stops as soon as it cannot beat the best so far, which
+//! never changes the answer.
 //!
 //! **Open contours.** The ends correspond (paper §3.5): a path runs from `(0, 0)` to
 //! `(m - 1, n - 1)` and its start node pays its own pair, `node(0, 0) = λ · SimCost(S_0, T_0)`,
 //! so the total is `λ · Σ SimCost(pairs) + Σ DisCost(discarded)`. It runs on the forward cost
 //! tables and on the tables of the reversed target (`S_0 ↔ T_{n-1}`, `S_{m-1} ↔ T_0`) and keeps
-//! the cheaper (ties, within [`TIE_RELATIVE`]: forward). Reported target indices are always
+//! the cheaper (ties, within the start tolerance: forward). Reported target indices are always
 //! in the target's own order.
 //!
 //! With `λ = 0` a pair costs nothing, also when its `SimCost` is infinite (no `0 · ∞`).
@@ -158,6 +162,7 @@ impl SkipDp {
         let mut path = Vec::with_capacity(m + n + 1);
         let mut best_path: Vec<(usize, usize)> = Vec::with_capacity(m + n + 1);
         let mut best: Option<(f64, usize, usize)> = None;
+        let (step_tol, run_tol) = tolerances(prep);
         for a in 0..=self.max_skip.min(m - 1) {
             for (i, r) in rows.iter_mut().enumerate() {
                 *r = (a + i) % m;
@@ -166,8 +171,8 @@ impl SkipDp {
                 for (j, c) in cols.iter_mut().enumerate() {
                     *c = (b + j) % n;
                 }
-                if let Some(cost) = grid.run(prep, &rows, &cols, 0.0, best.map(|b| tie_bound(b.0)))
-                {
+                let bound = best.map(|b| b.0 - run_tol);
+                if let Some(cost) = grid.run(prep, &rows, &cols, 0.0, bound, step_tol) {
                     grid.trace(&mut path);
                     best_path.clear();
                     best_path.extend(path.iter().map(|&(i, j)| (rows[i], cols[j])));
@@ -214,7 +219,7 @@ fn open(
     let start = |p: &Prepared| p.weighted_at(0, 0);
     // No bound: the forward run always returns.
     let fwd_cost = grid
-        .run(prep, &rows, &cols, start(prep), None)
+        .run(prep, &rows, &cols, start(prep), None, tolerances(prep).0)
         .unwrap_or(f64::INFINITY);
     grid.trace(&mut path);
     let mut pairs: Vec<FeaturePair> = path
@@ -228,7 +233,16 @@ fn open(
     let mut cost = fwd_cost;
     let mut is_reversed = false;
     if let Some((rt, rp)) = reversed {
-        if let Some(c) = grid.run(rp, &rows, &cols, start(rp), Some(tie_bound(fwd_cost))) {
+        let (step_tol, run_tol) = tolerances(rp);
+        let run_tol = run_tol.max(tolerances(prep).1);
+        if let Some(c) = grid.run(
+            rp,
+            &rows,
+            &cols,
+            start(rp),
+            Some(fwd_cost - run_tol),
+            step_tol,
+        ) {
             grid.trace(&mut path);
             pairs = path
                 .iter()
@@ -253,17 +267,14 @@ fn open(
     )
 }
 
-/// Costs closer than this, relative to their size, are ties between starts or orientations:
-/// the same alignment summed from another start may differ by rounding.
+/// Costs closer than this times the largest finite cost in the tables are ties (per step;
+/// `m + n + 2` times that between starts and orientations).
 pub const TIE_RELATIVE: f64 = 1e-12;
 
-/// A later candidate must end strictly below this to replace the best cost `c`.
-fn tie_bound(c: f64) -> f64 {
-    if c.is_finite() {
-        c - TIE_RELATIVE * c.abs()
-    } else {
-        c
-    }
+/// `(step tolerance, start tolerance)` of a problem.
+fn tolerances(p: &Prepared) -> (f64, f64) {
+    let step = TIE_RELATIVE * p.scale;
+    (step, step * (p.m + p.n + 2) as f64)
 }
 
 /// The matching, with every feature no pair names listed as discarded.
@@ -460,6 +471,29 @@ mod tests {
         let st: Vec<(usize, usize)> = r.pairs.iter().map(|p| (p.source, p.target)).collect();
         assert_eq!(st, vec![(0, 0), (1, 1), (2, 2), (3, 3)]);
         assert_eq!(r.cost, 2.0);
+    }
+
+    /// Equal costs up to rounding noise (a symmetric shape against itself) still give the
+    /// lowest start and the diagonal, not a one-to-many detour that is cheaper by 1e-16.
+    #[test]
+    fn rounding_noise_does_not_break_ties() {
+        let mut rng = shapemorph_core::fixtures::Lcg(3);
+        let n = 6;
+        let t = CostTables {
+            similarity: CostMatrix::from_fn(n, n, |_, _| 1e-14 * rng.next_f64()),
+            discard_source: vec![0.3; n],
+            discard_target: vec![0.3; n],
+        };
+        let r = SkipDp::default().match_features(&closed(&t)).unwrap();
+        assert_eq!(
+            r.alignment,
+            Alignment::Cyclic {
+                source_start: 0,
+                target_start: 0
+            }
+        );
+        let st: Vec<(usize, usize)> = r.pairs.iter().map(|p| (p.source, p.target)).collect();
+        assert_eq!(st, (0..n).map(|i| (i, i)).collect::<Vec<_>>());
     }
 
     #[test]

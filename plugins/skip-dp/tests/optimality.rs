@@ -10,7 +10,11 @@
 
 use shapemorph_core::fixtures::Lcg;
 use shapemorph_core::{Alignment, CostMatrix, CostTables, MatchProblem, Matcher, Matching};
-use shapemorph_skip_dp::{SkipDp, TIE_RELATIVE};
+use shapemorph_skip_dp::SkipDp;
+
+/// Costs this close count as a tie in the checks below: far above rounding, far below the
+/// gaps between distinct alignments of these instances (quantised costs tie exactly).
+const TIE: f64 = 1e-9;
 
 /// How an instance's costs are drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -334,7 +338,7 @@ fn closed_matches_exhaustive_search() {
         // Ties: the lowest optimal start (a <= C, then b) wins.
         let first = (0..=c.min(m - 1))
             .flat_map(|a| (0..n).map(move |b| (a, b)))
-            .find(|&(a, b)| per_start[a][b] <= best + TIE_RELATIVE * best.abs())
+            .find(|&(a, b)| per_start[a][b] <= best + TIE)
             .unwrap();
         assert_eq!(
             r.alignment,
@@ -390,11 +394,7 @@ fn open_matches_exhaustive_search() {
         );
         let reversed = matches!(r.alignment, Alignment::Open { reversed: true });
         // Ties go forward.
-        assert_eq!(
-            reversed,
-            br < bf - TIE_RELATIVE * bf.abs(),
-            "{what}: {bf} / {br}"
-        );
+        assert_eq!(reversed, br < bf - TIE, "{what}: {bf} / {br}");
         let (tables, tt): (&CostTables, Box<dyn Fn(usize) -> usize>) = if reversed {
             (&rev, Box::new(move |j| n - 1 - j))
         } else {
