@@ -4,6 +4,16 @@
 //! described by its position on the centred, perimeter-normalised contour ([`Position`],
 //! `"position"`), and the cyclic offset that minimises the sum of squared distances pairs them
 //! index by index with no skips ([`CyclicOffset`], `"cyclic-offset"`).
+//!
+//! The sample-level dynamic program of the methods the paper compares with (paper §1.1,
+//! Figure 8): detector `"every-sample"`, descriptor [`TurningAngle`] (`"turning-angle"`),
+//! matcher [`SampleDp`] (`"sample-dp"`).
+
+mod sample_dp;
+mod turning;
+
+pub use sample_dp::{SampleDp, Steps};
+pub use turning::TurningAngle;
 
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
