@@ -423,7 +423,11 @@ impl<'a> PointParser<'a> {
     }
 
     fn err(&self, point: Option<usize>, message: impl Into<String>) -> InputError {
-        let (line, column) = self.line_col(self.pos);
+        self.err_at(self.pos, point, message)
+    }
+
+    fn err_at(&self, pos: usize, point: Option<usize>, message: impl Into<String>) -> InputError {
+        let (line, column) = self.line_col(pos);
         InputError::PointList {
             point,
             line,
@@ -517,6 +521,7 @@ impl<'a> PointParser<'a> {
                 format!("expected a point `[x, y]`, found {}", self.found()),
             ));
         }
+        let start = self.pos;
         self.pos += 1;
         let mut coords: Vec<f64> = Vec::with_capacity(2);
         self.skip_ws();
@@ -551,7 +556,8 @@ impl<'a> PointParser<'a> {
             }
         }
         if coords.len() != 2 {
-            return Err(self.err(
+            return Err(self.err_at(
+                start,
                 Some(index),
                 format!(
                     "a point has 2 coordinates `[x, y]`, this one has {}",
