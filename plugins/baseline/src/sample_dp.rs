@@ -141,15 +141,49 @@ struct Bounds {
 /// A step into node `(i, c)` (relative column), with its code.
 type Step = (usize, usize, u8);
 
+/// The least of the three candidates, ties in the order `a` (diagonal), `b`, `c`; written
+/// without branches (the step codes are unpredictable).
 #[inline(always)]
 fn min3(a: f64, b: f64, c: f64) -> (f64, u8) {
-    if a <= b && a <= c {
-        (a, DIAG)
-    } else if b <= c {
-        (b, DOWN)
-    } else {
-        (c, RIGHT)
+    let b_wins = b < a;
+    let ab = if b_wins { b } else { a };
+    let c_wins = c < ab;
+    let v = if c_wins { c } else { ab };
+    let code = if c_wins { RIGHT } else { u8::from(b_wins) };
+    (v, code)
+}
+
+/// One run of a row where the target index does not wrap: `up[k]`, `out[k]`, `tb[k]`,
+/// `sim[k]` and `gap_t[k]` belong to the same column. `dg` and `left` carry the diagonal and
+/// left neighbours of the first column and are updated for the next run.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn row_run<const MODE: u8>(
+    up: &[f64],
+    out: &mut [f64],
+    tb: &mut [u8],
+    sim: &[f64],
+    gap_t: &[f64],
+    gap_s: f64,
+    dg: &mut f64,
+    left: &mut f64,
+) {
+    let (mut d, mut l) = (*dg, *left);
+    for ((((&u, o), t), &e), &gt) in up.iter().zip(out).zip(tb).zip(sim).zip(gap_t) {
+        let (v, code) = match MODE {
+            DTW => {
+                let (b, k) = min3(d, u, l);
+                (b + e, k)
+            }
+            EDIT => min3(d + e, u + gap_s, l + gt),
+            _ => min3(d + e, u + e.min(gap_s), l + e.min(gt)),
+        };
+        *o = v;
+        *t = code;
+        l = v;
+        d = u;
     }
+    (*dg, *left) = (d, l);
 }
 
 /// The least cost from `(0, x)` to `(m, x + n)` within the band `ws.lo/ws.hi` (relative
@@ -205,29 +239,36 @@ fn band_dp<const MODE: u8>(g: &Grid<'_>, x: usize, ws: &mut Workspace) -> f64 {
         cur[l] = INF;
         let row_tb = &mut tb[off[i]..off[i] + h + 1 - l];
         let (p, q) = (&prev[l..h + 2], &mut cur[l + 1..h + 2]);
-        let mut tj = (x + l + n - 1) % n;
         let mut left = INF;
         let mut dg = p[0];
-        for ((up, out), t) in p[1..].iter().zip(q.iter_mut()).zip(row_tb.iter_mut()) {
-            let up = *up;
-            let e = srow[tj];
-            let (v, code) = match MODE {
-                DTW => {
-                    let (b, k) = min3(dg, up, left);
-                    (b + e, k)
-                }
-                EDIT => min3(dg + e, up + gsi, left + g.gt[tj]),
-                _ => min3(dg + e, up + e.min(gsi), left + e.min(g.gt[tj])),
-            };
-            *out = v;
-            *t = code;
-            left = v;
-            dg = up;
-            tj += 1;
-            if tj == n {
-                tj = 0;
-            }
-        }
+        // Target index of column l, then split where it wraps from n - 1 to 0.
+        let tj = (x + l + n - 1) % n;
+        let width = h + 1 - l;
+        let first = width.min(n - tj);
+        let (up1, up2) = p[1..].split_at(first);
+        let (q1, q2) = q.split_at_mut(first);
+        let (tb1, tb2) = row_tb.split_at_mut(first);
+        let second = width - first;
+        row_run::<MODE>(
+            up1,
+            q1,
+            tb1,
+            &srow[tj..tj + first],
+            &g.gt[tj..tj + first],
+            gsi,
+            &mut dg,
+            &mut left,
+        );
+        row_run::<MODE>(
+            up2,
+            q2,
+            tb2,
+            &srow[..second],
+            &g.gt[..second],
+            gsi,
+            &mut dg,
+            &mut left,
+        );
         if g.open && i == m && MODE != DTW {
             // Open end: the last step pairs S_{m-1} with T_{n-1} whatever its direction.
             let e = srow[n - 1];
@@ -1004,7 +1045,8 @@ mod tests {
     }
 
     /// One full sample-dp match per size, in release mode:
-    /// `cargo test -p shapemorph-baseline --release -- --ignored --nocapture timing`.
+    /// `cargo test -p shapemorph-baseline --release -- --ignored --nocapture timing`
+    /// (a rough single run; prints, asserts no time).
     #[test]
     #[ignore]
     fn timing_of_one_full_match() {
@@ -1014,7 +1056,12 @@ mod tests {
             .iter()
             .map(|&p| motion * p)
             .collect();
-        for samples in [128, 256, 1024, 2048] {
+        // Sizes from SAMPLE_DP_SIZES (comma-separated), e.g. "128,512,2048,8192".
+        let sizes: Vec<usize> = std::env::var("SAMPLE_DP_SIZES")
+            .ok()
+            .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+            .unwrap_or_else(|| vec![128, 256, 1024, 2048]);
+        for samples in sizes {
             let t0 = std::time::Instant::now();
             let (a, b, m) = run(&source, &target, samples);
             let total = t0.elapsed();
