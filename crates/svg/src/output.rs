@@ -108,13 +108,13 @@ impl View {
     pub(crate) fn around(r: Option<Rect>) -> View {
         let r = r.unwrap_or(Rect::new(0.0, 0.0, 1.0, 1.0));
         let size = r.width().max(r.height());
-        let margin = (size * 0.05).max(1.0);
+        let margin = if size > 0.0 { size * 0.05 } else { 1.0 };
         View {
             x: r.x0 - margin,
             y: r.y0 - margin,
             w: r.width() + 2.0 * margin,
             h: r.height() + 2.0 * margin,
-            stroke: (size / 200.0).max(0.25),
+            stroke: if size > 0.0 { size / 200.0 } else { 0.01 },
         }
     }
 
@@ -132,14 +132,19 @@ impl View {
             }
             push_num(&mut s, v, precision);
         }
+        // Displayed with the larger side DISPLAY pixels, whatever the input's units.
+        let k = DISPLAY / w.max(h);
         s.push_str("\" width=\"");
-        s.push_str(&fmt_num(w.ceil(), 0));
+        s.push_str(&fmt_num((w * k).round().max(1.0), 0));
         s.push_str("\" height=\"");
-        s.push_str(&fmt_num(h.ceil(), 0));
+        s.push_str(&fmt_num((h * k).round().max(1.0), 0));
         s.push('"');
         s
     }
 }
+
+/// Display size of the larger side of a morph's SVG, in pixels.
+const DISPLAY: f64 = 400.0;
 
 fn path_style(closed: bool, stroke: f64, precision: u8) -> String {
     let fill = if closed {
@@ -236,7 +241,7 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
 /// A self-contained HTML page: the morph as an inline SVG, a slider over the frames and a
 /// play button (back and forth). No external resources. The address may pick the first frame
 /// shown: `page.html?t=0.7` or `page.html#t=0.7` shows the frame nearest `t = 0.7`, as if the
-/// slider had been moved there.
+/// slider had been moved there; `page.html?play` starts playing.
 #[must_use]
 pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String {
     let view = View::around(frames.bounds());
@@ -270,7 +275,7 @@ pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String
 <title>{title}</title>
 <style>
 body {{ font-family: sans-serif; margin: 1em; color: #222; }}
-svg {{ display: block; max-width: 100%; height: auto; border: 1px solid #ccc; background: #fff; }}
+svg {{ display: block; width: 32em; max-width: 100%; height: auto; border: 1px solid #ccc; background: #fff; }}
 .controls {{ display: flex; gap: 1em; align-items: center; margin-top: 0.5em; }}
 #slider {{ flex: 1; max-width: 40em; }}
 </style>
@@ -324,6 +329,8 @@ svg {{ display: block; max-width: 100%; height: auto; border: 1px solid #ccc; ba
   }}
   slider.value = String(start);
   slider.dispatchEvent(new Event("input"));
+  // page.html?play: start playing at once.
+  if (/[?&]play\b/.test(window.location.search)) {{ button.click(); }}
 }})();
 </script>
 </body>
@@ -378,8 +385,11 @@ mod tests {
         assert_eq!(v[1], v[3]);
         assert!(s.contains("repeatCount=\"indefinite\""));
         assert!(s.contains("dur=\"4s\""));
-        // View box: bounds [0, 2] with a margin of max(0.1, 1) = 1.
-        assert!(s.contains("viewBox=\"-1 -1 4 4\""), "{s}");
+        // View box: bounds [0, 2] with a margin of 5% of 2.
+        assert!(
+            s.contains("viewBox=\"-0.1 -0.1 2.2 2.2\" width=\"400\" height=\"400\""),
+            "{s}"
+        );
     }
 
     #[test]
@@ -415,7 +425,7 @@ mod tests {
         let f = frame_svgs(&square_frames(), &WriteOptions::default());
         assert_eq!(f.len(), 3);
         for s in &f {
-            assert!(s.contains("viewBox=\"-1 -1 4 4\""));
+            assert!(s.contains("viewBox=\"-0.1 -0.1 2.2 2.2\" width=\"400\" height=\"400\""));
         }
         assert!(f[1].contains("d=\"M0 0 L1.5 0 L1.5 1.5 L0 1.5 Z\""));
     }

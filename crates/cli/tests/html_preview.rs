@@ -1,0 +1,142 @@
+//! The HTML preview in headless Chromium: moving the slider (here: opening the page at
+//! `?t=0.7`, which sets the slider and dispatches its `input` event) changes the drawn path.
+//! Skipped, with a message, where /usr/bin/chromium is not installed.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::*;
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+
+/// The DOM of `page` after its scripts ran.
+fn dump_dom(page: &Path, query: &str, profile: &Path) -> String {
+    dump_dom_after(page, query, profile, None)
+}
+
+/// The DOM of `page` after its scripts ran, and `budget_ms` of virtual time when given.
+fn dump_dom_after(page: &Path, query: &str, profile: &Path, budget_ms: Option<u32>) -> String {
+    let url = format!("file://{}{query}", page.display());
+    let o = Command::new(CHROMIUM)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--disable-dev-shm-usage",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(budget_ms.map(|ms| format!("--virtual-time-budget={ms}")))
+        .arg("--dump-dom")
+        .arg(&url)
+        .output()
+        .expect("chromium runs");
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+/// The value of attribute `name` on the element whose `id` is `id`.
+fn attr_of(dom: &str, id: &str, name: &str) -> String {
+    let start = dom
+        .find(&format!("id=\"{id}\""))
+        .unwrap_or_else(|| panic!("no #{id} in the DOM"));
+    let tag_start = dom[..start].rfind('<').unwrap();
+    let tag_end = start + dom[start..].find('>').unwrap();
+    let tag = &dom[tag_start..tag_end];
+    let k = tag
+        .find(&format!(" {name}=\""))
+        .unwrap_or_else(|| panic!("no {name} on #{id}: {tag}"))
+        + name.len()
+        + 3;
+    let len = tag[k..].find('"').unwrap();
+    tag[k..k + len].to_owned()
+}
+
+#[test]
+fn slider_changes_the_drawn_path() {
+    if !Path::new(CHROMIUM).exists() {
+        println!("skipped: chromium not installed ({CHROMIUM} is absent)");
+        return;
+    }
+    let dir = TempDir::new("html");
+    let page = dir.path("preview.html");
+    ok(&run([
+        "morph".as_ref(),
+        example("cat.svg").as_os_str(),
+        example("horse.svg").as_os_str(),
+        "-o".as_ref(),
+        page.as_os_str(),
+        "--format".as_ref(),
+        "html".as_ref(),
+        "--frames".as_ref(),
+        "11".as_ref(),
+    ]));
+    let html = std::fs::read_to_string(&page).unwrap();
+    let data = html
+        .split("<script type=\"application/json\" id=\"frames\">")
+        .nth(1)
+        .unwrap();
+    let data: serde_json::Value =
+        serde_json::from_str(data.split("</script>").next().unwrap()).unwrap();
+    let d = |k: usize| data["frames"][k]["d"].as_str().unwrap().to_owned();
+    let profile = dir.path("profile");
+
+    let at0 = dump_dom(&page, "?t=0", &profile);
+    let at07 = dump_dom(&page, "?t=0.7", &profile);
+    let at1 = dump_dom(&page, "#t=1", &profile);
+    // The script ran: it marks the frame it drew.
+    assert_eq!(attr_of(&at0, "shape", "data-frame"), "0");
+    assert_eq!(attr_of(&at07, "shape", "data-frame"), "7");
+    assert_eq!(attr_of(&at1, "shape", "data-frame"), "10");
+    // The drawn path is the frame the slider points at, and it moved.
+    assert_eq!(attr_of(&at0, "shape", "d"), d(0));
+    assert_eq!(attr_of(&at07, "shape", "d"), d(7));
+    assert_eq!(attr_of(&at1, "shape", "d"), d(10));
+    assert_ne!(d(0), d(7));
+    assert!(
+        at07.contains("t = 0.700"),
+        "the readout did not follow the slider"
+    );
+}
+
+#[test]
+fn play_button_moves_the_frames() {
+    if !Path::new(CHROMIUM).exists() {
+        println!("skipped: chromium not installed ({CHROMIUM} is absent)");
+        return;
+    }
+    let dir = TempDir::new("html-play");
+    let page = dir.path("preview.html");
+    ok(&run([
+        "morph".as_ref(),
+        example("hand-open.svg").as_os_str(),
+        example("hand-spread.svg").as_os_str(),
+        "-o".as_ref(),
+        page.as_os_str(),
+        "--format".as_ref(),
+        "html".as_ref(),
+        "--frames".as_ref(),
+        "20".as_ref(),
+    ]));
+    // 2 s per pass over 19 steps: about 105 ms a frame; after 1 s of virtual time the page
+    // has moved several frames on and the button offers to pause.
+    let dom = dump_dom_after(&page, "?play", &dir.path("profile"), Some(1000));
+    let frame: usize = attr_of(&dom, "shape", "data-frame").parse().unwrap();
+    assert!(
+        frame >= 3,
+        "the play button did not advance the frames (frame {frame})"
+    );
+    assert!(
+        dom.contains(">Pause</button>"),
+        "the button did not switch to Pause"
+    );
+}

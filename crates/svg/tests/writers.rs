@@ -1,0 +1,148 @@
+//! Snapshots of every writer on small hand-made inputs (independent of any pipeline stage).
+
+use shapemorph::kurbo::{BezPath, Point};
+use shapemorph::{FeatureKind, FeaturePoint};
+use shapemorph_svg::{
+    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
+    PlotShape, WriteOptions,
+};
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path("../../../snapshots/svg");
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+/// A unit square growing into a 2x1 rectangle, with a wobble that needs rounding.
+fn frames() -> Frames {
+    Frames::uniform(3, true, |t| {
+        let w = 1.0 + t + 1e-7;
+        vec![
+            Point::new(0.0, 0.0),
+            Point::new(w, -1e-9),
+            Point::new(w, 1.0 / 3.0),
+            Point::new(0.0, 1.0),
+        ]
+    })
+}
+
+#[test]
+fn morph_writers() {
+    let f = frames();
+    let o = WriteOptions::default();
+    settings().bind(|| {
+        insta::assert_snapshot!("animated", animated_svg(&f, &o));
+        insta::assert_snapshot!("frame-1", frame_svgs(&f, &o)[1].clone());
+        insta::assert_snapshot!("frames-json", frames_json(&f, &o));
+        insta::assert_snapshot!("html", html_preview(&f, "square to rectangle", &o));
+    });
+    // Two decimals: the same structure, shorter numbers.
+    let two = animated_svg(
+        &f,
+        &WriteOptions {
+            precision: 2,
+            ..o.clone()
+        },
+    );
+    assert!(two.contains("L1.5 0 L1.5 0.33 L0 1 Z"), "{two}");
+    // An open polyline is not filled.
+    let open = Frames { closed: false, ..f };
+    let s = animated_svg(&open, &o);
+    assert!(s.contains("fill=\"none\"") && !s.contains(" Z"));
+}
+
+fn feature(k: usize, kind: FeatureKind, x: f64, y: f64, s: f64) -> FeaturePoint {
+    FeaturePoint {
+        feature: k,
+        kind,
+        s,
+        point: Point::new(x, y),
+    }
+}
+
+#[test]
+fn plots() {
+    // A square and a house-shaped pentagon, with a curved side on the square.
+    let mut square = BezPath::new();
+    square.move_to((0.0, 0.0));
+    square.line_to((100.0, 0.0));
+    square.curve_to((120.0, 30.0), (120.0, 70.0), (100.0, 100.0));
+    square.line_to((0.0, 100.0));
+    square.close_path();
+    let mut house = BezPath::new();
+    for (i, p) in [
+        (0.0, 40.0),
+        (50.0, 0.0),
+        (100.0, 40.0),
+        (100.0, 120.0),
+        (0.0, 120.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        if i == 0 {
+            house.move_to(*p);
+        } else {
+            house.line_to(*p);
+        }
+    }
+    house.close_path();
+    let sf = [
+        feature(0, FeatureKind::Corner, 0.0, 0.0, 0.0),
+        feature(1, FeatureKind::Corner, 100.0, 0.0, 0.23),
+        feature(2, FeatureKind::Virtual, 115.0, 50.0, 0.38),
+        feature(3, FeatureKind::Corner, 100.0, 100.0, 0.52),
+        feature(4, FeatureKind::Corner, 0.0, 100.0, 0.76),
+    ];
+    let tf = [
+        feature(0, FeatureKind::Corner, 0.0, 40.0, 0.0),
+        feature(1, FeatureKind::Corner, 50.0, 0.0, 0.15),
+        feature(2, FeatureKind::Corner, 100.0, 40.0, 0.3),
+        feature(3, FeatureKind::Corner, 100.0, 120.0, 0.55),
+        feature(4, FeatureKind::Corner, 0.0, 120.0, 0.8),
+    ];
+    let s = PlotShape {
+        path: &square,
+        features: &sf,
+        label: "square.svg",
+    };
+    let t = PlotShape {
+        path: &house,
+        features: &tf,
+        label: "house & co.svg",
+    };
+    let o = WriteOptions::default();
+    let fp = feature_plot(&s, &o);
+    let cp = correspondence_plot(&s, &t, &[(0, 0), (1, 2), (3, 3), (4, 4)], &o);
+    assert_eq!(fp.matches("class=\"corner\"").count(), 4 + 1);
+    assert_eq!(fp.matches("class=\"virtual\"").count(), 1 + 1);
+    // Four pairs numbered 1..4 on both sides; the square's virtual feature and the house's
+    // apex are discarded (plain dots, plus the legend's).
+    for k in 1..=4 {
+        assert_eq!(cp.matches(&format!(">{k}</text>")).count(), 2);
+    }
+    assert_eq!(cp.matches("class=\"discarded\"").count(), 2 + 1);
+    assert!(cp.contains("house &amp; co.svg"));
+    // An open shape: its endpoints are squares.
+    let mut line = BezPath::new();
+    line.move_to((0.0, 0.0));
+    line.line_to((10.0, 5.0));
+    let ends = [
+        feature(0, FeatureKind::Endpoint, 0.0, 0.0, 0.0),
+        feature(1, FeatureKind::Endpoint, 10.0, 5.0, 1.0),
+    ];
+    let lp = feature_plot(
+        &PlotShape {
+            path: &line,
+            features: &ends,
+            label: "line",
+        },
+        &o,
+    );
+    assert_eq!(lp.matches("<rect class=\"endpoint\"").count(), 2 + 1);
+    settings().bind(|| {
+        insta::assert_snapshot!("feature-plot", fp);
+        insta::assert_snapshot!("correspondence-plot", cp);
+    });
+}
