@@ -87,6 +87,32 @@ fn bad_specs_say_what_is_wrong() {
             "[correspondence]\ncurve_resolution = 0.0\n",
         ),
         ("not_toml", "[detector\ntype = \"ipan\"\n"),
+        (
+            "detector_d_min_not_below_d_max",
+            "[detector]\nd_min = 0.05\n",
+        ),
+        (
+            "detector_alpha_out_of_range",
+            "[detector]\nalpha_max = 200.0\n",
+        ),
+        (
+            "descriptor_weights_do_not_sum_to_one",
+            "[descriptor]\nw_sigma = 0.9\n",
+        ),
+        (
+            "descriptor_negative_weight",
+            "[descriptor]\nw_tau = -0.1\nw_sigma = 0.7666666666666667\n",
+        ),
+        (
+            "descriptor_support_too_wide",
+            "[descriptor]\nsupport = 0.7\n",
+        ),
+        ("matcher_skip_out_of_range", "[matcher]\nmax_skip = 99\n"),
+        ("matcher_lambda_not_finite", "[matcher]\nlambda = nan\n"),
+        (
+            "interpolator_unknown_anchor",
+            "[interpolator]\nanchor = \"middle\"\n",
+        ),
     ];
     let mut report = String::new();
     for (name, spec) in cases {

@@ -63,13 +63,23 @@ impl Contour {
     }
 
     /// A contour from a kurbo path of exactly one subpath. It is closed when the path has a
-    /// `ClosePath` element, open otherwise.
+    /// `ClosePath` element or ends where it starts, to 1e-9 of its size (kurbo's
+    /// `Ellipse::to_path` does not close its path), open otherwise. Use
+    /// [`Contour::from_bezpath_as`] to say which.
     pub fn from_bezpath(path: &BezPath) -> Result<Contour, ContourError> {
-        let closed = path
+        let has_close = path
             .elements()
             .iter()
             .any(|e| matches!(e, PathEl::ClosePath));
-        Contour::from_bezpath_as(path, closed)
+        let mut segs = path.segments();
+        let first = segs.next();
+        let extent = kurbo::Shape::bounding_box(path);
+        let tol = 1e-9 * (extent.width() + extent.height());
+        let returns = match (first, segs.last()) {
+            (Some(a), Some(b)) => a.start().distance(b.end()) <= tol,
+            _ => false,
+        };
+        Contour::from_bezpath_as(path, has_close || returns)
     }
 
     /// A contour from a kurbo path of exactly one subpath, closed or open as told (an open
@@ -592,6 +602,12 @@ mod tests {
         assert!(c.is_closed());
         assert!(!c.is_polygon());
         assert!((c.perimeter() - 20.0 * std::f64::consts::PI).abs() < 1e-2);
+        let ellipse =
+            kurbo::Shape::to_path(&kurbo::Ellipse::new((0.0, 0.0), (20.0, 10.0), 0.3), 1e-6);
+        assert!(Contour::from_bezpath(&ellipse).unwrap().is_closed());
+        assert!(!Contour::from_bezpath_as(&ellipse, false)
+            .unwrap()
+            .is_closed());
         let mut open = BezPath::new();
         open.move_to((0.0, 0.0));
         open.quad_to((1.0, 1.0), (2.0, 0.0));

@@ -90,6 +90,12 @@ impl Pipeline {
                 .unwrap_or_default();
             SpecError::new("", format!("not valid TOML{at}: {}", e.message()))
         })?;
+        if let Some((path, v)) = non_finite(&toml::Value::Table(table.clone()), String::new()) {
+            return Err(SpecError::new(
+                path,
+                format!("must be a finite number, got {v}"),
+            ));
+        }
         let value = serde_json::to_value(table)
             .map_err(|e| SpecError::new("", format!("unsupported TOML value: {e}")))?;
         Pipeline::from_value(value)
@@ -359,7 +365,7 @@ where
         .map(|(_, k)| *k);
     serde_json::from_value::<Box<T>>(v.clone()).map_err(|e| {
         let msg = e.to_string();
-        if msg.starts_with("unknown variant") {
+        if msg.starts_with(&format!("unknown variant `{tag}`")) {
             let known: Vec<&str> = crate::registry::stages()
                 .into_iter()
                 .filter(|s| Some(s.kind) == kind)
@@ -404,6 +410,26 @@ const SECTIONS_KIND: [(&str, crate::registry::StageKind); 4] = [
     ("matcher", crate::registry::StageKind::Matcher),
     ("interpolator", crate::registry::StageKind::Interpolator),
 ];
+
+/// The first float that is not finite (TOML has `nan` and `inf`; JSON has neither), by path.
+fn non_finite(v: &toml::Value, path: String) -> Option<(String, f64)> {
+    let join = |k: &str| {
+        if path.is_empty() {
+            k.to_owned()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => Some((path, *f)),
+        toml::Value::Table(t) => t.iter().find_map(|(k, x)| non_finite(x, join(k))),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| non_finite(x, format!("{path}[{i}]"))),
+        _ => None,
+    }
+}
 
 /// serde_json appends " at line 0 column 0" to errors from values; drop it.
 fn clean_serde(msg: &str) -> String {
@@ -457,12 +483,7 @@ fn check_features(
     Ok(())
 }
 
-fn check_matching(
-    m: &Matching,
-    ns: usize,
-    nt: usize,
-    matcher: &dyn Matcher,
-) -> Result<(), Error> {
+fn check_matching(m: &Matching, ns: usize, nt: usize, matcher: &dyn Matcher) -> Result<(), Error> {
     if let Some(p) = m.pairs.iter().find(|p| p.source >= ns || p.target >= nt) {
         return Err(stage_error(
             matcher,
