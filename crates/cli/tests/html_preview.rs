@@ -140,3 +140,56 @@ fn play_button_moves_the_frames() {
         "the button did not switch to Pause"
     );
 }
+
+/// A screenshot of `file` after `budget_ms` of virtual time.
+fn screenshot(file: &Path, png: &Path, profile: &Path, budget_ms: u32) -> Vec<u8> {
+    let o = Command::new(CHROMIUM)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--disable-dev-shm-usage",
+            "--window-size=420,420",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--virtual-time-budget={budget_ms}"))
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(format!("file://{}", file.display()))
+        .output()
+        .expect("chromium runs");
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::read(png).unwrap()
+}
+
+#[test]
+fn animated_svg_plays_in_the_browser() {
+    if !Path::new(CHROMIUM).exists() {
+        println!("skipped: chromium not installed ({CHROMIUM} is absent)");
+        return;
+    }
+    let dir = TempDir::new("svg-plays");
+    let anim = dir.path("anim.svg");
+    ok(&run([
+        "morph".as_ref(),
+        example("letter-L.svg").as_os_str(),
+        example("letter-T.svg").as_os_str(),
+        "-o".as_ref(),
+        anim.as_os_str(),
+        "--frames".as_ref(),
+        "10".as_ref(),
+    ]));
+    let profile = dir.path("profile");
+    // One pass takes 2 s: the picture half way through differs from the one at the start.
+    let start = screenshot(&anim, &dir.path("a.png"), &profile, 10);
+    let middle = screenshot(&anim, &dir.path("b.png"), &profile, 1000);
+    assert!(!start.is_empty() && !middle.is_empty());
+    assert_ne!(start, middle, "the animated SVG does not move");
+}

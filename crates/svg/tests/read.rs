@@ -290,3 +290,28 @@ fn point_list_errors_name_the_point() {
         .to_string()
         .contains("at least 3 distinct points"));
 }
+
+#[test]
+fn use_and_css_are_resolved() {
+    // A `use` of a rect from `defs`, moved by x/y; the defs copy itself is not drawn.
+    let b = bbox("<defs><rect id=\"r\" width=\"10\" height=\"20\"/></defs><use href=\"#r\" x=\"30\" y=\"40\"/>");
+    assert!(close(b, (30.0, 40.0, 40.0, 60.0), 1e-9), "{b:?}");
+    // CSS `display: none` hides the larger shape, so the smaller one is taken.
+    let s = read_svg(
+        svg("<style>.hidden { display: none }</style><rect class=\"hidden\" width=\"100\" height=\"100\"/><rect x=\"1\" y=\"2\" width=\"3\" height=\"4\"/>")
+            .as_bytes(),
+    )
+    .unwrap();
+    assert!((s.taken.area - 12.0).abs() < 1e-9);
+    assert_eq!(s.subpath_count(), 1);
+}
+
+#[test]
+fn sliced_view_box_maps_back_too() {
+    let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"300\" height=\"100\" viewBox=\"0 0 100 100\" preserveAspectRatio=\"xMaxYMin slice\"><rect x=\"30\" y=\"40\" width=\"50\" height=\"60\"/></svg>";
+    let r = read_svg(text.as_bytes()).unwrap().path.bounding_box();
+    assert!(
+        close((r.x0, r.y0, r.x1, r.y1), (30.0, 40.0, 80.0, 100.0), 1e-4),
+        "{r:?}"
+    );
+}
