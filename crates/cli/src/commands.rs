@@ -32,7 +32,7 @@ an input, bad arguments), 1 any other failure. A failed run leaves no output fil
 /// Perceptually based shape morphing: features, covariance descriptors, skip DP,
 /// intrinsic interpolation.
 #[derive(Debug, Parser)]
-#[command(name = "shapemorph", version, about, after_help = EXAMPLES)]
+#[command(name = "shapemorph", version, after_help = EXAMPLES)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -6,6 +6,11 @@ use shapemorph::kurbo::{BezPath, PathEl, Point};
 
 /// `x` rounded to `precision` decimals, trailing zeros dropped, `-0` written as `0`.
 /// Non-finite values (which no writer should be given) are written as `0`.
+///
+/// ```
+/// assert_eq!(shapemorph_svg::fmt_num(2.50049, 3), "2.5");
+/// assert_eq!(shapemorph_svg::fmt_num(-0.0001, 3), "0");
+/// ```
 #[must_use]
 pub fn fmt_num(x: f64, precision: u8) -> String {
     let mut s = String::new();
@@ -41,6 +46,12 @@ fn push_pt(out: &mut String, p: Point, precision: u8) {
 }
 
 /// SVG path data of a polygon (`closed`) or polyline: `M x y L x y ... Z`.
+///
+/// ```
+/// use shapemorph::kurbo::Point;
+/// let d = shapemorph_svg::polygon_d(&[Point::new(0.0, 0.0), Point::new(1.0, 0.5), Point::new(0.0, 1.0)], true, 3);
+/// assert_eq!(d, "M0 0 L1 0.5 L0 1 Z");
+/// ```
 #[must_use]
 pub fn polygon_d(points: &[Point], closed: bool, precision: u8) -> String {
     let mut out = String::with_capacity(points.len() * 16);

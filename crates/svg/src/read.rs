@@ -139,6 +139,18 @@ fn utf8(data: &[u8]) -> Result<&str, InputError> {
 /// become curves) and takes its outer outline: the closed subpath with the largest area, or
 /// when none is closed the longest open one. Coordinates are in the root's user space (the
 /// `viewBox` coordinates), y-down as in the file.
+///
+/// ```
+/// let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="400" height="400" viewBox="0 0 200 200">
+///   <g transform="translate(10 0)"><rect x="0" y="0" width="20" height="30"/></g>
+///   <circle cx="150" cy="150" r="5"/>
+/// </svg>"#;
+/// let shape = shapemorph_svg::read_svg(svg.as_bytes()).unwrap();
+/// assert_eq!(shape.taken.area, 600.0);
+/// assert_eq!(shape.left_out.len(), 1);
+/// use shapemorph::kurbo::Shape as _;
+/// assert_eq!(shape.path.bounding_box().x0, 10.0);
+/// ```
 pub fn read_svg(data: &[u8]) -> Result<Shape, InputError> {
     let text = utf8(data)?;
     let opts = usvg::Options::default();
@@ -378,6 +390,13 @@ fn root_view_box(text: &str) -> Option<RootViewBox> {
 /// Reads a JSON point list `[[x, y], ...]`: a closed polygon when `closed`, else an open
 /// polyline. `NaN` and `Infinity` tokens (which JSON does not allow but some tools write) are
 /// reported as non-finite coordinates of their point.
+///
+/// ```
+/// let shape = shapemorph_svg::read_point_list("[[0, 0], [4, 0], [4, 3]]", true).unwrap();
+/// assert_eq!(shape.taken.area, 6.0);
+/// let err = shapemorph_svg::read_point_list("[[0, 0], [NaN, 0], [4, 3]]", true).unwrap_err();
+/// assert_eq!(err.to_string(), "point list, point 1: the x coordinate is `NaN`, not a finite number");
+/// ```
 pub fn read_point_list(text: &str, closed: bool) -> Result<Shape, InputError> {
     let points = PointParser::new(text).parse()?;
     let path = polygon_path(&points, closed);
