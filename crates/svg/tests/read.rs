@@ -315,3 +315,39 @@ fn sliced_view_box_maps_back_too() {
         "{r:?}"
     );
 }
+
+#[test]
+fn no_panic_on_garbled_input() {
+    use shapemorph::fixtures::Lcg;
+    let alphabet: Vec<char> = "[]0123456789.,-+eENaIinfty \n{}\"x".chars().collect();
+    let mut rng = Lcg(7);
+    for _ in 0..3000 {
+        let len = rng.below(0, 40);
+        let text: String = (0..len)
+            .map(|_| alphabet[rng.below(0, alphabet.len())])
+            .collect();
+        match read_point_list(&text, true) {
+            Ok(s) => assert!(s.points.unwrap().iter().all(|p| p.is_finite())),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+    }
+    // Every prefix of a real SVG file reads or fails cleanly.
+    let cat = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/shapes/cat.svg"
+    ))
+    .unwrap();
+    for end in (0..cat.len()).step_by(23) {
+        let _ = read_svg(&cat[..end]);
+        let _ = read_shape(&cat[..end], None, false);
+    }
+    // And so does the point parser on every prefix of a valid list.
+    let list = "[[0, 0], [10.5, -3e2], [4, 7]]";
+    for end in 0..list.len() {
+        assert!(
+            read_point_list(&list[..end], true).is_err(),
+            "{}",
+            &list[..end]
+        );
+    }
+}
