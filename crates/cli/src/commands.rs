@@ -15,7 +15,7 @@ use crate::Failure;
 
 const EXAMPLES: &str = "\
 Examples:
-  shapemorph morph examples/shapes/cat.svg examples/shapes/horse.svg -o cat-horse.svg
+  shapemorph morph examples/shapes/cat.svg examples/shapes/dog.svg -o cat-dog.svg
   shapemorph morph hand-open.svg hand-spread.svg -o preview.html --format html --frames 60
   shapemorph morph a.svg b.svg -o frames/ --format frames     (frames/frame-000.svg, ...)
   shapemorph morph a.json b.json -o morph.json --format json --spec my-spec.toml
@@ -52,7 +52,7 @@ Formats:
   json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...]]}, ...]}
 
 Examples:
-  shapemorph morph cat.svg horse.svg -o cat-horse.svg
+  shapemorph morph cat.svg dog.svg -o cat-dog.svg
   shapemorph morph cat.svg horse.svg -o frames --format frames --frames 12
   shapemorph morph cat.svg horse.svg -o preview.html --format html")]
     Morph {

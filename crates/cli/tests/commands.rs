@@ -699,3 +699,37 @@ fn precision_is_configurable() {
     }
     assert!(!text.contains("-0,") && !text.contains("-0]"));
 }
+
+/// Which part of a four-legged animal of the examples a point is on.
+fn animal_part(p: (f64, f64)) -> &'static str {
+    if p.1 > 155.0 {
+        "paw"
+    } else if p.0 < 45.0 && p.1 < 76.0 {
+        "tail"
+    } else if p.0 > 176.0 && p.1 < 100.0 {
+        "head"
+    } else {
+        "body"
+    }
+}
+
+#[test]
+fn cat_and_dog_correspond_part_by_part() {
+    let out = ok(&run([
+        "match".as_ref(),
+        example("cat.svg").as_os_str(),
+        example("dog.svg").as_os_str(),
+        "--json".as_ref(),
+    ]));
+    let j = json(&out);
+    let mut count = std::collections::BTreeMap::new();
+    for p in j["pairs"].as_array().unwrap() {
+        let (s, t) = (animal_part(xy(&p["source"])), animal_part(xy(&p["target"])));
+        assert_eq!(s, t, "a cat's {s} matched a dog's {t}: {p}");
+        *count.entry(s).or_insert(0) += 1;
+    }
+    // Each of the four paws, the tail and the head (ear and snout) correspond.
+    assert_eq!(count.get("paw"), Some(&4), "{count:?}");
+    assert!(count.get("tail").is_some_and(|n| *n >= 1), "{count:?}");
+    assert!(count.get("head").is_some_and(|n| *n >= 2), "{count:?}");
+}

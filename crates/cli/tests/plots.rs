@@ -35,6 +35,7 @@ fn correspondence_plots() {
     let dir = TempDir::new("match-plots");
     for (a, b) in [
         ("cat", "horse"),
+        ("cat", "dog"),
         ("hand-open", "hand-spread"),
         ("letter-L", "letter-T"),
         ("letter-L", "letter-V"),
