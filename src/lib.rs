@@ -69,3 +69,8 @@ pub fn flubber_pipeline() -> Pipeline {
 pub fn morph(source: &Contour, target: &Contour) -> Result<Morph, Error> {
     default_pipeline().morph(source, target)
 }
+
+/// The README's code examples, compiled and run as doc tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
