@@ -732,6 +732,7 @@ fn strips(args: &Args) -> Res<()> {
     let shapes = load_dir(&dir)?;
     let find = |n: &str| shapes.iter().find(|s| s.name == n);
     let wanted = [
+        ("cat", "dog"),
         ("cat", "horse"),
         ("hand-open", "hand-spread"),
         ("letter-L", "letter-V"),
