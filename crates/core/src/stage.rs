@@ -190,6 +190,37 @@ pub struct Matching {
     pub alignment: Alignment,
 }
 
+impl Matching {
+    /// A matching of `pairs` between `m` source and `n` target features, with every feature
+    /// that no pair names listed as discarded.
+    #[must_use]
+    pub fn from_pairs(
+        pairs: Vec<FeaturePair>,
+        m: usize,
+        n: usize,
+        cost: f64,
+        alignment: Alignment,
+    ) -> Matching {
+        let mut used_s = vec![false; m];
+        let mut used_t = vec![false; n];
+        for p in &pairs {
+            if let Some(u) = used_s.get_mut(p.source) {
+                *u = true;
+            }
+            if let Some(u) = used_t.get_mut(p.target) {
+                *u = true;
+            }
+        }
+        Matching {
+            pairs,
+            discarded_source: (0..m).filter(|&i| !used_s[i]).collect(),
+            discarded_target: (0..n).filter(|&j| !used_t[j]).collect(),
+            cost,
+            alignment,
+        }
+    }
+}
+
 /// Chooses feature points among the samples of a contour.
 #[typetag::serde(tag = "type")]
 pub trait FeatureDetector: Debug + Send + Sync {

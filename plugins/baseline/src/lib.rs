@@ -147,7 +147,7 @@ impl Matcher for CyclicOffset {
                     }
                 })
                 .collect();
-            return Ok(finish(
+            return Ok(Matching::from_pairs(
                 pairs,
                 m,
                 n,
@@ -185,35 +185,13 @@ impl Matcher for CyclicOffset {
                 }
             })
             .collect();
-        Ok(finish(
+        Ok(Matching::from_pairs(
             pairs,
             m,
             n,
             fwd.min(rev),
             Alignment::Open { reversed },
         ))
-    }
-}
-
-fn finish(
-    pairs: Vec<FeaturePair>,
-    m: usize,
-    n: usize,
-    cost: f64,
-    alignment: Alignment,
-) -> Matching {
-    let mut used_s = vec![false; m];
-    let mut used_t = vec![false; n];
-    for p in &pairs {
-        used_s[p.source] = true;
-        used_t[p.target] = true;
-    }
-    Matching {
-        pairs,
-        discarded_source: (0..m).filter(|&i| !used_s[i]).collect(),
-        discarded_target: (0..n).filter(|&j| !used_t[j]).collect(),
-        cost,
-        alignment,
     }
 }
 

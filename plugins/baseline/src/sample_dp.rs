@@ -473,28 +473,6 @@ fn nothing_paired() -> Error {
     )
 }
 
-fn finish(
-    pairs: Vec<FeaturePair>,
-    m: usize,
-    n: usize,
-    cost: f64,
-    alignment: Alignment,
-) -> Matching {
-    let mut used_s = vec![false; m];
-    let mut used_t = vec![false; n];
-    for p in &pairs {
-        used_s[p.source] = true;
-        used_t[p.target] = true;
-    }
-    Matching {
-        pairs,
-        discarded_source: (0..m).filter(|&i| !used_s[i]).collect(),
-        discarded_target: (0..n).filter(|&j| !used_t[j]).collect(),
-        cost,
-        alignment,
-    }
-}
-
 impl SampleDp {
     fn check(&self, t: &CostTables) -> Result<(), Error> {
         t.check()?;
@@ -547,7 +525,7 @@ impl Matcher for SampleDp {
             if pairs.is_empty() {
                 return Err(nothing_paired());
             }
-            return Ok(finish(
+            return Ok(Matching::from_pairs(
                 pairs,
                 m,
                 n,
@@ -583,7 +561,7 @@ impl Matcher for SampleDp {
             t
         };
         let pairs = pairs_of(&Grid::new(tables, true), self.steps, &best.1, 0, best.2);
-        Ok(finish(
+        Ok(Matching::from_pairs(
             pairs,
             m,
             n,
