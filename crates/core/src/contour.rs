@@ -26,6 +26,15 @@ pub struct Contour {
     signed_area: f64,
 }
 
+/// The most segments (polygon edges, curve pieces) a contour may have; longer inputs are
+/// rejected with [`ContourError::TooManySegments`] rather than processed.
+///
+/// Every polygon vertex becomes a sample (paper §2: vertices are inserted exactly), and the
+/// default feature detector's windows span a fixed fraction of the perimeter, so its work grows
+/// with the square of the sample count: about 5 s for 65,536 vertices in a release build, and
+/// hours for a million. Simplify longer outlines first (e.g. Douglas-Peucker to a tolerance).
+pub const MAX_SEGMENTS: usize = 1 << 16;
+
 /// Relative accuracy of arc-length computations on curves, as a fraction of a segment's length.
 pub const ARCLEN_ACCURACY: f64 = 1e-10;
 
@@ -76,7 +85,7 @@ impl Contour {
         let extent = kurbo::Shape::bounding_box(path);
         let tol = 1e-9 * (extent.width() + extent.height());
         let returns = match (first, segs.last()) {
-            (Some(a), Some(b)) => a.start().distance(b.end()) <= tol,
+            (Some(a), Some(b)) => dist(a.start(), b.end()) <= tol,
             _ => false,
         };
         Contour::from_bezpath_as(path, has_close || returns)
@@ -153,6 +162,19 @@ impl Contour {
         distinct: usize,
     ) -> Result<Contour, ContourError> {
         let needed = if closed { 3 } else { 2 };
+        let drawn = segs
+            .iter()
+            .filter(|s| {
+                let p = seg_points(s);
+                p.iter().any(|q| *q != p[0])
+            })
+            .count();
+        if drawn > MAX_SEGMENTS {
+            return Err(ContourError::TooManySegments {
+                found: drawn,
+                max: MAX_SEGMENTS,
+            });
+        }
         if distinct < needed {
             return Err(ContourError::TooFewPoints {
                 found: distinct,
@@ -196,15 +218,22 @@ impl Contour {
             let n = kept.len();
             set_end(&mut kept[n - 1], start);
         }
-        let signed_area: f64 = if closed {
-            kept.iter().map(|s| s.signed_area()).sum()
+        // The orientation comes from the area of the contour moved to its start point and
+        // divided by the perimeter (at most 1/(4π)), so that neither 1e300 nor 1e-300
+        // coordinates over- or underflow the squared terms of the shoelace formula.
+        let normal_area: f64 = if closed {
+            let origin = kept[0].start();
+            kept.iter()
+                .map(|s| map_seg(s, |p| scaled(p, origin, total)).signed_area())
+                .sum()
         } else {
             0.0
         };
-        if !signed_area.is_finite() {
+        if !normal_area.is_finite() {
             return Err(ContourError::Overflow);
         }
-        let reversed = closed && signed_area < 0.0;
+        let signed_area = normal_area * total * total;
+        let reversed = closed && normal_area < 0.0;
         let mut segs = kept;
         if reversed {
             segs.reverse();
@@ -258,7 +287,10 @@ impl Contour {
         self.seg_start[self.segs.len()]
     }
 
-    /// Signed shoelace area in input coordinates (0 for open contours).
+    /// Signed shoelace area in input coordinates (0 for open contours). Computed as the area
+    /// of the perimeter-normalised contour times the perimeter squared, so it saturates to
+    /// `±inf` or `0` for extreme coordinates (beyond about 1e154 or below 1e-154); the
+    /// orientation ([`Contour::is_reversed`]) is decided on the normalised area and stays right.
     #[must_use]
     pub fn signed_area(&self) -> f64 {
         self.signed_area
@@ -345,7 +377,13 @@ impl Contour {
                 } else if local >= len {
                     1.0
                 } else {
-                    seg.inv_arclen(local, len * ARCLEN_ACCURACY)
+                    // On the unit-size copy: kurbo squares coordinates (module `unit_seg`).
+                    let (unit, k) = unit_seg(&seg);
+                    if k > 0.0 {
+                        unit.inv_arclen(local / k, len / k * ARCLEN_ACCURACY)
+                    } else {
+                        0.0
+                    }
                 }
             }
         };
@@ -410,21 +448,65 @@ fn set_end(s: &mut PathSeg, p: Point) {
 
 /// Arc length of a segment, with relative accuracy [`ARCLEN_ACCURACY`].
 pub(crate) fn seg_len(s: &PathSeg) -> f64 {
+    let scale = chord_scale(&seg_points(s));
+    seg_arclen(s, scale * ARCLEN_ACCURACY)
+}
+
+/// Arc length of a segment to `accuracy` (input units). Lines use `f64::hypot`; curves are
+/// measured on their unit-size copy ([`unit_seg`]) and scaled back, so coordinates of 1e300
+/// or 1e-300 neither overflow nor underflow (kurbo's lengths square the coordinates).
+pub(crate) fn seg_arclen(s: &PathSeg, accuracy: f64) -> f64 {
     match s {
-        PathSeg::Line(l) => l.p0.distance(l.p1),
-        PathSeg::Quad(q) => {
-            let scale = chord_scale(&[q.p0, q.p1, q.p2]);
-            q.arclen(scale * ARCLEN_ACCURACY)
-        }
-        PathSeg::Cubic(c) => {
-            let scale = chord_scale(&[c.p0, c.p1, c.p2, c.p3]);
-            c.arclen(scale * ARCLEN_ACCURACY)
+        PathSeg::Line(l) => dist(l.p0, l.p1),
+        _ => {
+            let (unit, k) = unit_seg(s);
+            if k > 0.0 {
+                k * unit.arclen(accuracy / k)
+            } else {
+                0.0
+            }
         }
     }
 }
 
+/// The segment moved to start at the origin and divided by its extent `k` (the largest
+/// coordinate difference from its start), and `k`. Arc-length parameters, inflections and
+/// cusps are the same on the copy (a similarity), and its coordinates are at most 1 in size.
+/// `k` is 0 for a segment whose points all coincide (the copy is then the segment itself).
+pub(crate) fn unit_seg(s: &PathSeg) -> (PathSeg, f64) {
+    let pts = seg_points(s);
+    let o = pts[0];
+    let k = pts
+        .iter()
+        .map(|p| (p.x - o.x).abs().max((p.y - o.y).abs()))
+        .fold(0.0, f64::max);
+    if !(k > 0.0 && k.is_finite()) {
+        return (*s, k);
+    }
+    (map_seg(s, |p| scaled(p, o, k)), k)
+}
+
+fn map_seg(s: &PathSeg, f: impl Fn(Point) -> Point) -> PathSeg {
+    match *s {
+        PathSeg::Line(l) => PathSeg::Line(Line::new(f(l.p0), f(l.p1))),
+        PathSeg::Quad(q) => PathSeg::Quad(QuadBez::new(f(q.p0), f(q.p1), f(q.p2))),
+        PathSeg::Cubic(c) => PathSeg::Cubic(CubicBez::new(f(c.p0), f(c.p1), f(c.p2), f(c.p3))),
+    }
+}
+
+/// `(p - o) / k` by components (kurbo divides by multiplying with `1 / k`, which overflows
+/// for a subnormal `k`).
+fn scaled(p: Point, o: Point, k: f64) -> Point {
+    Point::new((p.x - o.x) / k, (p.y - o.y) / k)
+}
+
+/// Distance without overflow or underflow of the squares (kurbo's `distance` squares).
+fn dist(a: Point, b: Point) -> f64 {
+    (a.x - b.x).hypot(a.y - b.y)
+}
+
 fn chord_scale(p: &[Point]) -> f64 {
-    p.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>()
+    p.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>()
 }
 
 fn distinct_count(points: impl Iterator<Item = Point>) -> usize {
@@ -436,6 +518,11 @@ fn distinct_count(points: impl Iterator<Item = Point>) -> usize {
 
 /// Parameters of a cubic's inflections and cusps in (0, 1), sorted.
 pub(crate) fn cubic_special_params(c: &CubicBez) -> Vec<f64> {
+    // On the unit-size copy: the tests below square and cube coordinates.
+    let c = &match unit_seg(&PathSeg::Cubic(*c)) {
+        (PathSeg::Cubic(u), k) if k > 0.0 => u,
+        _ => *c,
+    };
     let mut ts: Vec<f64> = c.inflections().into_iter().collect();
     // A cusp: the derivative vanishes. Solve x'(t) = 0 and keep roots where y'(t) also vanishes.
     let d = c.deriv();
@@ -453,6 +540,10 @@ pub(crate) fn cubic_special_params(c: &CubicBez) -> Vec<f64> {
 
 /// Parameters of a quadratic's cusp (its derivative vanishes) in (0, 1).
 pub(crate) fn quad_special_params(q: &QuadBez) -> Vec<f64> {
+    let q = &match unit_seg(&PathSeg::Quad(*q)) {
+        (PathSeg::Quad(u), k) if k > 0.0 => u,
+        _ => *q,
+    };
     let d = q.deriv();
     let scale = chord_scale(&[q.p0, q.p1, q.p2]).max(f64::MIN_POSITIVE);
     // d(t) = a + t (b - a); minimise |d(t)|.

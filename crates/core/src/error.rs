@@ -61,6 +61,14 @@ pub enum ContourError {
     },
     /// The contour's extent overflows f64 arithmetic (perimeter or area not finite).
     Overflow,
+    /// More segments than [`crate::MAX_SEGMENTS`] (the work of feature detection grows with
+    /// the square of the vertex count).
+    TooManySegments {
+        /// Segments of the input (zero-length ones not counted).
+        found: usize,
+        /// The limit.
+        max: usize,
+    },
 }
 
 /// A spec error: which field, and what was wrong with it.
@@ -137,6 +145,10 @@ impl fmt::Display for ContourError {
             ContourError::Overflow => write!(
                 f,
                 "the contour's size overflows double precision (perimeter or area is not finite)"
+            ),
+            ContourError::TooManySegments { found, max } => write!(
+                f,
+                "the contour has {found} segments, more than the {max} accepted; simplify it first"
             ),
         }
     }

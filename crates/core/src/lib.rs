@@ -13,7 +13,7 @@ mod registry;
 mod sampling;
 mod stage;
 
-pub use contour::{Contour, ARCLEN_ACCURACY};
+pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};
 pub use correspondence::{correspond, one_to_one, Correspondence, CorrespondenceParams};
 pub use error::{check_range, check_range_open_low, ContourError, Error, SpecError};
 pub use moments::{Covariance, Moments, PolylineMoments};

@@ -1,10 +1,11 @@
 //! Dense semi-uniform sampling by arc length (paper §2).
 
-use kurbo::{ParamCurve, ParamCurveArclen, PathSeg, Point, Rect};
+use kurbo::{ParamCurve, PathSeg, Point, Rect};
 use serde::{Deserialize, Serialize};
 
 use crate::contour::{
-    cubic_special_params, quad_special_params, seg_len, Contour, ARCLEN_ACCURACY,
+    cubic_special_params, quad_special_params, seg_arclen, seg_len, unit_seg, Contour,
+    ARCLEN_ACCURACY,
 };
 use crate::error::SpecError;
 use crate::moments::PolylineMoments;
@@ -142,7 +143,10 @@ impl SampledContour {
                     .map(|t| (t, SampleKind::Cusp))
                     .collect(),
                 PathSeg::Cubic(c) => {
-                    let infl: Vec<f64> = c.inflections().into_iter().collect();
+                    let infl: Vec<f64> = match unit_seg(seg) {
+                        (PathSeg::Cubic(u), k) if k > 0.0 => u.inflections().into_iter().collect(),
+                        _ => c.inflections().into_iter().collect(),
+                    };
                     cubic_special_params(c)
                         .into_iter()
                         .map(|t| {
@@ -158,7 +162,7 @@ impl SampledContour {
             };
             let len = seg_len(seg);
             for (t, kind) in specials {
-                let a = a0 + seg.subsegment(0.0..t).arclen(len * ARCLEN_ACCURACY);
+                let a = a0 + seg_arclen(&seg.subsegment(0.0..t), len * ARCLEN_ACCURACY);
                 inserted.push((a, i, t, kind));
             }
         }

@@ -156,7 +156,9 @@ fn intrinsics(points: &[Point], closed: bool) -> Intrinsics {
     let n = points.len();
     let m = if closed { n } else { n - 1 };
     let vec: Vec<Vec2> = (0..m).map(|i| points[(i + 1) % n] - points[i]).collect();
-    let len: Vec<f64> = vec.iter().map(|d| d.hypot()).collect();
+    // `f64::hypot`, not kurbo's `Vec2::hypot` (the root of the squares): edges of 1e300 or
+    // 1e-300 would overflow to infinity or underflow to zero.
+    let len: Vec<f64> = vec.iter().map(|d| d.x.hypot(d.y)).collect();
     let longest = len.iter().copied().fold(0.0, f64::max);
     let has_dir = |i: usize| len[i] > ZERO_EDGE * longest && len[i] > 0.0;
     let mut dir: Vec<Option<Vec2>> = (0..m)

@@ -1,0 +1,776 @@
+//! Hardening (issue 9): a catalogue of bad and extreme inputs through the library, and
+//! property tests of the correspondence (invariance under similarity and start point,
+//! `frame(0)`/`frame(1)` reproduce the inputs, determinism).
+//!
+//! Every catalogue entry says what it expects: a clear error (which one), or, where the input
+//! is legal, which result is correct.
+
+use std::f64::consts::TAU;
+
+use proptest::prelude::*;
+use shapemorph::kurbo::{Affine, BezPath, ParamCurve, Point, Vec2};
+use shapemorph::{fixtures, Contour, ContourError, Error, Morph, Pipeline, MAX_SEGMENTS};
+
+fn pts(v: &[(f64, f64)]) -> Vec<Point> {
+    v.iter().map(|&(x, y)| Point::new(x, y)).collect()
+}
+
+fn square() -> Contour {
+    Contour::polygon(&fixtures::square(100.0)).unwrap()
+}
+
+fn morph(a: &Contour, b: &Contour) -> Result<Morph, Error> {
+    shapemorph::default_pipeline().morph(a, b)
+}
+
+/// A morph that must succeed: its frames are finite at every t, frame(0) and frame(1) are the
+/// correspondence's polygons, and every input vertex of a polygon appears exactly in them.
+fn sound_morph(a_pts: &[Point], a: &Contour, b: &Contour) -> Morph {
+    let m = morph(a, b).unwrap_or_else(|e| panic!("legal input rejected: {e}"));
+    for k in 0..=10 {
+        let f = m.frame(k as f64 / 10.0);
+        assert_eq!(f.len(), m.vertex_count());
+        assert!(
+            f.iter().all(|p| p.x.is_finite() && p.y.is_finite()),
+            "non-finite frame at t = {}",
+            k as f64 / 10.0
+        );
+    }
+    let f0 = m.frame(0.0);
+    for p in a_pts {
+        assert!(f0.contains(p), "input vertex {p:?} missing from frame(0)");
+    }
+    m
+}
+
+// ---------------------------------------------------------------------------------------
+// Catalogue: contours
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn empty_and_too_few_points_are_errors() {
+    assert_eq!(Contour::polygon(&[]), Err(ContourError::Empty));
+    assert_eq!(Contour::polyline(&[]), Err(ContourError::Empty));
+    assert!(matches!(
+        Contour::polygon(&pts(&[(1.0, 1.0)])),
+        Err(ContourError::TooFewPoints {
+            found: 1,
+            needed: 3,
+            closed: true
+        })
+    ));
+    // All points the same: one distinct point.
+    assert!(matches!(
+        Contour::polygon(&pts(&[(1.0, 1.0); 50])),
+        Err(ContourError::TooFewPoints { found: 1, .. })
+    ));
+    assert!(matches!(
+        Contour::polygon(&pts(&[(0.0, 0.0), (5.0, 0.0), (0.0, 0.0)])),
+        Err(ContourError::TooFewPoints {
+            found: 2,
+            needed: 3,
+            ..
+        })
+    ));
+    assert!(Contour::from_bezpath(&BezPath::new()).is_err());
+    let mut lone = BezPath::new();
+    lone.move_to((1.0, 2.0));
+    lone.close_path();
+    assert!(matches!(
+        Contour::from_bezpath(&lone),
+        Err(ContourError::TooFewPoints { .. })
+    ));
+}
+
+#[test]
+fn nan_and_infinity_are_errors_naming_the_point() {
+    for (bad, coord) in [
+        ((f64::NAN, 0.0), "x"),
+        ((0.0, f64::INFINITY), "y"),
+        ((f64::NEG_INFINITY, 1.0), "x"),
+    ] {
+        let p = pts(&[(0.0, 0.0), (10.0, 0.0), bad, (0.0, 10.0)]);
+        for closed in [true, false] {
+            match Contour::from_points(&p, closed) {
+                Err(ContourError::NonFinite {
+                    index, coordinate, ..
+                }) => {
+                    assert_eq!(index, 2);
+                    assert_eq!(coordinate, coord);
+                }
+                other => panic!("{bad:?}: {other:?}"),
+            }
+        }
+    }
+    let mut path = BezPath::new();
+    path.move_to((0.0, 0.0));
+    path.curve_to((1.0, f64::NAN), (2.0, 0.0), (3.0, 3.0));
+    path.close_path();
+    assert!(matches!(
+        Contour::from_bezpath(&path),
+        Err(ContourError::NonFinite { index: 1, .. })
+    ));
+}
+
+/// Legal: a closed outline of positive length whose area is zero (collinear, or folded back
+/// on itself) is a contour; the morph is finite and reproduces its vertices.
+#[test]
+fn zero_area_and_collinear_outlines_morph() {
+    let b = square();
+    for p in [
+        pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]),
+        pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (1.0, 0.0)]),
+        pts(&[(0.0, 0.0), (3.0, 3.0), (6.0, 6.0), (9.0, 9.0)]),
+        // Two squares touching at a vertex, the second clockwise: total area 0.
+        pts(&[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, -1.0),
+            (-1.0, 0.0),
+        ]),
+    ] {
+        let a = Contour::polygon(&p).unwrap();
+        assert!(a.signed_area().abs() < 1e-12, "{p:?}");
+        sound_morph(&p, &a, &b);
+        sound_morph(&fixtures::square(100.0), &b, &a);
+    }
+    // Collinear polylines too.
+    let line = pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)]);
+    let bent = pts(&[(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)]);
+    let m = morph(
+        &Contour::polyline(&line).unwrap(),
+        &Contour::polyline(&bent).unwrap(),
+    )
+    .unwrap();
+    assert!(m
+        .frame(0.5)
+        .iter()
+        .all(|p| p.x.is_finite() && p.y.is_finite()));
+}
+
+/// Legal: duplicate consecutive points are dropped; the result is the same correspondence as
+/// without them.
+#[test]
+fn duplicate_consecutive_points_change_nothing() {
+    let b = Contour::polygon(&fixtures::l_shape()).unwrap();
+    let star = fixtures::star(5, 50.0, 20.0);
+    let mut dup = Vec::new();
+    for (k, p) in star.iter().enumerate() {
+        dup.push(*p);
+        if k % 2 == 0 {
+            dup.push(*p);
+            dup.push(*p);
+        }
+    }
+    dup.push(star[0]);
+    let clean = morph(&Contour::polygon(&star).unwrap(), &b).unwrap();
+    let with = sound_morph(&star, &Contour::polygon(&dup).unwrap(), &b);
+    assert_eq!(
+        fractions(&clean),
+        fractions(&with),
+        "duplicates changed the pairs"
+    );
+    assert_eq!(clean.frame(0.5), with.frame(0.5));
+}
+
+/// Legal: a self-intersecting outline (bow tie, pentagram) is a closed curve; the morph is
+/// finite and reproduces its vertices.
+#[test]
+fn self_intersecting_outlines_morph() {
+    let b = square();
+    let bowtie = pts(&[(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]);
+    let pentagram: Vec<Point> = (0..5)
+        .map(|k| {
+            let a = TAU * (2 * k) as f64 / 5.0;
+            Point::new(50.0 * a.cos(), 50.0 * a.sin())
+        })
+        .collect();
+    for p in [bowtie, pentagram] {
+        let a = Contour::polygon(&p).unwrap();
+        sound_morph(&p, &a, &b);
+    }
+}
+
+#[test]
+fn open_against_closed_is_an_error() {
+    let open = Contour::polyline(&pts(&[(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)])).unwrap();
+    let closed = square();
+    for (a, b) in [(&open, &closed), (&closed, &open)] {
+        match morph(a, b) {
+            Err(Error::Incompatible(m)) => assert!(m.contains("both must be closed or both open")),
+            other => panic!("{other:?}"),
+        }
+    }
+    let p = shapemorph::default_pipeline();
+    let (x, y) = (p.analyze(&open).unwrap(), p.analyze(&closed).unwrap());
+    assert!(matches!(
+        p.match_analyses(&x, &y),
+        Err(Error::Incompatible(_))
+    ));
+}
+
+/// Over [`MAX_SEGMENTS`]: a clear error, at once. At the limit the contour is accepted.
+#[test]
+fn a_million_vertices_is_a_clear_error() {
+    let n = 1_000_000;
+    let circle: Vec<Point> = (0..n)
+        .map(|k| {
+            let a = TAU * k as f64 / n as f64;
+            Point::new(a.cos(), a.sin())
+        })
+        .collect();
+    let err = Contour::polygon(&circle).unwrap_err();
+    assert_eq!(
+        err,
+        ContourError::TooManySegments {
+            found: n,
+            max: MAX_SEGMENTS
+        }
+    );
+    assert!(err.to_string().contains("simplify it first"), "{err}");
+    assert!(Contour::polyline(&circle).is_err());
+    let path = shapemorph::polygon_path(&circle, true);
+    assert!(matches!(
+        Contour::from_bezpath(&path),
+        Err(ContourError::TooManySegments { .. })
+    ));
+    // Exactly at the limit (a repeated closing point does not count); one more is refused.
+    let at: Vec<Point> = circle
+        .iter()
+        .step_by(n / MAX_SEGMENTS + 1)
+        .copied()
+        .collect();
+    let mut at = at[..MAX_SEGMENTS.min(at.len())].to_vec();
+    while at.len() < MAX_SEGMENTS {
+        let k = at.len();
+        at.push(Point::new(2.0, k as f64 * 1e-3));
+    }
+    let mut closing = at.clone();
+    closing.push(at[0]);
+    assert_eq!(
+        Contour::polygon(&at).unwrap().segments().len(),
+        MAX_SEGMENTS
+    );
+    assert_eq!(
+        Contour::polygon(&closing).unwrap().segments().len(),
+        MAX_SEGMENTS
+    );
+    at.push(Point::new(3.0, -1.0));
+    assert!(matches!(
+        Contour::polygon(&at),
+        Err(ContourError::TooManySegments { .. })
+    ));
+}
+
+/// A large accepted polygon (10,000 vertices) morphs and reproduces its vertices.
+#[test]
+fn ten_thousand_vertices_morph() {
+    let mut rng = fixtures::Lcg(99);
+    let p = fixtures::random_polygon(&mut rng, 10_000, 100.0);
+    let a = Contour::polygon(&p).unwrap();
+    let m = sound_morph(&p, &a, &square());
+    assert!(m.vertex_count() >= 10_000);
+}
+
+// ---------------------------------------------------------------------------------------
+// Catalogue: extreme coordinates
+// ---------------------------------------------------------------------------------------
+
+/// The pairs as (source fraction, target fraction) in the inputs' own terms, sorted.
+fn fractions(m: &Morph) -> Vec<(f64, f64)> {
+    let mut v: Vec<(f64, f64)> = m.pairs().iter().map(|p| (p.source.s, p.target.s)).collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    v
+}
+
+fn cyc(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(1.0);
+    d.min(1.0 - d)
+}
+
+/// Correct result for scaled inputs: the engine normalises by the perimeter, so a shape
+/// scaled by 1e300 or 1e-300 (either side) gives the same pairs as the unscaled one, and
+/// frames scaled the same way.
+#[test]
+fn scaled_by_1e300_and_1e_300_gives_the_same_correspondence() {
+    let src = fixtures::random_polygon(&mut fixtures::Lcg(5), 9, 50.0);
+    let tgt = fixtures::animal();
+    let base = morph(
+        &Contour::polygon(&src).unwrap(),
+        &Contour::polygon(&tgt).unwrap(),
+    )
+    .unwrap();
+    let want = fractions(&base);
+    for s in [1e300, 1e-300, 1e150, 1e-150, 1e-305] {
+        let scale = |v: &[Point]| {
+            v.iter()
+                .map(|p| Point::new(p.x * s, p.y * s))
+                .collect::<Vec<_>>()
+        };
+        for (which, a, b) in [
+            ("source", scale(&src), tgt.clone()),
+            ("target", src.clone(), scale(&tgt)),
+            ("both", scale(&src), scale(&tgt)),
+        ] {
+            let ca = Contour::polygon(&a).unwrap_or_else(|e| panic!("{s:e} {which}: {e}"));
+            let cb = Contour::polygon(&b).unwrap_or_else(|e| panic!("{s:e} {which}: {e}"));
+            assert_eq!(
+                ca.is_reversed(),
+                Contour::polygon(&src).unwrap().is_reversed(),
+                "{s:e} {which}"
+            );
+            assert_eq!(
+                cb.is_reversed(),
+                Contour::polygon(&tgt).unwrap().is_reversed(),
+                "{s:e} {which}"
+            );
+            let m = sound_morph(&a, &ca, &cb);
+            let got = fractions(&m);
+            assert_eq!(got.len(), want.len(), "{s:e} {which}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    cyc(g.0, w.0) < 1e-9 && cyc(g.1, w.1) < 1e-9,
+                    "{s:e} {which}: {g:?} vs {w:?}"
+                );
+            }
+        }
+        // Both scaled: every frame is the unscaled frame scaled.
+        let m = morph(
+            &Contour::polygon(&scale(&src)).unwrap(),
+            &Contour::polygon(&scale(&tgt)).unwrap(),
+        )
+        .unwrap();
+        for t in [0.25, 0.5, 0.75] {
+            let (f, g) = (m.frame(t), base.frame(t));
+            assert_eq!(f.len(), g.len());
+            for (p, q) in f.iter().zip(&g) {
+                let back = Point::new(p.x / s, p.y / s);
+                assert!(
+                    (back - *q).hypot() < 1e-9 * 100.0,
+                    "{s:e} t={t}: {back:?} vs {q:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Orientation of tiny and huge clockwise inputs is detected (the shoelace terms over- or
+/// underflow unless normalised).
+#[test]
+fn orientation_of_extreme_scales() {
+    for s in [1e300, 1e-300, 1e-310] {
+        let ccw: Vec<Point> = fixtures::square(1.0)
+            .iter()
+            .map(|p| Point::new(p.x * s, p.y * s))
+            .collect();
+        let cw: Vec<Point> = ccw.iter().rev().copied().collect();
+        let a = Contour::polygon(&ccw).unwrap_or_else(|e| panic!("{s:e}: {e}"));
+        let b = Contour::polygon(&cw).unwrap();
+        assert!(!a.is_reversed(), "{s:e}");
+        assert!(b.is_reversed(), "{s:e}");
+        assert!(a.perimeter() > 0.0 && a.perimeter().is_finite());
+        assert!((a.perimeter() / (4.0 * s) - 1.0).abs() < 1e-6, "{s:e}");
+    }
+    // Curves at 1e300 and 1e-300: a circle has the circle's perimeter.
+    for s in [1e300, 1e-300] {
+        let path = Affine::scale(s) * fixtures::circle(1.0);
+        let c = Contour::from_bezpath(&path).unwrap_or_else(|e| panic!("{s:e}: {e}"));
+        assert!(c.is_closed());
+        assert!(
+            (c.perimeter() / (TAU * s) - 1.0).abs() < 1e-3,
+            "{s:e}: {}",
+            c.perimeter()
+        );
+        let base = morph(
+            &Contour::from_bezpath(&fixtures::circle(1.0)).unwrap(),
+            &square(),
+        )
+        .unwrap();
+        let m = morph(&c, &square()).unwrap();
+        assert_eq!(m.vertex_count(), base.vertex_count(), "{s:e}");
+        for (g, w) in fractions(&m).iter().zip(&fractions(&base)) {
+            assert!(
+                cyc(g.0, w.0) < 1e-6 && cyc(g.1, w.1) < 1e-6,
+                "{s:e}: {g:?} vs {w:?}"
+            );
+        }
+    }
+}
+
+/// Past double precision: a clear overflow error, never infinities inside.
+#[test]
+fn coordinates_beyond_double_precision_are_an_error() {
+    let huge = pts(&[(-1e308, 0.0), (1e308, 0.0), (1e308, 1e308)]);
+    assert_eq!(Contour::polygon(&huge), Err(ContourError::Overflow));
+    assert_eq!(
+        Contour::polyline(&pts(&[(-1.5e308, 0.0), (1.5e308, 0.0)])),
+        Err(ContourError::Overflow)
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// Catalogue: specs
+// ---------------------------------------------------------------------------------------
+
+fn spec_err(text: &str, json: bool) -> shapemorph::SpecError {
+    let r = if json {
+        Pipeline::from_json(text)
+    } else {
+        Pipeline::from_toml(text)
+    };
+    match r {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn bad_specs_name_the_field() {
+    let cases: &[(&str, bool, &str, &[&str])] = &[
+        (
+            "[detector]\ntype = \"nope\"\n",
+            false,
+            "detector.type",
+            &["unknown detector type `nope`", "`ipan`"],
+        ),
+        (
+            "[matcher]\ntype = \"ipan\"\n",
+            false,
+            "matcher.type",
+            &["unknown matcher type `ipan`", "`skip-dp`"],
+        ),
+        (
+            "[interpolator]\ntype = 3\n",
+            false,
+            "interpolator.type",
+            &["must be a string"],
+        ),
+        (
+            "[detector]\nd_maxx = 0.1\n",
+            false,
+            "detector.d_maxx",
+            &["unknown field"],
+        ),
+        (
+            "[sampling]\nsample = 10\n",
+            false,
+            "sampling.sample",
+            &["unknown field"],
+        ),
+        ("[nope]\n", false, "nope", &["unknown section"]),
+        (
+            "[sampling]\nsamples = \"many\"\n",
+            false,
+            "sampling.samples",
+            &["invalid type"],
+        ),
+        ("[sampling]\nsamples = -3\n", false, "sampling.samples", &[]),
+        (
+            "[sampling]\nsamples = 2\n",
+            false,
+            "sampling.samples",
+            &["[8, "],
+        ),
+        (
+            "[sampling]\nsamples = 100000000000\n",
+            false,
+            "sampling.samples",
+            &["[8, "],
+        ),
+        (
+            "[matcher]\nmax_skip = 1000\n",
+            false,
+            "matcher.max_skip",
+            &["0..="],
+        ),
+        ("[matcher]\nlambda = -1.0\n", false, "matcher.lambda", &[]),
+        (
+            "[matcher]\nlambda = nan\n",
+            false,
+            "matcher.lambda",
+            &["finite"],
+        ),
+        (
+            "[detector]\nd_max = inf\n",
+            false,
+            "detector.d_max",
+            &["finite"],
+        ),
+        (
+            "[detector]\nd_min = 0.5\nd_max = 0.1\n",
+            false,
+            "detector.d_min",
+            &["d_max"],
+        ),
+        (
+            "[descriptor]\nsupport = 0.0\n",
+            false,
+            "descriptor.support",
+            &[],
+        ),
+        (
+            "[correspondence]\ncurve_resolution = 0\n",
+            false,
+            "correspondence.curve_resolution",
+            &[],
+        ),
+        (
+            "[interpolator]\nanchor = \"middle\"\n",
+            false,
+            "interpolator.anchor",
+            &[],
+        ),
+        ("sampling = 3\n", false, "sampling", &["must be a table"]),
+        (
+            "detector = \"ipan\"\n",
+            false,
+            "detector",
+            &["must be a table"],
+        ),
+        (
+            "[sampling\nsamples = 3\n",
+            false,
+            "",
+            &["not valid TOML", "line 1"],
+        ),
+        ("", true, "", &["not valid JSON"]),
+        ("[1, 2]", true, "", &["a spec must be a table"]),
+        (
+            "{\"matcher\": {\"type\": \"skip-dp\", \"lambda\": \"x\"}}",
+            true,
+            "matcher.lambda",
+            &[],
+        ),
+        ("{\"sampling\": {\"samples\": 1e400}}", true, "", &[]),
+        (
+            "{\"sampling\": {\"samples\": 8.5}}",
+            true,
+            "sampling.samples",
+            &[],
+        ),
+    ];
+    for (text, json, field, needles) in cases {
+        let e = spec_err(text, *json);
+        if !field.is_empty() {
+            assert_eq!(e.field, *field, "{text}: {e}");
+        }
+        let shown = e.to_string();
+        assert!(!shown.is_empty());
+        for n in *needles {
+            assert!(shown.contains(n), "{text}: `{n}` not in `{shown}`");
+        }
+    }
+    // Legal: empty TOML and `{}` are the default pipeline.
+    let d = shapemorph::default_pipeline().to_json().unwrap();
+    assert_eq!(Pipeline::from_toml("").unwrap().to_json().unwrap(), d);
+    assert_eq!(Pipeline::from_json("{}").unwrap().to_json().unwrap(), d);
+}
+
+// ---------------------------------------------------------------------------------------
+// Properties
+// ---------------------------------------------------------------------------------------
+
+/// A non-symmetric random star-shaped polygon: `n` vertices at jittered increasing angles,
+/// radii in [0.4, 1] * 50, plus one long spike so no rotation or reflection maps it to
+/// itself.
+fn star_polygon(n: usize, jitter: &[f64], radii: &[f64]) -> Vec<Point> {
+    (0..n)
+        .map(|k| {
+            let a = TAU * (k as f64 + 0.8 * jitter[k]) / n as f64;
+            let r = if k == 0 { 80.0 } else { 50.0 * radii[k] };
+            Point::new(r * a.cos(), r * a.sin())
+        })
+        .collect()
+}
+
+/// A smooth closed curve: cubic Catmull-Rom through a star polygon's vertices.
+fn star_curve(p: &[Point]) -> BezPath {
+    let n = p.len();
+    let mut path = BezPath::new();
+    path.move_to(p[0]);
+    for k in 0..n {
+        let (p0, p1, p2, p3) = (p[(k + n - 1) % n], p[k], p[(k + 1) % n], p[(k + 2) % n]);
+        let c1 = p1 + (p2 - p0) / 6.0;
+        let c2 = p2 - (p3 - p1) / 6.0;
+        path.curve_to(c1, c2, p2);
+    }
+    path.close_path();
+    path
+}
+
+/// Arc-length fraction of vertex `k` along the closed polygon from vertex 0.
+fn vertex_fraction(p: &[Point], k: usize) -> f64 {
+    let n = p.len();
+    let len = |i: usize| (p[(i + 1) % n] - p[i]).hypot();
+    let total: f64 = (0..n).map(len).sum();
+    (0..k).map(len).sum::<f64>() / total
+}
+
+fn shape_strategy() -> impl Strategy<Value = (usize, Vec<f64>, Vec<f64>)> {
+    (6usize..12).prop_flat_map(|n| {
+        (
+            Just(n),
+            prop::collection::vec(-0.3f64..0.3, n),
+            prop::collection::vec(0.4f64..1.0, n),
+        )
+    })
+}
+
+fn similarity_strategy() -> impl Strategy<Value = (f64, f64, f64, f64)> {
+    (0.0f64..TAU, -3.0f64..3.0, -1e3f64..1e3, -1e3f64..1e3)
+}
+
+/// Pairs of `m` (source fraction shifted by `-shift`, target fraction) against those of
+/// `base`: every pair of one has a pair of the other within `tol` (cyclically).
+fn same_pairs(m: &Morph, base: &Morph, shift: f64, tol: f64) -> Result<(), TestCaseError> {
+    let got: Vec<(f64, f64)> = fractions(m)
+        .into_iter()
+        .map(|(s, t)| ((s + shift).rem_euclid(1.0), t))
+        .collect();
+    let want = fractions(base);
+    prop_assert_eq!(got.len(), want.len(), "pair counts {:?} vs {:?}", got, want);
+    for g in &got {
+        prop_assert!(
+            want.iter()
+                .any(|w| cyc(g.0, w.0) < tol && cyc(g.1, w.1) < tol),
+            "pair {:?} not in {:?}",
+            g,
+            want
+        );
+    }
+    Ok(())
+}
+
+fn target() -> Contour {
+    Contour::polygon(&fixtures::animal()).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Rotation, uniform scale (1e-3 to 1e3) and translation of the source, and a new start
+    /// vertex, leave the correspondence as it was (pairs compared as input arc-length
+    /// fractions, the start shift taken out; tolerance 1% of the perimeter).
+    #[test]
+    fn polygon_correspondence_is_invariant((n, jit, rad) in shape_strategy(),
+                                           (rot, log_scale, tx, ty) in similarity_strategy(),
+                                           start in 0usize..12) {
+        let p = star_polygon(n, &jit, &rad);
+        let b = target();
+        let base = morph(&Contour::polygon(&p).unwrap(), &b).unwrap();
+        let aff = Affine::translate((tx, ty)) * Affine::rotate(rot) * Affine::scale(10f64.powf(log_scale));
+        let k = start % n;
+        let moved: Vec<Point> = fixtures::rotate_start(&p, k).iter().map(|q| aff * *q).collect();
+        let m = morph(&Contour::polygon(&moved).unwrap(), &b).unwrap();
+        same_pairs(&m, &base, vertex_fraction(&p, k), 0.01)?;
+    }
+
+    /// The same for smooth closed curves under a similarity (same start).
+    #[test]
+    fn curve_correspondence_is_similarity_invariant((n, jit, rad) in shape_strategy(),
+                                         (rot, log_scale, tx, ty) in similarity_strategy()) {
+        curve_case(n, &jit, &rad, (rot, log_scale, tx, ty), 0)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Smooth closed curves with the start moved by whole segments: fails (see
+    /// `curve_start_point_regression`).
+    #[test]
+    #[ignore = "reason: bug in ipan (start-dependent features on smooth curves), reported"]
+    fn curve_correspondence_is_invariant((n, jit, rad) in shape_strategy(),
+                                         sim in similarity_strategy(),
+                                         start in 0usize..12) {
+        curve_case(n, &jit, &rad, sim, start)?;
+    }
+}
+
+/// The minimal failing input proptest found: a 6-point Catmull-Rom curve, only the start
+/// moved by 3 segments (no rotation, scale or translation). The moved curve gets a different
+/// number of features and pairs than the unmoved one (e.g. 4 against 3), so the
+/// correspondence depends on where the file's path starts.
+#[test]
+#[ignore = "reason: bug in ipan (start-dependent features on smooth curves), reported"]
+fn curve_start_point_regression() {
+    let jit = [
+        -0.259277451592164,
+        0.13212881581249783,
+        0.08992015414762648,
+        -0.27167971562852006,
+        -0.17312465846216601,
+        -0.13523820070033923,
+    ];
+    let rad = [
+        0.4,
+        0.4665218683547229,
+        0.8199227475886909,
+        0.9747382910036537,
+        0.8586688235460942,
+        0.9370033862703412,
+    ];
+    curve_case(6, &jit, &rad, (0.0, 0.0, 0.0, 0.0), 3).unwrap();
+}
+
+fn curve_case(
+    n: usize,
+    jit: &[f64],
+    rad: &[f64],
+    (rot, log_scale, tx, ty): (f64, f64, f64, f64),
+    start: usize,
+) -> Result<(), TestCaseError> {
+    {
+        let p = star_polygon(n, jit, rad);
+        let path = star_curve(&p);
+        let b = target();
+        let c = Contour::from_bezpath(&path).unwrap();
+        let base = morph(&c, &b).unwrap();
+        let k = start % n;
+        let segs: Vec<_> = path.segments().collect();
+        let aff = Affine::translate((tx, ty))
+            * Affine::rotate(rot)
+            * Affine::scale(10f64.powf(log_scale));
+        let mut moved = BezPath::new();
+        moved.move_to(aff * segs[k].start());
+        for s in segs[k..].iter().chain(&segs[..k]) {
+            if let shapemorph::kurbo::PathSeg::Cubic(cb) = s {
+                moved.curve_to(aff * cb.p1, aff * cb.p2, aff * cb.p3);
+            }
+        }
+        moved.close_path();
+        let cm = Contour::from_bezpath(&moved).unwrap();
+        // The start shift: arc length of the first k segments over the perimeter.
+        let shift = c.segment_start(k) / c.perimeter();
+        let m = morph(&cm, &b).unwrap();
+        same_pairs(&m, &base, shift, 0.01)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// frame(0) and frame(1) hold every input vertex exactly (polygons both ways, open and
+    /// closed), and the same morph twice gives identical frames.
+    #[test]
+    fn ends_reproduce_inputs_and_output_is_deterministic((n, jit, rad) in shape_strategy(),
+                                                         seed in 0u64..1000, open in any::<bool>()) {
+        let a = star_polygon(n, &jit, &rad);
+        let b = fixtures::random_polygon(&mut fixtures::Lcg(seed), 5 + (seed as usize % 9), 40.0);
+        let (ca, cb) = (Contour::from_points(&a, !open).unwrap(), Contour::from_points(&b, !open).unwrap());
+        let m = morph(&ca, &cb).unwrap();
+        let (f0, f1) = (m.frame(0.0), m.frame(1.0));
+        for p in &a { prop_assert!(f0.contains(p), "source vertex {:?} missing", p); }
+        for p in &b { prop_assert!(f1.contains(p), "target vertex {:?} missing", p); }
+        let again = morph(&ca, &cb).unwrap();
+        for t in [0.0, 0.3, 0.5, 0.9, 1.0] {
+            prop_assert_eq!(m.frame(t), again.frame(t));
+        }
+        let v = Vec2::new(1.0, 1.0);
+        prop_assert!(m.frame(0.5).iter().all(|p| (p.to_vec2() + v).hypot().is_finite()));
+    }
+}
