@@ -14,12 +14,26 @@
 //! the sampling density. Describing `k` features costs O(k log n) on `n` samples (prefix sums
 //! of the polyline's moments); the cost tables of `m` against `n` features cost O(mn).
 //!
+//! **On a smoothed copy (an option, measured; off by default until the lead settles the
+//! Figure 9 test).** The covariances, windows and
+//! lengths are taken on the polyline through the samples smoothed by an arc-length Gaussian
+//! (standard deviation `smoothing`, 0.8% of the perimeter, as the detector's; integrated
+//! exactly along the polyline and evaluated densely enough to follow the smoothed curve, so
+//! the values do not depend on the sampling density), lengths measured along that polyline.
+//! On the raw samples, boundary noise adds its variance to `λ_N` and its zig-zag to the
+//! element lengths. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter
+//! against resampled noisy copies, with the `ipan` detector as shipped): raw descriptors
+//! 97.9 / 97.2 / 91.7 / 82.0 / 57.5 (clean / 0.1% / 0.3% / 0.5% / 1% noise), smoothed
+//! 99.5 / 97.7 / 91.9 / 86.9 / 69.3; warp 94.1 -> 94.2. `smoothing = 0` gives the paper's
+//! descriptor on the raw samples, with the closed forms below.
+//!
 //! Conventions: an end of an open contour has one element, the missing one counts as `σ = 0`,
 //! `ρ = 0`. A closed contour with a single feature has the whole loop as both its elements
 //! (`ρ_L = ρ_R = 1`).
 
 mod costs;
 mod region;
+mod smooth;
 
 pub use costs::{discard_cost, similarity_cost, FeatureRow};
 pub use region::{FeatureElement, RegionOfSupport, MIN_CHORD_FRACTION};
@@ -27,7 +41,7 @@ pub use region::{FeatureElement, RegionOfSupport, MIN_CHORD_FRACTION};
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
     check_range, check_range_open_low, CostMatrix, CostTables, Descriptor, Descriptors, Error,
-    Feature, SampledContour, SpecError,
+    Feature, PolylineMoments, SampledContour, SpecError,
 };
 
 /// The type tag of this stage.
@@ -62,7 +76,8 @@ pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-9;
 ///     .filter(|&k| c.samples()[k].kind.is_inserted())
 ///     .map(|index| Feature { index, kind: FeatureKind::Corner, strength: 0.0 })
 ///     .collect();
-/// let d = CovarianceDescriptor::default();
+/// // On the raw samples (no smoothing, the default) the values have closed forms.
+/// let d = CovarianceDescriptor { smoothing: 0.0, ..CovarianceDescriptor::default() };
 /// let rows = d.describe(&c, &features).unwrap();
 /// let sigma = rows.column("feature_variation").unwrap();
 /// let size = rows.column("size").unwrap();
@@ -88,6 +103,11 @@ pub struct CovarianceDescriptor {
     pub w_tau: f64,
     /// `ω_ρ`, weight of the size difference (default 1/3, paper §5).
     pub w_rho: f64,
+    /// Standard deviation of the arc-length Gaussian that smooths the copy of the samples the
+    /// descriptors are measured on, as a fraction of the perimeter, in `[0, 0.1]` (default 0,
+    /// the raw samples, as the paper; 0.008, the detector's, is the measured better choice
+    /// under noise, see the crate docs).
+    pub smoothing: f64,
 }
 
 impl Default for CovarianceDescriptor {
@@ -97,6 +117,7 @@ impl Default for CovarianceDescriptor {
             w_sigma: 1.0 / 3.0,
             w_tau: 1.0 / 3.0,
             w_rho: 1.0 / 3.0,
+            smoothing: 0.0,
         }
     }
 }
@@ -146,19 +167,36 @@ impl CovarianceDescriptor {
             )));
         }
         let closed = contour.is_closed();
+        // The polyline the descriptors are measured on: the raw samples, or the smoothed copy
+        // (`at[k]` is sample `k`'s vertex on it); lengths are measured along it.
+        let smoothed;
+        let own;
+        let (pm, pts, at, total) = if self.smoothing > 0.0 {
+            smoothed = smooth::smooth(contour, self.smoothing);
+            own = PolylineMoments::new(&smoothed.0, closed);
+            let t = own.total_len();
+            (&own, &smoothed.0[..], smoothed.1, t)
+        } else {
+            (contour.moments(), contour.points(), (0..n).collect(), total)
+        };
         let k = features.len();
         // gaps[t]: the element from feature t forward to the next one (ROR of t, ROL of t + 1);
         // on a closed contour the last wraps to the first, and a single feature's is the loop.
         let gap_count = if closed { k } else { k.saturating_sub(1) };
         let mut gaps = Vec::with_capacity(gap_count);
         for t in 0..gap_count {
-            let e = FeatureElement::new(contour, features[t].index, features[(t + 1) % k].index)
-                .ok_or_else(|| stage_error("feature outside the contour"))?;
+            let e = FeatureElement::on(
+                pm,
+                pts,
+                at[features[t].index],
+                at[features[(t + 1) % k].index],
+            )
+            .ok_or_else(|| stage_error("feature outside the contour"))?;
             gaps.push((e.variation(), e.size(total)));
         }
         let mut rows = Vec::with_capacity(k);
         for t in 0..k {
-            let ros = RegionOfSupport::new(contour, features[t].index, self.support)
+            let ros = RegionOfSupport::on(pm, pts, closed, at[features[t].index], self.support)
                 .ok_or_else(|| stage_error("feature outside the contour"))?;
             let left = if closed {
                 gaps[(t + k - 1) % k]
@@ -244,6 +282,7 @@ impl Descriptor for CovarianceDescriptor {
                 format!("{} (a fraction of the perimeter)", e.message),
             )
         })?;
+        check_range("smoothing", self.smoothing, 0.0, 0.1)?;
         for (field, w) in [
             ("w_sigma", self.w_sigma),
             ("w_tau", self.w_tau),

@@ -3,7 +3,7 @@
 //! neighbouring feature points.
 
 use kurbo::{Point, Vec2};
-use shapemorph_core::{Covariance, Moments, SampledContour};
+use shapemorph_core::{Covariance, Moments, PolylineMoments, SampledContour};
 
 /// The region of support `ROS(P_i)` of a feature point: the part of the sample polyline within
 /// an arc-length window of half-width `support` (a fraction of the polyline's length) on each
@@ -38,12 +38,29 @@ impl RegionOfSupport {
     /// else (an open contour is matched both ways round, paper §3.5).
     #[must_use]
     pub fn new(contour: &SampledContour, sample: usize, support: f64) -> Option<RegionOfSupport> {
-        let s_frac = contour.samples().get(sample)?.s;
-        let center = *contour.points().get(sample)?;
-        let pm = contour.moments();
-        let total = contour.polyline_len();
-        let closed = contour.is_closed();
-        let s = s_frac * total;
+        Self::on(
+            contour.moments(),
+            contour.points(),
+            contour.is_closed(),
+            sample,
+            support,
+        )
+    }
+
+    /// The region of support of vertex `sample` of the polyline through `points` (closed or
+    /// open) whose prefix moments are `pm`, with the window measured along that polyline
+    /// (`None` when there is no such vertex).
+    #[must_use]
+    pub fn on(
+        pm: &PolylineMoments,
+        points: &[Point],
+        closed: bool,
+        sample: usize,
+        support: f64,
+    ) -> Option<RegionOfSupport> {
+        let total = pm.total_len();
+        let center = *points.get(sample)?;
+        let s = pm.arc_at(sample);
         let h = support * total;
         let (a, b) = if closed {
             (s - h, s + h)
@@ -136,10 +153,22 @@ impl FeatureElement {
     /// empty unless `from < to`.
     #[must_use]
     pub fn new(contour: &SampledContour, from: usize, to: usize) -> Option<FeatureElement> {
-        let p = *contour.points().get(from)?;
-        let q = *contour.points().get(to)?;
+        Self::on(contour.moments(), contour.points(), from, to)
+    }
+
+    /// The arc from vertex `from` forward to vertex `to` of the polyline through `points`
+    /// whose prefix moments are `pm`, as [`FeatureElement::new`].
+    #[must_use]
+    pub fn on(
+        pm: &PolylineMoments,
+        points: &[Point],
+        from: usize,
+        to: usize,
+    ) -> Option<FeatureElement> {
+        let p = *points.get(from)?;
+        let q = *points.get(to)?;
         Some(FeatureElement {
-            moments: contour.moments().between(from, to),
+            moments: pm.between(from, to),
             chord: q - p,
         })
     }

@@ -1,4 +1,5 @@
-//! Closed-form answers: straight lines, V corners, a hairpin, convexity, feature sizes.
+//! Closed-form answers: straight lines, V corners, a hairpin, convexity, feature sizes. They
+//! hold for the descriptor on the raw samples (`smoothing = 0`).
 
 mod common;
 
@@ -6,7 +7,7 @@ use common::*;
 use shapemorph_core::fixtures::{self, Lcg};
 use shapemorph_core::kurbo::{Affine, Point};
 use shapemorph_core::Descriptor;
-use shapemorph_covariance::{CovarianceDescriptor, FeatureRow, RegionOfSupport, COLUMNS};
+use shapemorph_covariance::{FeatureRow, RegionOfSupport, COLUMNS};
 
 /// The V corner's ratio, derived by hand.
 ///
@@ -36,7 +37,7 @@ fn triangle(alpha: f64) -> Vec<Point> {
 
 #[test]
 fn straight_line_has_no_variation() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     for angle in [0.0, 0.7, 2.3] {
         let pts: Vec<Point> = [(0.0, 0.0), (3.0, 0.0), (4.5, 0.0), (10.0, 0.0)]
             .iter()
@@ -55,7 +56,7 @@ fn straight_line_has_no_variation() {
 
 #[test]
 fn v_corner_matches_the_closed_form() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let mut rng = Lcg(11);
     for deg in [20.0_f64, 30.0, 45.0, 60.0, 90.0, 120.0, 150.0, 170.0] {
         let alpha = deg.to_radians();
@@ -106,7 +107,7 @@ fn hairpin_has_normal_above_tangent() {
         Point::new(100.0, 2.0),
         Point::new(0.0, 2.0),
     ];
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let c = sampled_points(&pts, true, 512);
     let tip = sample_at(&c, pts[2]);
     let ros = RegionOfSupport::new(&c, tip, d.support).unwrap();
@@ -138,7 +139,7 @@ fn hairpin_has_normal_above_tangent() {
 
 #[test]
 fn convex_and_concave_corners_have_opposite_variation() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let alpha = 60f64.to_radians();
     // Convex: the apex of an equilateral triangle.
     let tri = triangle(alpha);
@@ -186,7 +187,7 @@ fn convex_and_concave_corners_have_opposite_variation() {
 
 #[test]
 fn left_sizes_of_a_closed_contour_sum_to_one() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let mut rng = Lcg(3);
     let mut contours: Vec<_> = fixtures::all()
         .iter()
@@ -229,7 +230,7 @@ fn left_sizes_of_a_closed_contour_sum_to_one() {
 
 #[test]
 fn single_feature_on_a_closed_contour_has_the_loop_on_both_sides() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     // The square's perimeter is isotropic (its covariance is a multiple of I): r = 1/2.
     let sq = fixtures::square(10.0);
     let c = sampled_points(&sq, true, 64);
@@ -255,7 +256,7 @@ fn single_feature_on_a_closed_contour_has_the_loop_on_both_sides() {
 
 #[test]
 fn open_contour_ends_have_one_element() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let pts = [
         Point::new(0.0, 0.0),
         Point::new(40.0, 0.0),
@@ -287,7 +288,7 @@ fn open_contour_ends_have_one_element() {
 
 #[test]
 fn reversed_descriptors_equal_the_backwards_polyline() {
-    let d = CovarianceDescriptor::default();
+    let d = raw();
     let mut rng = Lcg(21);
     for _ in 0..20 {
         let n = rng.below(3, 10);

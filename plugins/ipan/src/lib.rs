@@ -11,6 +11,23 @@
 //! All lengths are fractions of the perimeter, so the result does not depend on the shape's
 //! size, position or orientation.
 //!
+//! **Noise and the length unit (an option, measured; off by default until the lead settles
+//! the Figure 9 test, see `smoothed_unit`).** Boundary noise lengthens the raw
+//! polyline (its zig-zag adds length: normal noise of 0.3% of the perimeter on a polygon of
+//! 900 vertices makes it about 3 times longer), so a perimeter fraction of the raw polyline
+//! would be a different Euclidean size on a noisy copy than on the clean shape. The Euclidean
+//! parameters (`d_min` and `d_max` in the triangle test, the Douglas-Peucker tolerance of the
+//! virtual features) can therefore be fractions of the length of the *smoothed* copy, with
+//! Douglas-Peucker on that copy too (`smoothed_unit = true`). Arc-length windows (smoothing, suppression, snap)
+//! stay fractions of the raw polyline, which noise spreads evenly. The Gaussian is integrated
+//! exactly along the polyline, so the smoothed copy does not depend on the sampling density.
+//! Measured by `eval accuracy` (239 Kimia-99 and MPEG-7 shapes against resampled, moved and
+//! noisy copies; share of pairs within 2.5% of the perimeter, clean / 0.1% / 0.3% / 0.5% / 1%
+//! noise / warp), together with the `covariance` descriptor on a smoothed copy
+//! (`smoothing = 0.008`): 98.4 / 93.8 / 78.5 / 65.4 / 35.5 / 94.2 with both off,
+//! 99.5 / 97.7 / 91.9 / 86.9 / 69.3 / 94.2 with both on; the share of source features with a target feature near their true image at 0.3%
+//! noise went from 81.5% to 95.4%.
+//!
 //! ```
 //! use shapemorph_core::{fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
 //! let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
@@ -24,6 +41,7 @@ mod corners;
 mod smooth;
 mod virtuals;
 
+use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
     check_range, check_range_open_low, Error, Feature, FeatureDetector, FeatureKind,
@@ -58,6 +76,10 @@ pub struct Ipan {
     /// The fewest features a closed contour gets, counting virtual ones (default 4; at least
     /// 3, the fewest that make a polygon). Open contours have at least their two ends.
     pub min_features: usize,
+    /// Measure the Euclidean parameters (`d_min`, `d_max`, `virtual_tolerance`) in units of
+    /// the smoothed copy's length rather than the raw polyline's, and run Douglas-Peucker on
+    /// the smoothed copy (default false; see "Noise and the length unit" in the crate docs).
+    pub smoothed_unit: bool,
 }
 
 impl Default for Ipan {
@@ -69,6 +91,7 @@ impl Default for Ipan {
             smoothing: 0.008,
             virtual_tolerance: 0.02,
             min_features: 4,
+            smoothed_unit: false,
         }
     }
 }
@@ -85,17 +108,29 @@ impl Ipan {
     /// with its sharpness `π - α` in radians.
     pub fn corners(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error> {
         self.validate()?;
-        Ok(self.corner_pass(contour))
+        let (smoothed, unit) = self.smoothed(contour);
+        Ok(self.corner_pass(contour, &smoothed, unit))
     }
 
-    fn corner_pass(&self, c: &SampledContour) -> Vec<Feature> {
+    /// The smoothed copy of the samples and its length over the raw polyline's: the unit
+    /// Euclidean parameters are measured in.
+    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, f64) {
         let smoothed = smooth::smooth(c, self.smoothing);
+        let unit = if self.smoothed_unit {
+            smooth::length_ratio(c, &smoothed)
+        } else {
+            1.0
+        };
+        (smoothed, unit)
+    }
+
+    fn corner_pass(&self, c: &SampledContour, smoothed: &[Point], unit: f64) -> Vec<Feature> {
         let params = IpanParams {
-            d_min: self.d_min,
-            d_max: self.d_max,
+            d_min: self.d_min * unit,
+            d_max: self.d_max * unit,
             alpha_max: self.alpha_max.to_radians(),
         };
-        let sharp = corners::sharpness(c, &smoothed, &params);
+        let sharp = corners::sharpness(c, smoothed, &params);
         let mut out: Vec<Feature> = corners::suppress(c, &sharp, self.d_max)
             .into_iter()
             .map(|k| Feature {
@@ -161,7 +196,8 @@ impl FeatureDetector for Ipan {
                 message: "the contour has no samples".into(),
             });
         }
-        let mut features = self.corner_pass(contour);
+        let (smoothed, unit) = self.smoothed(contour);
+        let mut features = self.corner_pass(contour, &smoothed, unit);
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
@@ -178,8 +214,13 @@ impl FeatureDetector for Ipan {
         let indices: Vec<usize> = features.iter().map(|f| f.index).collect();
         let extra = virtuals::virtual_features(
             contour,
+            if self.smoothed_unit {
+                &smoothed
+            } else {
+                contour.points()
+            },
             &indices,
-            self.virtual_tolerance,
+            self.virtual_tolerance * unit,
             self.min_features,
         );
         features.extend(extra.into_iter().map(|index| Feature {

@@ -10,87 +10,123 @@ const CUTOFF: f64 = 4.0;
 /// The positions of `c`'s samples convolved with a Gaussian of standard deviation `sigma`
 /// (a fraction of the perimeter) in arc length.
 ///
-/// The samples are not uniform (inserted points sit between uniform ones), so each sample is
-/// weighted by the arc length it stands for (half its two neighbouring intervals): the sum is
-/// the trapezoid rule for the convolution integral along the sample polyline, and does not
-/// depend on the sampling density. Closed contours wrap. On an open contour the kernel of a
-/// sample shrinks so that it never reaches past an end (`sigma_i = min(sigma, e_i / 4)`, `e_i`
-/// the arc length to the nearer end): the kernel stays symmetric, so the ends stay put and
-/// nothing near an end is pulled inwards.
+/// The convolution integral is taken exactly along the sample polyline (piecewise linear in
+/// arc length: each segment contributes closed-form integrals of the Gaussian and of `u` times
+/// it), so the result depends on the polyline only, not on how densely it is sampled: a
+/// polygon smooths to the same curve at 256 or 1024 samples. Closed contours wrap. On an open
+/// contour the kernel of a sample shrinks so that it never reaches past an end
+/// (`sigma_i = min(sigma, e_i / 4)`, `e_i` the arc length to the nearer end): the kernel stays
+/// symmetric, so the ends stay put and nothing near an end is pulled inwards.
 pub(crate) fn smooth(c: &SampledContour, sigma: f64) -> Vec<Point> {
     let pts = c.points();
-    let n = pts.len();
-    if sigma <= 0.0 || n < 3 {
+    if sigma <= 0.0 || pts.len() < 3 {
         return pts.to_vec();
     }
-    let smp = c.samples();
-    let closed = c.is_closed();
-    // Arc length each sample stands for.
-    let weight: Vec<f64> = (0..n)
-        .map(|j| {
-            let before = if j > 0 {
-                smp[j].s - smp[j - 1].s
-            } else if closed {
-                c.forward_distance(n - 1, 0)
-            } else {
-                0.0
-            };
-            let after = if j + 1 < n {
-                smp[j + 1].s - smp[j].s
-            } else if closed {
-                c.forward_distance(n - 1, 0)
-            } else {
-                0.0
-            };
-            0.5 * (before + after)
-        })
-        .collect();
-    let last_s = smp[n - 1].s;
-    (0..n)
-        .map(|i| {
-            let si = smp[i].s;
-            let sig = if closed {
-                sigma
-            } else {
-                sigma.min(si.min(last_s - si).max(0.0) / CUTOFF)
-            };
-            if sig <= 0.0 {
-                return pts[i];
-            }
-            let reach = CUTOFF * sig;
-            let inv = 1.0 / (2.0 * sig * sig);
-            let p = pts[i];
-            let mut wsum = weight[i];
-            let mut acc = Vec2::ZERO;
-            for forward in [true, false] {
-                let mut j = i;
-                for _ in 1..n {
-                    j = match step(j, n, closed, forward) {
-                        Some(j) => j,
-                        None => break,
-                    };
-                    let d = if forward {
-                        c.forward_distance(i, j)
-                    } else {
-                        c.forward_distance(j, i)
-                    };
-                    // `reach <= 0.4` on closed contours (smoothing <= 0.1), so the two walks
-                    // never meet.
-                    if d > reach {
-                        break;
-                    }
-                    let g = weight[j] * (-d * d * inv).exp();
-                    wsum += g;
-                    acc += g * (pts[j] - p);
-                }
-            }
-            if wsum > 0.0 {
-                p + acc / wsum
-            } else {
-                p
-            }
-        })
+    (0..pts.len())
+        .map(|i| smooth_at(c, sigma, i, 0.0))
         .collect()
+}
+
+/// The smoothed position of the point at arc offset `x` (at most the segment's length) past
+/// sample `i` along the polyline.
+pub(crate) fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
+    let pts = c.points();
+    let smp = c.samples();
+    let n = pts.len();
+    let closed = c.is_closed();
+    let si = smp[i].s + x;
+    let sig = if closed {
+        sigma
+    } else {
+        sigma.min(si.min(smp[n - 1].s - si).max(0.0) / CUTOFF)
+    };
+    let p = match step(i, n, closed, true) {
+        Some(k) if x > 0.0 => {
+            let len = c.forward_distance(i, k);
+            pts[i].lerp(pts[k], if len > 0.0 { (x / len).min(1.0) } else { 0.0 })
+        }
+        _ => pts[i],
+    };
+    if sig <= 0.0 {
+        return p;
+    }
+    let reach = CUTOFF * sig;
+    let mut wsum = 0.0;
+    let mut acc = Vec2::ZERO;
+    for forward in [true, false] {
+        // Walk the polyline outwards from the point: segment from `a` (arc offset `ua`) to
+        // the next sample `k` (offset `ub`). `reach <= 0.4` on closed contours (smoothing
+        // <= 0.1), so the two walks never meet.
+        let (mut j, mut ua, mut a) = (i, 0.0, Vec2::ZERO);
+        let mut first = true;
+        for _ in 0..n {
+            let (k, ub) = if first && !forward {
+                // Backwards, the first segment ends at sample `i` itself.
+                (i, x)
+            } else {
+                let Some(k) = step(j, n, closed, forward) else {
+                    break;
+                };
+                let ub = if forward {
+                    c.forward_distance(i, k) - x
+                } else {
+                    c.forward_distance(k, i) + x
+                };
+                (k, ub)
+            };
+            first = false;
+            let mut b = pts[k] - p;
+            let mut end = ub;
+            if ub > reach {
+                // Clip the segment where the kernel is cut.
+                let f = if ub > ua {
+                    (reach - ua) / (ub - ua)
+                } else {
+                    0.0
+                };
+                b = a + (b - a) * f;
+                end = reach;
+            }
+            if end > ua {
+                let (w, m) = segment_integrals(ua, end, sig);
+                // ∫ (a + (u - ua) / (end - ua) (b - a)) g(u) du.
+                acc += a * w + (b - a) * ((m - ua * w) / (end - ua));
+                wsum += w;
+            }
+            if ub > reach {
+                break;
+            }
+            (j, ua, a) = (k, ub, pts[k] - p);
+        }
+    }
+    if wsum > 0.0 {
+        p + acc / wsum
+    } else {
+        p
+    }
+}
+
+/// `(∫ g, ∫ u g)` over `u` in `[u0, u1]` for `g(u) = exp(-u² / 2σ²)`.
+fn segment_integrals(u0: f64, u1: f64, sigma: f64) -> (f64, f64) {
+    let k = 1.0 / (sigma * std::f64::consts::SQRT_2);
+    let w = sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(u1 * k) - erf(u0 * k));
+    let m = sigma * sigma * ((-(u0 * k).powi(2)).exp() - (-(u1 * k).powi(2)).exp());
+    (w, m)
+}
+
+/// The error function, to about 1e-7 (Abramowitz & Stegun 1964, 7.1.26).
+fn erf(x: f64) -> f64 {
+    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
+    let y = 1.0
+        - t * (0.254_829_592
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))))
+            * (-x * x).exp();
+    if x < 0.0 {
+        -y
+    } else {
+        y
+    }
 }
 
 /// The next sample forwards or backwards, wrapping on closed contours.
@@ -110,5 +146,24 @@ pub(crate) fn step(j: usize, n: usize, closed: bool, forward: bool) -> Option<us
         Some(n - 1)
     } else {
         None
+    }
+}
+
+/// The length of the polyline through `q` (closed when `c` is) over the length of `c`'s
+/// sample polyline.
+pub(crate) fn length_ratio(c: &SampledContour, q: &[Point]) -> f64 {
+    let n = q.len();
+    if n < 2 {
+        return 1.0;
+    }
+    let mut len: f64 = q.windows(2).map(|w| w[0].distance(w[1])).sum();
+    if c.is_closed() {
+        len += q[n - 1].distance(q[0]);
+    }
+    let total = c.polyline_len();
+    if total > 0.0 && len > 0.0 && len.is_finite() {
+        (len / total).min(1.0)
+    } else {
+        1.0
     }
 }

@@ -38,8 +38,7 @@ const BUMP_TIE: f64 = 1e-3;
 /// The interior sample of gap `i -> j` farthest from the chord, and its distance: the first
 /// along the gap (a rule that does not depend on where the contour starts) of the local
 /// maxima of the distance that come within [`BUMP_TIE`] of the largest.
-fn farthest(c: &SampledContour, i: usize, j: usize) -> Option<(usize, f64)> {
-    let pts = c.points();
+fn farthest(c: &SampledContour, pts: &[Point], i: usize, j: usize) -> Option<(usize, f64)> {
     let (a, b) = (pts[i], pts[j]);
     let dev: Vec<(usize, f64)> = interior(c, i, j)
         .map(|k| (k, segment_distance(pts[k], a, b)))
@@ -62,10 +61,17 @@ fn farthest(c: &SampledContour, i: usize, j: usize) -> Option<(usize, f64)> {
 }
 
 /// Douglas-Peucker on gap `i -> j`: the samples it adds, in no particular order.
-fn douglas_peucker(c: &SampledContour, i: usize, j: usize, tol: f64, out: &mut Vec<usize>) {
+fn douglas_peucker(
+    c: &SampledContour,
+    pts: &[Point],
+    i: usize,
+    j: usize,
+    tol: f64,
+    out: &mut Vec<usize>,
+) {
     let mut stack = vec![(i, j)];
     while let Some((a, b)) = stack.pop() {
-        if let Some((k, d)) = farthest(c, a, b) {
+        if let Some((k, d)) = farthest(c, pts, a, b) {
             if d > tol {
                 out.push(k);
                 stack.push((a, k));
@@ -85,6 +91,7 @@ fn douglas_peucker(c: &SampledContour, i: usize, j: usize, tol: f64, out: &mut V
 /// midpoint when the gap is straight, until it has enough.
 pub(crate) fn virtual_features(
     c: &SampledContour,
+    pts: &[Point],
     features: &[usize],
     tol: f64,
     min_features: usize,
@@ -93,14 +100,14 @@ pub(crate) fn virtual_features(
     let mut added = Vec::new();
     if !c.is_closed() {
         for w in features.windows(2) {
-            douglas_peucker(c, w[0], w[1], tol, &mut added);
+            douglas_peucker(c, pts, w[0], w[1], tol, &mut added);
         }
         added.sort_unstable();
         return added;
     }
     let mut anchors = features.to_vec();
     if anchors.is_empty() {
-        for k in diameter(c) {
+        for k in diameter(c, pts) {
             anchors.push(k);
             added.push(k);
         }
@@ -110,7 +117,7 @@ pub(crate) fn virtual_features(
     if anchors.len() == 1 {
         let a = anchors[0];
         // The whole loop as one gap: its "chord" is the point itself.
-        if let Some((b, _)) = farthest(c, a, a) {
+        if let Some((b, _)) = farthest(c, pts, a, a) {
             anchors.push(b);
             anchors.sort_unstable();
             added.push(b);
@@ -119,7 +126,7 @@ pub(crate) fn virtual_features(
     let m = anchors.len();
     if m >= 2 {
         for k in 0..m {
-            douglas_peucker(c, anchors[k], anchors[(k + 1) % m], tol, &mut added);
+            douglas_peucker(c, pts, anchors[k], anchors[(k + 1) % m], tol, &mut added);
         }
     }
     let mut all: Vec<usize> = anchors
@@ -151,8 +158,7 @@ const EXACT_DIAMETER: usize = 2048;
 /// sampling density and start point, and the pair is symmetric, so a mirror-symmetric blob
 /// does not flip between two equally good anchors. Ties (a circle, a regular polygon) go to
 /// the lowest indices. With a single inserted point, it and the sample farthest from it.
-fn diameter(c: &SampledContour) -> Vec<usize> {
-    let pts = c.points();
+fn diameter(c: &SampledContour, pts: &[Point]) -> Vec<usize> {
     let ins: Vec<usize> = (0..c.len())
         .filter(|&k| c.samples()[k].kind.is_inserted())
         .collect();
@@ -213,7 +219,9 @@ fn split_longest_gap(c: &SampledContour, all: &[usize]) -> Option<usize> {
         }
     }
     let (i, j, len) = best?;
-    match farthest(c, i, j) {
+    // On the raw samples: the smoothed copy bends near the gap's ends (its corners are
+    // rounded), which would make every straight gap look curved there.
+    match farthest(c, c.points(), i, j) {
         Some((k, d)) if d > TIE => Some(k),
         _ => {
             let mid = 0.5 * len;

@@ -236,8 +236,27 @@ fn seg_dist(p: Point, a: Point, b: Point) -> f64 {
 
 #[test]
 fn polygon_through_features_is_within_tolerance_on_every_fixture() {
+    // Douglas-Peucker runs on the raw samples, which are then within the tolerance exactly;
+    // with `smoothed_unit` it runs on the smoothed copy (checked here on the raw samples,
+    // which the smoothing moves by well under 0.1% of the perimeter on these clean fixtures).
+    let sm = Ipan::default().smoothing;
+    for (smoothing, smoothed_unit, slack) in
+        [(0.0, false, 1e-12), (sm, false, 1e-12), (sm, true, 1e-3)]
+    {
+        let ipan = Ipan {
+            smoothing,
+            smoothed_unit,
+            ..Ipan::default()
+        };
+        within_tolerance(&ipan, slack);
+    }
+}
+
+fn within_tolerance(ipan: &Ipan, slack: f64) {
     for (name, path) in shapes() {
-        let (s, f) = detect(&path, 512);
+        let s = sampled(&path, 512);
+        let f = ipan.detect(&s).unwrap();
+        check_well_formed(&s, &f);
         let pts = s.points();
         let n = s.len();
         let m = f.len();
@@ -247,7 +266,7 @@ fn polygon_through_features_is_within_tolerance_on_every_fixture() {
             while k != b {
                 let d = seg_dist(pts[k], pts[a], pts[b]);
                 assert!(
-                    d <= 0.02 + 1e-12,
+                    d <= 0.02 + slack,
                     "{name}: sample {k} is {d} from the polygon"
                 );
                 k = (k + 1) % n;
@@ -526,6 +545,7 @@ fn extreme_parameters_do_not_panic() {
             smoothing: 0.1,
             virtual_tolerance: 1e-6,
             min_features: 1000,
+            smoothed_unit: true,
         },
         Ipan {
             d_min: 0.49,
@@ -534,6 +554,7 @@ fn extreme_parameters_do_not_panic() {
             smoothing: 0.0,
             virtual_tolerance: 1.0,
             min_features: 3,
+            smoothed_unit: true,
         },
     ];
     for path in &shapes {

@@ -81,3 +81,11 @@ pub fn joins(path: &BezPath) -> Vec<Point> {
     use shapemorph_core::kurbo::ParamCurve;
     path.segments().map(|s| s.start()).collect()
 }
+
+/// The descriptor on the raw samples (no smoothing): the closed forms are about it.
+pub fn raw() -> CovarianceDescriptor {
+    CovarianceDescriptor {
+        smoothing: 0.0,
+        ..CovarianceDescriptor::default()
+    }
+}
