@@ -362,7 +362,7 @@ fn scaled_by_1e300_and_1e_300_gives_the_same_correspondence() {
 /// underflow unless normalised).
 #[test]
 fn orientation_of_extreme_scales() {
-    for s in [1e300, 1e-300, 1e-310] {
+    for s in [1e300, 1e-300, 1e-306] {
         let ccw: Vec<Point> = fixtures::square(1.0)
             .iter()
             .map(|p| Point::new(p.x * s, p.y * s))
@@ -410,6 +410,63 @@ fn coordinates_beyond_double_precision_are_an_error() {
         Contour::polyline(&pts(&[(-1.5e308, 0.0), (1.5e308, 0.0)])),
         Err(ContourError::Overflow)
     );
+}
+
+/// Subnormal sizes (a perimeter below 2.2e-308) carry a few significant digits at most: a
+/// clear error, not a morph of noise.
+#[test]
+fn subnormal_contours_are_an_error() {
+    let tiny: Vec<Point> = fixtures::square(1.0)
+        .iter()
+        .map(|p| Point::new(p.x * 1e-310, p.y * 1e-310))
+        .collect();
+    let e = Contour::polygon(&tiny).unwrap_err();
+    assert!(matches!(e, ContourError::Underflow { .. }), "{e:?}");
+    assert!(e.to_string().contains("too small"), "{e}");
+}
+
+/// Fuzz crash (points target, raw f64 mode, open): two subnormal points,
+/// (4.5e-322, 0) and (4.24e-314, 0). The contour was accepted and `frame(0.5)` of its morph
+/// with a polyline was NaN (intrinsic divided edge vectors by multiplying with `1 / len`,
+/// infinite for a subnormal length). Now a clear error in core, and the intrinsic stage on
+/// its own gives finite frames for such polygons.
+#[test]
+fn fuzz_points_subnormal_polyline() {
+    let data: [u8; 33] = [
+        0x3a, 0x5b, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x02, 0, 0, 0, 0, 0,
+        0, 0, 0, 0, 0, 0,
+    ];
+    let xs: Vec<f64> = data[1..]
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    let p: Vec<Point> = xs.chunks_exact(2).map(|q| Point::new(q[0], q[1])).collect();
+    assert_eq!(p.len(), 2);
+    assert!(matches!(
+        Contour::polyline(&p),
+        Err(ContourError::Underflow { .. })
+    ));
+    use shapemorph::PathInterpolator as _;
+    let line = [
+        Point::new(0.0, 0.0),
+        Point::new(1.0, 0.0),
+        Point::new(2.0, 1.0),
+    ];
+    let tiny: Vec<Point> = line
+        .iter()
+        .map(|q| Point::new(q.x * 1e-315, q.y * 1e-315))
+        .collect();
+    for closed in [false, true] {
+        let i = shapemorph::intrinsic::Intrinsic::default()
+            .prepare(&tiny, &line, closed)
+            .unwrap();
+        let mut out = Vec::new();
+        i.frame_into(0.5, &mut out);
+        assert!(
+            out.iter().all(|q| q.x.is_finite() && q.y.is_finite()),
+            "{out:?}"
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------------------

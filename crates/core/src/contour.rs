@@ -199,6 +199,10 @@ impl Contour {
         if total <= 0.0 || segs.is_empty() {
             return Err(ContourError::ZeroLength);
         }
+        if total < f64::MIN_POSITIVE {
+            // Subnormal: a few significant digits at most, and `1 / perimeter` overflows.
+            return Err(ContourError::Underflow { perimeter: total });
+        }
         let keep_tol = total * 1e-13;
         let mut kept: Vec<PathSeg> = Vec::with_capacity(segs.len());
         for (s, l) in segs.into_iter().zip(lens) {

@@ -61,6 +61,12 @@ pub enum ContourError {
     },
     /// The contour's extent overflows f64 arithmetic (perimeter or area not finite).
     Overflow,
+    /// The perimeter is below `f64::MIN_POSITIVE` (about 2.2e-308, a subnormal number):
+    /// too small for double precision to describe the shape.
+    Underflow {
+        /// The perimeter, in input units.
+        perimeter: f64,
+    },
     /// More segments than [`crate::MAX_SEGMENTS`] (the work of feature detection grows with
     /// the square of the vertex count).
     TooManySegments {
@@ -145,6 +151,11 @@ impl fmt::Display for ContourError {
             ContourError::Overflow => write!(
                 f,
                 "the contour's size overflows double precision (perimeter or area is not finite)"
+            ),
+            ContourError::Underflow { perimeter } => write!(
+                f,
+                "the contour is too small for double precision (perimeter {perimeter:e}, below {:e}); scale it up",
+                f64::MIN_POSITIVE
             ),
             ContourError::TooManySegments { found, max } => write!(
                 f,

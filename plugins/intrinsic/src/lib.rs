@@ -162,7 +162,9 @@ fn intrinsics(points: &[Point], closed: bool) -> Intrinsics {
     let longest = len.iter().copied().fold(0.0, f64::max);
     let has_dir = |i: usize| len[i] > ZERO_EDGE * longest && len[i] > 0.0;
     let mut dir: Vec<Option<Vec2>> = (0..m)
-        .map(|i| has_dir(i).then(|| vec[i] / len[i]))
+        // By components: kurbo divides by multiplying with `1 / len`, infinite for a
+        // subnormal length.
+        .map(|i| has_dir(i).then(|| Vec2::new(vec[i].x / len[i], vec[i].y / len[i])))
         .collect();
     // Zero-length edges take the previous direction (module docs).
     match (0..m).find(|&i| dir[i].is_some()) {
