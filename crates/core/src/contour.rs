@@ -31,8 +31,9 @@ pub struct Contour {
 ///
 /// Every polygon vertex becomes a sample (paper §2: vertices are inserted exactly), and the
 /// default feature detector's windows span a fixed fraction of the perimeter, so its work grows
-/// with the square of the sample count: about 5 s for 65,536 vertices in a release build, and
-/// hours for a million. Simplify longer outlines first (e.g. Douglas-Peucker to a tolerance).
+/// with the square of the sample count: a morph of a 65,536-vertex polygon with a square takes
+/// about 30 s and 60 MB in a release build (16,384 vertices: 2 s), a million vertices would
+/// take hours. Simplify longer outlines first (e.g. Douglas-Peucker to a tolerance).
 pub const MAX_SEGMENTS: usize = 1 << 16;
 
 /// Relative accuracy of arc-length computations on curves, as a fraction of a segment's length.
