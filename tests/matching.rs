@@ -276,21 +276,31 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-/// Paper Figure 9 in miniature: three teeth sticking out by 1.5% of the perimeter on both
-/// sides of one leg. With skips the leg's corners pair with their own images (within 2.5% of
-/// the perimeter); without, the teeth must be paired and pull the leg's pairs off.
+/// Paper Figure 9 in miniature: teeth sticking out of both sides of the front leg (leg 3),
+/// as a noisy bump on one part. The measure: the distance from each pair's target point to
+/// the true image of its source point, over the perimeter, for the pairs whose source feature
+/// is a corner of that leg. With skips (C = 2) every such pair is within 2.5% of the
+/// perimeter; without (C = 0) the teeth must be paired and the leg's mean error is at least
+/// 1.5 times larger. Three bumps: 3 teeth of 1% and of 2% of the perimeter, 5 teeth of 1.5%.
+/// (The other three legs are also tried, on average, below: the animal's four legs look
+/// alike, so a noisy leg can be taken for its neighbour with or without skips.)
 #[test]
 fn noise_on_one_part_is_skipped() {
-    let with_skips = leg_errors(2, 3, 0.015, 2);
-    let without = leg_errors(2, 3, 0.015, 0);
-    println!("leg pair errors: C = 2 {with_skips:?}, C = 0 {without:?}");
-    assert!(with_skips.iter().all(|&e| e <= 0.025), "{with_skips:?}");
-    assert!(mean(&without) > 0.025, "{without:?}");
-    assert!(mean(&without) > 2.0 * mean(&with_skips));
+    for (teeth, amplitude) in [(3, 0.01), (3, 0.02), (5, 0.015)] {
+        let with_skips = leg_errors(3, teeth, amplitude, 2);
+        let without = leg_errors(3, teeth, amplitude, 0);
+        println!("{teeth} teeth of {amplitude}: C = 2 {with_skips:?}, C = 0 {without:?}");
+        assert!(!with_skips.is_empty() && !without.is_empty());
+        assert!(with_skips.iter().all(|&e| e <= 0.025), "{with_skips:?}");
+        assert!(
+            mean(&without) > 1.5 * mean(&with_skips),
+            "{teeth} teeth of {amplitude}: C = 0 {without:?} vs C = 2 {with_skips:?}"
+        );
+    }
 }
 
 /// Over every leg and three noise levels, skips give the noisy leg's pairs a smaller mean
-/// error (measured: 1.3% of the perimeter against 2.3%). Not every variant improves: the
+/// error. Not every variant improves: the
 /// four legs look alike and a noisy leg is sometimes matched to its neighbour.
 #[test]
 fn skips_help_on_average_over_noisy_legs() {

@@ -14,15 +14,15 @@
 //! the sampling density. Describing `k` features costs O(k log n) on `n` samples (prefix sums
 //! of the polyline's moments); the cost tables of `m` against `n` features cost O(mn).
 //!
-//! **On a smoothed copy (an option, measured; off by default until the lead settles the
-//! Figure 9 test).** The covariances, windows and
+//! **On a smoothed copy (the default; a measured change from the paper, which describes
+//! the raw samples).** The covariances, windows and
 //! lengths are taken on the polyline through the samples smoothed by an arc-length Gaussian
 //! (standard deviation `smoothing`, 0.8% of the perimeter, as the detector's; integrated
 //! exactly along the polyline and evaluated densely enough to follow the smoothed curve, so
 //! the values do not depend on the sampling density), lengths measured along that polyline.
 //! On the raw samples, boundary noise adds its variance to `λ_N` and its zig-zag to the
 //! element lengths. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter
-//! against resampled noisy copies, with the `ipan` detector as shipped): raw descriptors
+//! against resampled noisy copies, with the `ipan` detector measuring in the smoothed unit): raw descriptors
 //! 97.9 / 97.2 / 91.7 / 82.0 / 57.5 (clean / 0.1% / 0.3% / 0.5% / 1% noise), smoothed
 //! 99.5 / 97.7 / 91.9 / 86.9 / 69.3; warp 94.1 -> 94.2. `smoothing = 0` gives the paper's
 //! descriptor on the raw samples, with the closed forms below.
@@ -104,9 +104,9 @@ pub struct CovarianceDescriptor {
     /// `ω_ρ`, weight of the size difference (default 1/3, paper §5).
     pub w_rho: f64,
     /// Standard deviation of the arc-length Gaussian that smooths the copy of the samples the
-    /// descriptors are measured on, as a fraction of the perimeter, in `[0, 0.1]` (default 0,
-    /// the raw samples, as the paper; 0.008, the detector's, is the measured better choice
-    /// under noise, see the crate docs).
+    /// descriptors are measured on, as a fraction of the perimeter, in `[0, 0.1]` (default
+    /// 0.008, the detector's: the measured better choice under noise, see the crate docs; 0
+    /// measures on the raw samples, as the paper does).
     pub smoothing: f64,
 }
 
@@ -117,7 +117,7 @@ impl Default for CovarianceDescriptor {
             w_sigma: 1.0 / 3.0,
             w_tau: 1.0 / 3.0,
             w_rho: 1.0 / 3.0,
-            smoothing: 0.0,
+            smoothing: 0.008,
         }
     }
 }

@@ -13,9 +13,13 @@ use shapemorph_covariance::CovarianceDescriptor;
 const TOL: f64 = 1e-3;
 
 /// The descriptor on the raw samples (the default) and on a smoothed copy: both invariant.
+/// The paper's raw descriptor and the default, on a copy smoothed at 0.8% of the perimeter.
 fn descriptors() -> [CovarianceDescriptor; 2] {
     [
-        CovarianceDescriptor::default(),
+        CovarianceDescriptor {
+            smoothing: 0.0,
+            ..CovarianceDescriptor::default()
+        },
         CovarianceDescriptor {
             smoothing: 0.008,
             ..CovarianceDescriptor::default()

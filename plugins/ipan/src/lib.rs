@@ -11,8 +11,7 @@
 //! All lengths are fractions of the perimeter, so the result does not depend on the shape's
 //! size, position or orientation.
 //!
-//! **Noise and the length unit (an option, measured; off by default until the lead settles
-//! the Figure 9 test, see `smoothed_unit`).** Boundary noise lengthens the raw
+//! **Noise and the length unit (the default, measured; `smoothed_unit`).** Boundary noise lengthens the raw
 //! polyline (its zig-zag adds length: normal noise of 0.3% of the perimeter on a polygon of
 //! 900 vertices makes it about 3 times longer), so a perimeter fraction of the raw polyline
 //! would be a different Euclidean size on a noisy copy than on the clean shape. The Euclidean
@@ -78,7 +77,8 @@ pub struct Ipan {
     pub min_features: usize,
     /// Measure the Euclidean parameters (`d_min`, `d_max`, `virtual_tolerance`) in units of
     /// the smoothed copy's length rather than the raw polyline's, and run Douglas-Peucker on
-    /// the smoothed copy (default false; see "Noise and the length unit" in the crate docs).
+    /// the smoothed copy (default true: under boundary noise the raw length is inflated by the
+    /// noise itself; see "Noise and the length unit" in the crate docs).
     pub smoothed_unit: bool,
 }
 
@@ -91,7 +91,7 @@ impl Default for Ipan {
             smoothing: 0.008,
             virtual_tolerance: 0.02,
             min_features: 4,
-            smoothed_unit: false,
+            smoothed_unit: true,
         }
     }
 }
