@@ -196,38 +196,51 @@ struct Condition {
     name: &'static str,
     noise: f64,
     warp: f64,
+    rotate: bool,
 }
 
-const CONDITIONS: [Condition; 6] = [
+const CONDITIONS: [Condition; 7] = [
+    Condition {
+        name: "clean, not rotated",
+        noise: 0.0,
+        warp: 0.0,
+        rotate: false,
+    },
     Condition {
         name: "clean",
         noise: 0.0,
         warp: 0.0,
+        rotate: true,
     },
     Condition {
         name: "noise 0.1%",
         noise: 0.001,
         warp: 0.0,
+        rotate: true,
     },
     Condition {
         name: "noise 0.3%",
         noise: 0.003,
         warp: 0.0,
+        rotate: true,
     },
     Condition {
         name: "noise 0.5%",
         noise: 0.005,
         warp: 0.0,
+        rotate: true,
     },
     Condition {
         name: "noise 1%",
         noise: 0.01,
         warp: 0.0,
+        rotate: true,
     },
     Condition {
         name: "warp",
         noise: 0.0,
         warp: 0.02,
+        rotate: true,
     },
 ];
 
@@ -272,7 +285,13 @@ fn make_target(src: &[Point], cond: Condition, rng: &mut Lcg) -> (Vec<Point>, Wa
     } else {
         Warp::none()
     };
-    let sim = random_similarity(rng);
+    let mut sim = random_similarity(rng);
+    if !cond.rotate {
+        // Keep scale and translation, drop the rotation: flubber's own best case.
+        let c = sim.as_coeffs();
+        let scale = (c[0] * c[0] + c[1] * c[1]).sqrt();
+        sim = Affine::new([scale, 0.0, 0.0, scale, c[4], c[5]]);
+    }
     let target: Vec<Point> = noisy.iter().map(|p| sim * warp.apply(*p)).collect();
     let clean_t: Vec<Point> = clean.iter().map(|p| sim * warp.apply(*p)).collect();
     (target, warp, sim, perimeter(&clean_t))
@@ -343,7 +362,8 @@ fn accuracy(args: &Args) -> Res<()> {
         "{} shapes (Kimia-99 and MPEG-7), each matched against a copy under a random rotation, scale \
          (0.5-2), translation, start point and resampling to 250-900 vertices; then the same with \
          Gaussian normal noise (standard deviation 0.1%, 0.3%, 0.5% and 1% of the perimeter, on every vertex), and with a smooth sine warp of 2% \
-         of the bounding-box diagonal. For every one-to-one feature pair, the error is the distance \
+         of the bounding-box diagonal; 'clean, not rotated' drops the rotation (flubber's own best \
+         case: its offset search compares positions, so it is not rotation invariant). For every one-to-one feature pair, the error is the distance \
          between the source point's true image and its partner, over the target's perimeter.\n",
         shapes.len()
     );
