@@ -13,6 +13,9 @@ use shapemorph_svg::{
 use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
 use crate::Failure;
 
+/// The most points (frames times vertices) `morph` writes: about 320 MB in memory.
+const MAX_OUTPUT_POINTS: usize = 20_000_000;
+
 const EXAMPLES: &str = "\
 Examples:
   shapemorph morph examples/shapes/cat.svg examples/shapes/dog.svg -o cat-dog.svg
@@ -63,7 +66,8 @@ Examples:
         /// Output file (a directory for --format frames).
         #[arg(short, long)]
         out: PathBuf,
-        /// Number of frames, both ends included.
+        /// Number of frames, both ends included (at most 20,000,000 points in all: frames
+        /// times the morph's vertices).
         #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(2..=10000))]
         frames: u32,
         /// What to write.
@@ -275,6 +279,15 @@ fn morph(
     let a = contour(src, &a_shape)?;
     let b = contour(tgt, &b_shape)?;
     let morph = pipe.morph(&a, &b).map_err(failure)?;
+    // Every frame is held in memory and written out: bound the total (a 65,536-vertex input
+    // at 10,000 frames would be 10 GB in memory and more as text).
+    let points = count.saturating_mul(morph.vertex_count());
+    if points > MAX_OUTPUT_POINTS {
+        return Err(Failure::BadInput(format!(
+            "{count} frames of {} vertices are {points} points, more than the {MAX_OUTPUT_POINTS} written at most; lower --frames or simplify the shapes",
+            morph.vertex_count()
+        )));
+    }
     let frames = Frames::uniform(count, morph.is_closed(), |t| morph.frame(t));
     if !frames.is_finite() {
         return Err(Failure::Other(

@@ -263,3 +263,43 @@ fn the_reader_rejects_the_catalogue() {
         assert!(!r.unwrap_err().to_string().is_empty());
     }
 }
+
+/// Frames times vertices is bounded (every frame is held in memory and written): past
+/// 20,000,000 points a clear error and nothing written.
+#[test]
+fn too_many_output_points_is_a_clear_error() {
+    let dir = TempDir::new("hard-points");
+    let out_dir = TempDir::new("hard-points-out");
+    let n = 4_000;
+    let mut text = String::from("[");
+    for k in 0..n {
+        let a = std::f64::consts::TAU * f64::from(k) / f64::from(n);
+        let r = if k % 7 == 0 { 60.0 } else { 50.0 };
+        if k > 0 {
+            text.push(',');
+        }
+        text.push_str(&format!("[{:.6},{:.6}]", r * a.cos(), r * a.sin()));
+    }
+    text.push(']');
+    let big = dir.write("big.json", &text);
+    let sq = dir.write("sq.json", "[[0, 0], [100, 0], [100, 100], [0, 100]]");
+    let inputs = vec![big.clone(), sq.clone()];
+    for fmt in ["json", "frames"] {
+        let out = out_dir.path("out");
+        fails_cleanly(
+            &morph_args(&big, &sq, &out, &["--frames", "10000", "--format", fmt]),
+            "more than the 20000000 written at most",
+            &out_dir,
+            &inputs,
+        );
+    }
+    // Under the bound it is written.
+    let out = out_dir.path("ok.json");
+    ok(&run(morph_args(
+        &big,
+        &sq,
+        &out,
+        &["--frames", "3", "--format", "json"],
+    )));
+    assert!(out.exists());
+}
