@@ -11,6 +11,7 @@ mod moments;
 mod pipeline;
 mod registry;
 mod sampling;
+mod smoothing;
 mod stage;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};
@@ -23,6 +24,7 @@ pub use pipeline::{
 };
 pub use registry::{stages, StageInfo, StageKind};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};
+pub use smoothing::{next_sample, smooth_dense, smooth_points};
 pub use stage::{
     Alignment, CostMatrix, CostTables, Descriptor, Descriptors, Feature, FeatureDetector,
     FeatureKind, FeaturePair, Interpolation, MatchProblem, Matcher, Matching, PathInterpolator,

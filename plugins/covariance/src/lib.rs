@@ -33,7 +33,6 @@
 
 mod costs;
 mod region;
-mod smooth;
 
 pub use costs::{discard_cost, similarity_cost, FeatureRow};
 pub use region::{FeatureElement, RegionOfSupport, MIN_CHORD_FRACTION};
@@ -172,7 +171,7 @@ impl CovarianceDescriptor {
         let smoothed;
         let own;
         let (pm, pts, at, total) = if self.smoothing > 0.0 {
-            smoothed = smooth::smooth(contour, self.smoothing);
+            smoothed = shapemorph_core::smooth_dense(contour, self.smoothing);
             own = PolylineMoments::new(&smoothed.0, closed);
             let t = own.total_len();
             (&own, &smoothed.0[..], smoothed.1, t)

@@ -7,7 +7,7 @@ use std::f64::consts::{PI, TAU};
 use kurbo::{Point, Vec2};
 use shapemorph_core::SampledContour;
 
-use crate::smooth::step;
+use shapemorph_core::next_sample as step;
 
 /// IPAN's parameters in the normalised frame (perimeter 1).
 #[derive(Clone, Copy, Debug)]

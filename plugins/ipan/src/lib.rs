@@ -115,7 +115,7 @@ impl Ipan {
     /// The smoothed copy of the samples and its length over the raw polyline's: the unit
     /// Euclidean parameters are measured in.
     fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, f64) {
-        let smoothed = smooth::smooth(c, self.smoothing);
+        let smoothed = shapemorph_core::smooth_points(c, self.smoothing);
         let unit = if self.smoothed_unit {
             smooth::length_ratio(c, &smoothed)
         } else {

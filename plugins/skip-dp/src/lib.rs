@@ -192,7 +192,7 @@ impl SkipDp {
                 cost: tables.similarity.get(s, t),
             })
             .collect();
-        finish(
+        Matching::from_pairs(
             pairs,
             m,
             n,
@@ -256,7 +256,7 @@ fn open(
             is_reversed = true;
         }
     }
-    finish(
+    Matching::from_pairs(
         pairs,
         m,
         n,
@@ -277,28 +277,6 @@ fn tolerances(p: &Prepared) -> (f64, f64) {
     (step, step * (p.m + p.n + 2) as f64)
 }
 
-/// The matching, with every feature no pair names listed as discarded.
-fn finish(
-    pairs: Vec<FeaturePair>,
-    m: usize,
-    n: usize,
-    cost: f64,
-    alignment: Alignment,
-) -> Matching {
-    let mut used_s = vec![false; m];
-    let mut used_t = vec![false; n];
-    for p in &pairs {
-        used_s[p.source] = true;
-        used_t[p.target] = true;
-    }
-    Matching {
-        pairs,
-        discarded_source: (0..m).filter(|&i| !used_s[i]).collect(),
-        discarded_target: (0..n).filter(|&j| !used_t[j]).collect(),
-        cost,
-        alignment,
-    }
-}
 
 #[cfg(test)]
 mod tests {

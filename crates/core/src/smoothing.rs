@@ -1,15 +1,16 @@
-//! Arc-length Gaussian smoothing of the sample positions: the descriptors are measured on a
-//! smoothed copy so that sample-scale noise does not add to the normal variance (the same
-//! smoothing as the `ipan` detector's).
+//! Arc-length Gaussian smoothing of sample positions (paper §2: the detector runs on a
+//! smoothed copy so that sample-scale noise does not make corners; the descriptors may be
+//! measured on one so that noise does not add to their normal variance).
 
 use kurbo::{Point, Vec2};
-use shapemorph_core::SampledContour;
+
+use crate::sampling::SampledContour;
 
 /// The kernel is cut at this many standard deviations (weight `e^-8`, about 3e-4).
 const CUTOFF: f64 = 4.0;
 
 /// The positions of `c`'s samples convolved with a Gaussian of standard deviation `sigma`
-/// (a fraction of the perimeter) in arc length.
+/// (a fraction of the perimeter) in arc length, one point per sample.
 ///
 /// The convolution integral is taken exactly along the sample polyline (piecewise linear in
 /// arc length: each segment contributes closed-form integrals of the Gaussian and of `u` times
@@ -17,13 +18,25 @@ const CUTOFF: f64 = 4.0;
 /// polygon smooths to the same curve at 256 or 1024 samples. Closed contours wrap. On an open
 /// contour the kernel of a sample shrinks so that it never reaches past an end
 /// (`sigma_i = min(sigma, e_i / 4)`, `e_i` the arc length to the nearer end): the kernel stays
-/// symmetric, so the ends stay put and nothing near an end is pulled inwards.
-///
-/// The smoothed curve is evaluated at every sample and, between two samples farther apart
-/// than [`DENSE`] `sigma`, at evenly spaced points in between, so that the polyline through
-/// the result follows the smoothed curve at any sampling density. Returns the points and,
-/// for each sample, the index of its point.
-pub(crate) fn smooth(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) {
+/// symmetric, so the ends stay put and nothing near an end is pulled inwards. `sigma <= 0`
+/// returns the samples unchanged.
+#[must_use]
+pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
+    let pts = c.points();
+    if sigma <= 0.0 || pts.len() < 3 {
+        return pts.to_vec();
+    }
+    (0..pts.len())
+        .map(|i| smooth_at(c, sigma, i, 0.0))
+        .collect()
+}
+
+/// The same smoothed curve as [`smooth_points`], evaluated at every sample and, between two
+/// samples farther apart than `sigma / 4`, at evenly spaced points in between, so that the
+/// polyline through the result follows the smoothed curve at any sampling density. Returns
+/// the points and, for each sample, the index of its point.
+#[must_use]
+pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) {
     let pts = c.points();
     let n = pts.len();
     if sigma <= 0.0 || n < 3 {
@@ -35,7 +48,7 @@ pub(crate) fn smooth(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>)
     for i in 0..n {
         at.push(out.len());
         out.push(smooth_at(c, sigma, i, 0.0));
-        if let Some(k) = step(i, n, closed, true).filter(|_| closed || i + 1 < n) {
+        if let Some(k) = next_sample(i, n, closed, true).filter(|_| closed || i + 1 < n) {
             let len = c.forward_distance(i, k);
             let parts = (len / (DENSE * sigma)).ceil();
             if parts > 1.0 && parts.is_finite() {
@@ -65,7 +78,7 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
     } else {
         sigma.min(si.min(smp[n - 1].s - si).max(0.0) / CUTOFF)
     };
-    let p = match step(i, n, closed, true) {
+    let p = match next_sample(i, n, closed, true) {
         Some(k) if x > 0.0 => {
             let len = c.forward_distance(i, k);
             pts[i].lerp(pts[k], if len > 0.0 { (x / len).min(1.0) } else { 0.0 })
@@ -89,7 +102,7 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
                 // Backwards, the first segment ends at sample `i` itself.
                 (i, x)
             } else {
-                let Some(k) = step(j, n, closed, forward) else {
+                let Some(k) = next_sample(j, n, closed, forward) else {
                     break;
                 };
                 let ub = if forward {
@@ -154,9 +167,10 @@ fn erf(x: f64) -> f64 {
     }
 }
 
-/// The next sample forwards or backwards, wrapping on closed contours.
+/// The sample after (`forward`) or before `j` among `n`, wrapping on closed contours.
 #[inline]
-fn step(j: usize, n: usize, closed: bool, forward: bool) -> Option<usize> {
+#[must_use]
+pub fn next_sample(j: usize, n: usize, closed: bool, forward: bool) -> Option<usize> {
     if forward {
         if j + 1 < n {
             Some(j + 1)
@@ -171,5 +185,63 @@ fn step(j: usize, n: usize, closed: bool, forward: bool) -> Option<usize> {
         Some(n - 1)
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{fixtures, Contour, SamplingParams};
+
+    fn sampled(points: &[Point], closed: bool, n: usize) -> SampledContour {
+        let c = Contour::from_points(points, closed).unwrap();
+        SampledContour::new(&c, &SamplingParams { samples: n }).unwrap()
+    }
+
+    #[test]
+    fn straight_line_stays_put_and_ends_are_fixed() {
+        let line = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];
+        let s = sampled(&line, false, 64);
+        let q = smooth_points(&s, 0.05);
+        for (a, b) in s.points().iter().zip(&q) {
+            assert!(
+                (a.y - b.y).abs() < 1e-12 && (a.x - b.x).abs() < 1e-6,
+                "{a:?} {b:?}"
+            );
+        }
+        assert_eq!(q[0], s.points()[0]);
+        assert_eq!(q[q.len() - 1], s.points()[s.len() - 1]);
+    }
+
+    #[test]
+    fn independent_of_sampling_density() {
+        let star = fixtures::star(5, 50.0, 20.0);
+        let a = sampled(&star, true, 256);
+        let b = sampled(&star, true, 1024);
+        let qa = smooth_points(&a, 0.01);
+        let qb = smooth_points(&b, 0.01);
+        // The star's vertices are samples of both: compare there.
+        for (i, x) in a.samples().iter().enumerate() {
+            if x.kind.is_inserted() {
+                let j = b
+                    .samples()
+                    .iter()
+                    .position(|y| (y.u - x.u).abs() < 1e-12)
+                    .unwrap();
+                assert!((qa[i] - qb[j]).hypot() < 1e-6, "{:?} {:?}", qa[i], qb[j]);
+            }
+        }
+        // A corner is pulled inwards: smoothing moves the tip towards the centre.
+        let tip = a
+            .samples()
+            .iter()
+            .position(|x| x.kind.is_inserted())
+            .unwrap();
+        assert!(qa[tip].to_vec2().hypot() < a.points()[tip].to_vec2().hypot());
+        let (dense, at) = smooth_dense(&a, 0.01);
+        assert!(dense.len() >= a.len());
+        for (i, k) in at.iter().enumerate() {
+            assert!((dense[*k] - qa[i]).hypot() < 1e-12);
+        }
     }
 }
