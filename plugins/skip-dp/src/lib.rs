@@ -277,7 +277,6 @@ fn tolerances(p: &Prepared) -> (f64, f64) {
     (step, step * (p.m + p.n + 2) as f64)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
