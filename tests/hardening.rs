@@ -627,6 +627,32 @@ fn bad_specs_name_the_field() {
     assert_eq!(Pipeline::from_json("{}").unwrap().to_json().unwrap(), d);
 }
 
+/// Fuzz timeout (spec target, TOML): `[detector]\ntype = "every-sample"`, the rest default.
+/// Every sample becomes a feature (about 520 on the L against the star), and the skip DP
+/// over every cyclic start is O(C m n^2): one morph took over 28 s under the fuzzer; `shapemorph
+/// match cat.svg dog.svg` with this spec takes 33 s in release. With `samples = 65536` the
+/// dense m x n cost tables alone would be 34 GB. Needs a bound in skip-dp (or covariance)
+/// on m, n, or m n min(m, n).
+#[test]
+#[ignore = "reason: bug in skip-dp (no bound on features: every-sample + skip-dp takes minutes), reported"]
+fn fuzz_spec_every_sample_with_skip_dp_is_bounded() {
+    let data = b"\x00[detector]\ntype = \"every-sample\"";
+    let text = std::str::from_utf8(&data[1..]).unwrap();
+    let p = Pipeline::from_toml(text).unwrap();
+    let a = Contour::polygon(&fixtures::l_shape()).unwrap();
+    let b = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    // Either a clear error (a documented limit) or a result; this test only finishes in a
+    // reasonable time once the matcher bounds its work.
+    let start = std::time::Instant::now();
+    let r = p.morph(&a, &b);
+    assert!(
+        start.elapsed().as_secs() < 10,
+        "took {:?}: {:?}",
+        start.elapsed(),
+        r.map(|m| m.vertex_count())
+    );
+}
+
 // ---------------------------------------------------------------------------------------
 // Properties
 // ---------------------------------------------------------------------------------------

@@ -2,7 +2,7 @@
 //!
 //! Bounds (so one input cannot hang the fuzzer): inputs over `MAX_INPUT` bytes are skipped,
 //! contours over `MAX_SEGMENTS` segments are not morphed, specs over `MAX_SAMPLES` samples are
-//! not morphed. Past these the engine's own cost grows (see tests/hardening.rs and the
+//! not morphed, nor contours with more than `MAX_FEATURES` features. Past these the engine's own cost grows (see tests/hardening.rs and the
 //! hardening report), which is not what the fuzzer looks for.
 
 #![allow(dead_code)]
@@ -13,6 +13,7 @@ use shapemorph::{fixtures, Contour, Pipeline};
 pub const MAX_INPUT: usize = 64 * 1024;
 pub const MAX_SEGMENTS: usize = 2_000;
 pub const MAX_SAMPLES: usize = 2_048;
+pub const MAX_FEATURES: usize = 128;
 
 /// A fixed partner of the same kind as `c`.
 pub fn partner(closed: bool) -> Contour {
@@ -37,6 +38,15 @@ pub fn morph_checked(pipeline: &Pipeline, c: &Contour) {
         return;
     }
     let other = partner(c.is_closed());
+    // The skip DP is O(C m n^2) in features over every cyclic start (and the cost tables are
+    // dense m x n): a spec that makes every sample a feature takes half a minute per morph in
+    // release. Not what the fuzzer looks for (reported as a limit to set in skip-dp).
+    let (Ok(x), Ok(y)) = (pipeline.analyze(c), pipeline.analyze(&other)) else {
+        return;
+    };
+    if x.features.len().max(y.features.len()) > MAX_FEATURES {
+        return;
+    }
     for (a, b) in [(c, &other), (&other, c)] {
         let Ok(m) = pipeline.morph(a, b) else {
             continue;
