@@ -632,19 +632,20 @@ fn bad_specs_name_the_field() {
 /// over every cyclic start is O(C m n^2): one morph took over 28 s under the fuzzer; `shapemorph
 /// match cat.svg dog.svg` with this spec takes 33 s in release. With `samples = 65536` the
 /// dense m x n cost tables alone would be 34 GB. Needs a bound in skip-dp (or covariance)
-/// on m, n, or m n min(m, n).
+/// on m, n, or m n min(m, n): skip-dp now refuses more than `MAX_WORK` with a clear error.
 #[test]
-#[ignore = "reason: bug in skip-dp (no bound on features: every-sample + skip-dp takes minutes), reported"]
 fn fuzz_spec_every_sample_with_skip_dp_is_bounded() {
     let data = b"\x00[detector]\ntype = \"every-sample\"";
     let text = std::str::from_utf8(&data[1..]).unwrap();
     let p = Pipeline::from_toml(text).unwrap();
     let a = Contour::polygon(&fixtures::l_shape()).unwrap();
     let b = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
-    // Either a clear error (the limit to be documented) or a sound result; ignored until
-    // it finishes in reasonable time (run it with --ignored to see the cost).
+    // A clear error naming the limit.
     match p.morph(&a, &b) {
-        Err(Error::Stage { stage, message }) => assert!(!message.is_empty(), "{stage}"),
+        Err(Error::Stage { stage, message }) => {
+            assert_eq!(stage, "skip-dp");
+            assert!(message.contains("fewer features"), "{message}");
+        }
         Err(e) => panic!("{e}"),
         Ok(m) => assert!(m
             .frame(0.5)
@@ -755,19 +756,17 @@ proptest! {
 proptest! {
     #![proptest_config(config())]
 
-    /// A new start vertex as well: fails (see `polygon_start_point_regression`).
+    /// A new start vertex as well (the uniform samples are anchored on the shape, not on the
+    /// start point, so they do not move with it).
     #[test]
-    #[ignore = "reason: bug in ipan/skip-dp (start-dependent pairs on polygons), reported"]
     fn polygon_correspondence_is_invariant((n, jit, rad) in shape_strategy(),
                                            sim in similarity_strategy(),
                                            start in 0usize..12) {
         polygon_case(n, &jit, &rad, sim, start)?;
     }
 
-    /// Smooth closed curves with the start moved by whole segments: fails (see
-    /// `curve_start_point_regression`).
+    /// Smooth closed curves with the start moved by whole segments.
     #[test]
-    #[ignore = "reason: bug in ipan/skip-dp (start-dependent features on smooth curves), reported"]
     fn curve_correspondence_is_invariant((n, jit, rad) in shape_strategy(),
                                          sim in similarity_strategy(),
                                          start in 0usize..12) {
@@ -809,9 +808,9 @@ fn polygon_case(
 
 /// The minimal failing input proptest found (`PROPTEST_RNG_SEED=6 PROPTEST_CASES=64`): a
 /// 6-vertex polygon, only its start moved to vertex 1 (no rotation, scale or translation);
-/// a pair's target moves by more than 1% of the perimeter.
+/// a pair's target moved by more than 1% of the perimeter, because the uniform samples were
+/// laid from the start point and two nearly equal correspondences swapped.
 #[test]
-#[ignore = "reason: bug in ipan/skip-dp (start-dependent pairs on polygons), reported"]
 fn polygon_start_point_regression() {
     let jit = [
         0.0,
@@ -837,7 +836,6 @@ fn polygon_start_point_regression() {
 /// number of features and pairs than the unmoved one (e.g. 4 against 3), so the
 /// correspondence depends on where the file's path starts.
 #[test]
-#[ignore = "reason: bug in ipan/skip-dp (start-dependent features on smooth curves), reported"]
 fn curve_start_point_regression() {
     let jit = [
         -0.259277451592164,

@@ -244,10 +244,27 @@ fn failure(e: Error) -> Failure {
     }
 }
 
-fn contour(path: &Path, shape: &Shape) -> Result<Contour, Failure> {
-    shape
+/// The input's contour, refused when the output's `precision` decimals could not show it
+/// (a shape a few 1e-300 across would be written as zeros): its perimeter must span at least
+/// 1000 units of the last decimal.
+fn contour(path: &Path, shape: &Shape, precision: u8) -> Result<Contour, Failure> {
+    let c = shape
         .contour()
-        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    let per = c.perimeter();
+    if per * 10f64.powi(i32::from(precision)) < 1000.0 {
+        let need = (3.0 - per.log10()).ceil();
+        let hint = if need <= 12.0 {
+            format!("use --precision {need} or more")
+        } else {
+            "scale the shape up first".to_owned()
+        };
+        return Err(Failure::BadInput(format!(
+            "{}: the shape is too small for --precision {precision} (perimeter {per:e}): its coordinates would be rounded away; {hint}",
+            path.display()
+        )));
+    }
+    Ok(c)
 }
 
 fn display_name(path: &Path) -> String {
@@ -276,8 +293,8 @@ fn morph(
     let pipe = pipeline(common.spec.as_deref())?;
     let a_shape = read_input(src, common.open)?;
     let b_shape = read_input(tgt, common.open)?;
-    let a = contour(src, &a_shape)?;
-    let b = contour(tgt, &b_shape)?;
+    let a = contour(src, &a_shape, common.precision)?;
+    let b = contour(tgt, &b_shape, common.precision)?;
     let morph = pipe.morph(&a, &b).map_err(failure)?;
     // Every frame is held in memory and written out: bound the total (a 65,536-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
@@ -402,8 +419,8 @@ fn match_cmd(
     let pipe = pipeline(common.spec.as_deref())?;
     let a_shape = read_input(src, common.open)?;
     let b_shape = read_input(tgt, common.open)?;
-    let a_contour = contour(src, &a_shape)?;
-    let b_contour = contour(tgt, &b_shape)?;
+    let a_contour = contour(src, &a_shape, common.precision)?;
+    let b_contour = contour(tgt, &b_shape, common.precision)?;
     if a_contour.is_closed() != b_contour.is_closed() {
         return Err(failure(Error::Incompatible(format!(
             "{} is {} and {} is {}; both must be closed or both open",
@@ -536,7 +553,7 @@ fn features_cmd(
     }
     let pipe = pipeline(common.spec.as_deref())?;
     let shape = read_input(shape_path, common.open)?;
-    let c = contour(shape_path, &shape)?;
+    let c = contour(shape_path, &shape, common.precision)?;
     let a = pipe.analyze(&c).map_err(failure)?;
     let points = a.feature_points();
     let prec = common.precision;

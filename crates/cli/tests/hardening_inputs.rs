@@ -303,3 +303,37 @@ fn too_many_output_points_is_a_clear_error() {
     )));
     assert!(out.exists());
 }
+
+/// A legal shape too small for the output precision (1e-300 across, 3 decimals) would be
+/// written as zeros: the command refuses it and says which --precision would do.
+#[test]
+fn shapes_below_the_output_precision_are_refused() {
+    let dir = TempDir::new("hard-tiny");
+    let good = dir.write("good.json", "[[0, 0], [100, 0], [100, 100], [0, 100]]");
+    let tiny = dir.write(
+        "tiny.json",
+        "[[0, 0], [1e-300, 0], [1e-300, 1e-300], [0, 1e-300]]",
+    );
+    let small = dir.write("small.json", "[[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01]]");
+    let out = dir.path("out.json");
+    let inputs = [good.clone(), tiny.clone(), small.clone()];
+    fails_cleanly(
+        &morph_args(&tiny, &good, &out, &["--format", "json"]),
+        "scale the shape up",
+        &dir,
+        &inputs,
+    );
+    fails_cleanly(
+        &morph_args(&good, &small, &out, &["--format", "json"]),
+        "use --precision 5 or more",
+        &dir,
+        &inputs,
+    );
+    // With the precision it asks for, the small one morphs.
+    ok(&run(morph_args(
+        &good,
+        &small,
+        &out,
+        &["--format", "json", "--precision", "5"],
+    )));
+}

@@ -25,8 +25,10 @@ impl Default for SamplingParams {
     }
 }
 
-/// Largest accepted `samples`.
-pub const MAX_SAMPLES: usize = 1 << 20;
+/// Largest accepted `samples` (as many as [`crate::MAX_SEGMENTS`]): detection and
+/// description grow with the square of the sample count, and 65,536 samples already take
+/// about 30 s in a release build.
+pub const MAX_SAMPLES: usize = 1 << 16;
 
 impl SamplingParams {
     /// Checks the parameters; the error names the field.
@@ -177,10 +179,18 @@ impl SampledContour {
         let n = params.samples;
         let spacing = total / n as f64;
         let uniform_count = if closed { n } else { n + 1 };
+        // The uniform grid of a closed contour is anchored at a point of the shape itself, not
+        // at the input's start, so that moving the start point leaves the samples where they
+        // were (an open contour's start is an end, already canonical).
+        let phase = if closed {
+            anchor_arc(contour).rem_euclid(spacing)
+        } else {
+            0.0
+        };
         let mut all: Vec<(f64, usize, f64, SampleKind)> = inserted.clone();
         let mut next_ins = 0usize;
         for k in 0..uniform_count {
-            let a = (k as f64 * spacing).min(total);
+            let a = (phase + k as f64 * spacing).min(total);
             // Distance to the nearest inserted point (cyclic on closed contours).
             while next_ins < inserted.len() && inserted[next_ins].0 < a {
                 next_ins += 1;
@@ -356,6 +366,33 @@ impl SampledContour {
     }
 }
 
+/// Arc length of the segment join farthest from the length-weighted centroid of the polyline
+/// through the joins: a point found by the shape alone, whatever its start point, rotation,
+/// scale or position (the first in processing order when several are equally far, which
+/// only a symmetric shape has).
+fn anchor_arc(contour: &Contour) -> f64 {
+    let segs = contour.segments();
+    // In perimeter units about the first join, so that no size overflows.
+    let (o, total) = (segs[0].start(), contour.perimeter());
+    let joins: Vec<Point> = segs
+        .iter()
+        .map(|s| Point::new((s.start().x - o.x) / total, (s.start().y - o.y) / total))
+        .collect();
+    let m = PolylineMoments::new(&joins, true);
+    let c = m.range(0.0, m.total_len()).mean();
+    let dist = |p: Point| (p.x - c.x).hypot(p.y - c.y);
+    let scale = joins.iter().map(|p| dist(*p)).fold(0.0, f64::max);
+    let mut best = (f64::NEG_INFINITY, 0usize);
+    for (i, p) in joins.iter().enumerate() {
+        // Distances relative to the farthest, so rounding ties do not depend on the start.
+        let d = dist(*p) / scale;
+        if d > best.0 + 1e-12 {
+            best = (d, i);
+        }
+    }
+    contour.segment_start(best.1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -512,6 +549,48 @@ mod tests {
         assert_eq!(a.len(), b.len());
         for (x, y) in a.samples().iter().zip(b.samples()) {
             assert!((x.u - y.u).abs() < 1e-9 && (x.pos - y.pos).hypot() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn samples_do_not_depend_on_the_start_point() {
+        // Shapes without symmetry: a symmetric one (a cross) has several equally good anchors
+        // and its samples are then the same only up to the symmetry.
+        for (name, pts) in [
+            ("animal", crate::fixtures::animal()),
+            (
+                "random",
+                crate::fixtures::random_polygon(&mut crate::fixtures::Lcg(5), 40, 100.0),
+            ),
+            ("l_shape", crate::fixtures::l_shape()),
+        ] {
+            let base = SampledContour::new(
+                &Contour::polygon(&pts).unwrap(),
+                &SamplingParams { samples: 300 },
+            )
+            .unwrap();
+            for k in 1..pts.len() {
+                let moved = crate::fixtures::rotate_start(&pts, k);
+                let s = SampledContour::new(
+                    &Contour::polygon(&moved).unwrap(),
+                    &SamplingParams { samples: 300 },
+                )
+                .unwrap();
+                assert_eq!(s.len(), base.len(), "{name} start {k}");
+                // The same points, in input coordinates, up to a rotation of the indices.
+                let first = s.input_point(0);
+                let off = (0..base.len())
+                    .min_by(|&i, &j| {
+                        (base.input_point(i) - first)
+                            .hypot()
+                            .total_cmp(&(base.input_point(j) - first).hypot())
+                    })
+                    .unwrap();
+                for i in 0..s.len() {
+                    let d = (s.input_point(i) - base.input_point((i + off) % base.len())).hypot();
+                    assert!(d < 1e-9, "{name} start {k}: sample {i} moved by {d}");
+                }
+            }
         }
     }
 

@@ -265,11 +265,37 @@ fn refine(c: &SampledContour, sharp: &[Option<f64>], m: usize) -> f64 {
     (-c1 / (2.0 * c2)).clamp(-0.5 * a, 0.5 * b)
 }
 
+/// Whether sample `j` is a point a corner may snap to: a cusp or an inflection, or a polygon
+/// vertex or curve join where the outline really turns. A vertex that only splits a straight
+/// edge (or a join where two curves meet smoothly) is not a corner of the shape, so a corner
+/// next to it stays where the shape has it: the same polygon with its edges subdivided has
+/// the same corners.
+fn snap_target(c: &SampledContour, j: usize) -> bool {
+    use shapemorph_core::SampleKind;
+    match c.samples()[j].kind {
+        SampleKind::Uniform => false,
+        SampleKind::Cusp | SampleKind::Inflection => true,
+        SampleKind::Vertex => {
+            let n = c.len();
+            let closed = c.is_closed();
+            let (Some(l), Some(r)) = (step(j, n, closed, false), step(j, n, closed, true)) else {
+                return true;
+            };
+            let q = c.points();
+            let (a, b) = (q[j] - q[l], q[r] - q[j]);
+            b.cross(a).atan2(b.dot(a)).abs() > STRAIGHT
+        }
+    }
+}
+
+/// Turning angles below this (radians) count as straight for [`snap_target`].
+const STRAIGHT: f64 = 1e-6;
+
 /// Where corner `m` (a local maximum of the sharpness) is reported: the nearest inserted
-/// sample (polygon vertex, curve join, cusp, inflection) within `d_min` of arc length of its
-/// refined peak, or else the sample nearest the peak. Near-ties go to the one behind.
+/// sample where the outline turns (polygon vertex, curve join, cusp, inflection: see
+/// [`snap_target`]) within `d_min` of arc length of its refined peak, or else the sample
+/// nearest the peak. Near-ties go to the one behind.
 pub(crate) fn snap(c: &SampledContour, sharp: &[Option<f64>], m: usize, d_min: f64) -> usize {
-    let smp = c.samples();
     let x = refine(c, sharp, m);
     // Nearest inserted sample on each side of the peak: (distance, index).
     let mut behind: Option<(f64, usize)> = None;
@@ -280,12 +306,12 @@ pub(crate) fn snap(c: &SampledContour, sharp: &[Option<f64>], m: usize, d_min: f
             *slot = Some((t.abs(), j));
         }
     };
-    if smp[m].kind.is_inserted() {
+    if snap_target(c, m) {
         offer(-x, m);
     }
     for forward in [false, true] {
         walk(c, m, forward, d_min + x.abs(), |j, d| {
-            if smp[j].kind.is_inserted() {
+            if snap_target(c, j) {
                 // Signed arc offset of sample `j` from the peak.
                 offer(if forward { d - x } else { -d - x }, j);
             }

@@ -80,6 +80,28 @@ shapemorph_core::register_stage!(
     "dynamic program with up to C consecutive discards, over every cyclic start (paper §3)"
 );
 
+/// The most work one match may take, in the units of [`SkipDp::work`]. Real shapes with the
+/// `ipan` detector have tens of features a side (under 1e6); the bound keeps a pipeline that
+/// makes every sample a feature from running for minutes: random 200 x 200 tables with
+/// `max_skip = 2` (2.4e7 units) take about 2 s, so the bound is about 10 s even for costs that
+/// defeat the early stop (about 300 features a side with the default `max_skip`).
+pub const MAX_WORK: f64 = 1e8;
+
+impl SkipDp {
+    /// The work of one match: `m n min(m, n) (C + 1)` for closed contours (a DP of `m n`
+    /// nodes from each of `n (C + 1)` starts, the cost of a node growing with C), `2 m n (C + 1)`
+    /// for open ones (both orientations).
+    #[must_use]
+    pub fn work(&self, m: usize, n: usize, closed: bool) -> f64 {
+        let (m, n, c) = (m as f64, n as f64, (self.max_skip + 1) as f64);
+        if closed {
+            m * n * m.min(n) * c
+        } else {
+            2.0 * m * n * c
+        }
+    }
+}
+
 fn stage_error(message: String) -> Error {
     Error::Stage {
         stage: "skip-dp".into(),
@@ -105,6 +127,16 @@ impl Matcher for SkipDp {
     fn match_features(&self, problem: &MatchProblem<'_>) -> Result<Matching, Error> {
         Matcher::validate(self).map_err(|e| stage_error(format!("invalid parameters: {e}")))?;
         let (m, n) = check_tables(problem.forward, "forward")?;
+        let work = self.work(m, n, problem.closed);
+        if work > MAX_WORK {
+            return Err(stage_error(format!(
+                "{m} x {n} features with max_skip = {} is too much work for the skip DP \
+                 (about {work:.1e} steps, at most {MAX_WORK:.0e}); use a detector that finds \
+                 fewer features (the default `ipan` finds tens), fewer samples, or a smaller \
+                 max_skip",
+                self.max_skip
+            )));
+        }
         let k_max = self.max_skip + 1;
         let forward = Prepared::new(problem.forward, self.lambda, k_max);
         let mut grid = Grid::new(k_max);
@@ -280,6 +312,36 @@ fn tolerances(p: &Prepared) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn too_many_features_is_a_clear_error() {
+        let m = 1000;
+        let t = CostTables {
+            similarity: shapemorph_core::CostMatrix::from_fn(m, m, |_, _| 0.1),
+            discard_source: vec![0.1; m],
+            discard_target: vec![0.1; m],
+        };
+        let e = SkipDp::default()
+            .match_features(&MatchProblem {
+                closed: true,
+                forward: &t,
+                reversed: None,
+            })
+            .unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("1000 x 1000 features") && msg.contains("fewer features"),
+            "{msg}"
+        );
+        // Open contours are cheap: the same tables match.
+        assert!(SkipDp::default()
+            .match_features(&MatchProblem {
+                closed: false,
+                forward: &t,
+                reversed: Some(&t)
+            })
+            .is_ok());
+    }
     use shapemorph_core::CostMatrix;
 
     fn tables(sim: &[&[f64]], ds: &[f64], dt: &[f64]) -> CostTables {
