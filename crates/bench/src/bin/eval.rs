@@ -775,14 +775,14 @@ fn strips(args: &Args) -> Res<()> {
     let _ = write!(
         svg,
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {} {}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#,
-        120.0 + cell * ts.len() as f64,
+        170.0 + cell * ts.len() as f64,
         30.0 + cell * rows as f64
     );
     for (k, t) in ts.iter().enumerate() {
         let _ = write!(
             svg,
             r#"<text x="{}" y="20" text-anchor="middle">t = {t}</text>"#,
-            120.0 + cell * (k as f64 + 0.5)
+            170.0 + cell * (k as f64 + 0.5)
         );
     }
     let mut row = 0;
@@ -820,7 +820,7 @@ fn strips(args: &Args) -> Res<()> {
                 y0 + cell / 2.0 + 10.0
             );
             for (k, f) in frames.iter().enumerate() {
-                let x0 = 120.0 + cell * k as f64 + 8.0;
+                let x0 = 170.0 + cell * k as f64 + 8.0;
                 let d: Vec<String> = f
                     .iter()
                     .map(|q| {
