@@ -8,28 +8,11 @@
 
 use std::f64::consts::TAU;
 
-use shapemorph::kurbo::{Affine, BezPath, ParamCurve, PathSeg, Point, Vec2};
+use shapemorph::kurbo::{Affine, Point, Vec2};
 use shapemorph::skip_dp::SkipDp;
 use shapemorph::{
     fixtures, fixtures::Lcg, one_to_one, Analysis, Contour, Matching, SamplingParams,
 };
-
-/// The closed path with its start moved to segment `k`.
-fn rotate_path_start(path: &BezPath, k: usize) -> BezPath {
-    let segs: Vec<PathSeg> = path.segments().collect();
-    let k = k % segs.len();
-    let mut out = BezPath::new();
-    out.move_to(segs[k].start());
-    for s in segs[k..].iter().chain(&segs[..k]) {
-        match s {
-            PathSeg::Line(l) => out.line_to(l.p1),
-            PathSeg::Quad(q) => out.quad_to(q.p1, q.p2),
-            PathSeg::Cubic(c) => out.curve_to(c.p1, c.p2, c.p3),
-        }
-    }
-    out.close_path();
-    out
-}
 
 /// The default pipeline's analysis with `samples` uniform samples.
 fn analyze(c: &Contour, samples: usize) -> Analysis {
@@ -115,7 +98,7 @@ fn self_match_cases() -> Vec<Case> {
             .1;
         let map = fixtures::random_similarity(&mut rng);
         let segs = path.segments().count();
-        let moved = rotate_path_start(&path, rng.below(1, segs));
+        let moved = fixtures::rotate_path_start(&path, rng.below(1, segs));
         cases.push(Case {
             name: name.into(),
             source: Contour::from_bezpath(&path).unwrap(),

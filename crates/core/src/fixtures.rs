@@ -4,7 +4,7 @@
 
 use std::f64::consts::TAU;
 
-use kurbo::{Affine, BezPath, Point, Shape};
+use kurbo::{Affine, BezPath, ParamCurve, Point, Shape};
 
 /// A tiny deterministic pseudo-random generator (PCG-style LCG), so sweeps are reproducible
 /// without a dependency.
@@ -237,6 +237,27 @@ pub fn random_similarity(rng: &mut Lcg) -> Affine {
 pub fn rotate_start(points: &[Point], k: usize) -> Vec<Point> {
     let k = k % points.len().max(1);
     points[k..].iter().chain(&points[..k]).copied().collect()
+}
+
+/// The closed path with its start moved to segment `k` (the same outline, another start).
+#[must_use]
+pub fn rotate_path_start(path: &BezPath, k: usize) -> BezPath {
+    let segs: Vec<kurbo::PathSeg> = path.segments().collect();
+    if segs.is_empty() {
+        return path.clone();
+    }
+    let k = k % segs.len();
+    let mut out = BezPath::new();
+    out.move_to(segs[k].start());
+    for s in segs[k..].iter().chain(&segs[..k]) {
+        match s {
+            kurbo::PathSeg::Line(l) => out.line_to(l.p1),
+            kurbo::PathSeg::Quad(q) => out.quad_to(q.p1, q.p2),
+            kurbo::PathSeg::Cubic(c) => out.curve_to(c.p1, c.p2, c.p3),
+        }
+    }
+    out.close_path();
+    out
 }
 
 /// The polygon with `extra` evenly spaced vertices inserted on every `every`-th edge (the same

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use shapemorph_core::fixtures::{self, Lcg};
-use shapemorph_core::kurbo::{Affine, BezPath, ParamCurve, PathSeg, Point};
+use shapemorph_core::kurbo::{Affine, BezPath, Point};
 use shapemorph_covariance::CovarianceDescriptor;
 
 /// The invariance tolerance the issue asks for.
@@ -54,23 +54,6 @@ fn curves() -> Vec<(&'static str, BezPath)> {
             (*n, p)
         })
         .collect()
-}
-
-/// The closed path with its start moved to segment `k`.
-fn rotate_path_start(path: &BezPath, k: usize) -> BezPath {
-    let segs: Vec<PathSeg> = path.segments().collect();
-    let k = k % segs.len();
-    let mut out = BezPath::new();
-    out.move_to(segs[k].start());
-    for s in segs[k..].iter().chain(&segs[..k]) {
-        match s {
-            PathSeg::Line(l) => out.line_to(l.p1),
-            PathSeg::Quad(q) => out.quad_to(q.p1, q.p2),
-            PathSeg::Cubic(c) => out.curve_to(c.p1, c.p2, c.p3),
-        }
-    }
-    out.close_path();
-    out
 }
 
 fn max_diff(
@@ -139,7 +122,7 @@ fn invariant_under_start_point() {
             let j = joins(&path);
             let base = rows_at(&d, &sampled_path(&path, 512), &j);
             for k in 1..j.len() {
-                let moved = rotate_path_start(&path, k);
+                let moved = fixtures::rotate_path_start(&path, k);
                 let rows = rows_at(&d, &sampled_path(&moved, 512), &j);
                 let e = max_diff(&base, &rows);
                 assert!(e < TOL, "{name} from segment {k}: {e}");
