@@ -1,4 +1,4 @@
-//! The validated contour: one closed or open planar curve (ALGORITHM §0 of the design).
+//! The validated contour: one closed or open planar curve, checked and oriented.
 
 use kurbo::{
     BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveArea, ParamCurveDeriv, PathEl,

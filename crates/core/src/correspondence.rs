@@ -147,7 +147,7 @@ struct Slot {
     target: Option<Point>,
 }
 
-/// Builds the vertex correspondence of ALGORITHM §6.
+/// Builds the vertex correspondence (paper §4: one-to-one pairs, proportional length).
 ///
 /// `source_u` and `target_u` are the processing-order arc-length fractions of every feature of
 /// each side; `pairs` come from the matcher in path order; `target_reversed` says that the

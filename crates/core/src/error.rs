@@ -23,7 +23,7 @@ pub enum Error {
     Internal(String),
 }
 
-/// Why a contour was rejected (validation, ALGORITHM §0).
+/// Why a contour was rejected (validation: non-finite, empty, degenerate, too large).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum ContourError {

@@ -125,7 +125,7 @@ pub struct SampledContour {
 }
 
 impl SampledContour {
-    /// Samples `contour` (paper §2, ALGORITHM §1): `params.samples` uniform samples by arc
+    /// Samples `contour` (paper §2): `params.samples` uniform samples by arc
     /// length, every segment join, cusp and inflection inserted exactly, and uniform samples
     /// closer than half a spacing to an inserted one dropped.
     pub fn new(contour: &Contour, params: &SamplingParams) -> Result<SampledContour, SpecError> {
