@@ -443,6 +443,25 @@ impl IntrinsicInterpolation {
         })
     }
 
+    /// How many edges the least-change closing alone would flip (give a negative length) at
+    /// `t`, and how many the frame has after the pinned re-solve. For tests and diagnostics:
+    /// this allocates.
+    #[must_use]
+    pub fn flipped_edges(&self, t: f64) -> (usize, usize) {
+        let mut scratch = Vec::new();
+        let sums = self.first_pass(t, &mut scratch);
+        let count = |s: &Solution| {
+            self.edges
+                .iter()
+                .zip(&scratch)
+                .filter(|(e, u)| self.length(e, t, s, u.x, u.y) < 0.0)
+                .count()
+        };
+        let before = self.solve(t, &sums).map_or(0, |s| count(&s));
+        let after = self.closing(t, &sums, &scratch).map_or(0, |s| count(&s));
+        (before, after)
+    }
+
     /// `W_i²` of edge `e`, made tiny when the multipliers `pin` would flip it.
     #[inline]
     fn weight(&self, e: &Edge, t: f64, pin: Option<(f64, f64)>, cos: f64, sin: f64) -> f64 {
