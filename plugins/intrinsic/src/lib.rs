@@ -257,6 +257,22 @@ struct Sums {
     lsw: f64,
 }
 
+impl Sums {
+    /// Adds an edge of weight `W² = w2` and heading `(cos, sin)` with `k` vertices after it to
+    /// the closing sums `E, F, G` and their `k`-weighted twins.
+    #[inline]
+    fn add_weight(&mut self, w2: f64, cos: f64, sin: f64, k: f64) {
+        let (wc, ws) = (w2 * cos, w2 * sin);
+        let (cc, sc, ss) = (wc * cos, ws * cos, ws * sin);
+        self.e += cc;
+        self.f += sc;
+        self.g += ss;
+        self.ew += k * cc;
+        self.fw += k * sc;
+        self.gw += k * ss;
+    }
+}
+
 /// The closing multipliers and the position of vertex 0.
 #[derive(Clone, Copy, Debug)]
 struct Solution {
@@ -409,14 +425,7 @@ impl IntrinsicInterpolation {
         for (i, (e, u)) in self.edges.iter().zip(units).enumerate() {
             let w2 = self.weight(e, t, pin, u.x, u.y);
             let k = (n - 1 - i) as f64;
-            let (wc, ws) = (w2 * u.x, w2 * u.y);
-            let (cc, sc, ss) = (wc * u.x, ws * u.x, ws * u.y);
-            s.e += cc;
-            s.f += sc;
-            s.g += ss;
-            s.ew += k * cc;
-            s.fw += k * sc;
-            s.gw += k * ss;
+            s.add_weight(w2, u.x, u.y, k);
         }
         // Keep the second solve only if it flips nothing and changes no edge by more than
         // PIN_GROWTH times the first's largest change (a system left with few free edges can
@@ -518,14 +527,7 @@ impl IntrinsicInterpolation {
             s.lcw += k * lc;
             s.lsw += k * ls;
             if self.closed {
-                let (wc, ws) = (e.w2 * cos, e.w2 * sin);
-                let (cc, sc, ss) = (wc * cos, ws * cos, ws * sin);
-                s.e += cc;
-                s.f += sc;
-                s.g += ss;
-                s.ew += k * cc;
-                s.fw += k * sc;
-                s.gw += k * ss;
+                s.add_weight(e.w2, cos, sin, k);
             }
         }
         s
