@@ -341,16 +341,7 @@ impl Contour {
     /// Converts a processing-order arc-length fraction to the input's own fraction.
     #[must_use]
     pub fn input_fraction(&self, u: f64) -> f64 {
-        if self.reversed {
-            let s = 1.0 - u;
-            if s >= 1.0 {
-                s - 1.0
-            } else {
-                s
-            }
-        } else {
-            u
-        }
+        input_fraction(u, self.reversed)
     }
 
     /// Converts an input arc-length fraction to the processing-order fraction.
@@ -405,6 +396,21 @@ impl Contour {
         };
         let (i, t) = self.locate(u * self.perimeter());
         self.segs[i].eval(t)
+    }
+}
+
+/// A processing-order arc-length fraction `u` in the input's own terms: `1 - u` (wrapped to
+/// `[0, 1)`) when processing walks the input backwards, `u` otherwise. Its own inverse.
+pub(crate) fn input_fraction(u: f64, reversed: bool) -> f64 {
+    if reversed {
+        let s = 1.0 - u;
+        if s >= 1.0 {
+            s - 1.0
+        } else {
+            s
+        }
+    } else {
+        u
     }
 }
 

@@ -165,11 +165,7 @@ pub fn correspond(
         .validate()
         .map_err(|e| Error::Spec(e.in_section("correspondence")))?;
     let closed = source.is_closed();
-    if closed != target.is_closed() {
-        return Err(Error::Incompatible(
-            "a closed contour cannot be matched with an open one".into(),
-        ));
-    }
+    crate::pipeline::same_kind(closed, target.is_closed())?;
     for p in pairs {
         if p.source >= source_u.len() || p.target >= target_u.len() {
             return Err(Error::Internal(format!(

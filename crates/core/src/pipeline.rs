@@ -209,13 +209,7 @@ impl Pipeline {
     /// Matches the features of two analysed contours.
     pub fn match_analyses(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
         let closed = source.sampled.is_closed();
-        if closed != target.sampled.is_closed() {
-            return Err(Error::Incompatible(format!(
-                "the source is {} and the target is {}; both must be closed or both open",
-                kind_word(closed),
-                kind_word(target.sampled.is_closed())
-            )));
-        }
+        same_kind(closed, target.sampled.is_closed())?;
         let forward = self
             .descriptor
             .costs(&source.descriptors, &target.descriptors)?;
@@ -246,13 +240,8 @@ impl Pipeline {
     /// Analyses both contours, matches them, builds the vertex correspondence and prepares the
     /// interpolation.
     pub fn morph(&self, source: &Contour, target: &Contour) -> Result<Morph, Error> {
-        if source.is_closed() != target.is_closed() {
-            return Err(Error::Incompatible(format!(
-                "the source is {} and the target is {}; both must be closed or both open",
-                kind_word(source.is_closed()),
-                kind_word(target.is_closed())
-            )));
-        }
+        // Before any analysis: a mismatch is known from the inputs alone.
+        same_kind(source.is_closed(), target.is_closed())?;
         let a = self.analyze(source)?;
         let b = self.analyze(target)?;
         let matching = self.match_analyses(&a, &b)?;
@@ -301,12 +290,17 @@ impl Pipeline {
     }
 }
 
-fn kind_word(closed: bool) -> &'static str {
-    if closed {
-        "closed"
-    } else {
-        "open"
+/// An error unless both contours are closed or both open.
+pub(crate) fn same_kind(source_closed: bool, target_closed: bool) -> Result<(), Error> {
+    let word = |closed: bool| if closed { "closed" } else { "open" };
+    if source_closed != target_closed {
+        return Err(Error::Incompatible(format!(
+            "the source is {} and the target is {}; both must be closed or both open",
+            word(source_closed),
+            word(target_closed)
+        )));
     }
+    Ok(())
 }
 
 fn quoted(items: &[&str]) -> String {

@@ -329,17 +329,7 @@ impl SampledContour {
     /// Sample `k`'s arc-length fraction from the input's own start in the input's direction.
     #[must_use]
     pub fn input_fraction(&self, k: usize) -> f64 {
-        let u = self.samples[k].u;
-        if self.reversed {
-            let s = 1.0 - u;
-            if s >= 1.0 {
-                s - 1.0
-            } else {
-                s
-            }
-        } else {
-            u
-        }
+        crate::contour::input_fraction(self.samples[k].u, self.reversed)
     }
 
     /// Arc-length distance (polyline fraction) from sample `i` forward to sample `j`; on a
