@@ -28,6 +28,8 @@ pub use shapemorph_core::*;
 /// The core crate, for paths that name it.
 pub use shapemorph_core as core;
 
+/// Contour assigners for shapes of several contours: `procrustes` (default) and `index`.
+pub use shapemorph_assign as assign;
 /// Baseline stages: what today's tools do (flubber's method).
 pub use shapemorph_baseline as baseline;
 /// The covariance descriptor and its costs (paper §2.1-§3.2).
@@ -50,6 +52,7 @@ pub fn default_pipeline() -> Pipeline {
         covariance::CovarianceDescriptor::default(),
         skip_dp::SkipDp::default(),
         intrinsic::Intrinsic::default(),
+        assign::Procrustes::default(),
     )
 }
 
@@ -62,6 +65,7 @@ pub fn flubber_pipeline() -> Pipeline {
         baseline::Position::default(),
         baseline::CyclicOffset::default(),
         linear::Linear::default(),
+        assign::Index::default(),
     )
 }
 

@@ -584,6 +584,19 @@ fn quad_roots_x(d: &QuadBez) -> Vec<f64> {
         .collect()
 }
 
+/// An error unless both contours are closed or both open.
+pub(crate) fn same_kind(source_closed: bool, target_closed: bool) -> Result<(), crate::Error> {
+    let word = |closed: bool| if closed { "closed" } else { "open" };
+    if source_closed != target_closed {
+        return Err(crate::Error::Incompatible(format!(
+            "the source is {} and the target is {}; both must be closed or both open",
+            word(source_closed),
+            word(target_closed)
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -730,3 +743,4 @@ mod tests {
         assert!(ts.iter().any(|t| (t - 0.5).abs() < 1e-6), "{ts:?}");
     }
 }
+

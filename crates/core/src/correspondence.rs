@@ -118,6 +118,19 @@ fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
     out
 }
 
+/// The contour as a polygon in the input's direction, vertex 0 at the input's start: every
+/// segment join exactly and, on curves, points no farther apart than `resolution` of the
+/// perimeter (the vertices a correspondence of the contour with itself would have).
+pub(crate) fn outline_vertices(c: &Contour, resolution: f64) -> Vec<Point> {
+    let mut v: Vec<Point> = breaks(c, resolution).iter().map(|b| b.point).collect();
+    if c.is_closed() && c.is_reversed() {
+        v[1..].reverse();
+    } else if c.is_reversed() {
+        v.reverse();
+    }
+    v
+}
+
 /// The point at arc length `arc`, exact when a break is there.
 fn point_at_arc(c: &Contour, br: &[Break], arc: f64) -> Point {
     let total = c.perimeter();
@@ -165,7 +178,7 @@ pub fn correspond(
         .validate()
         .map_err(|e| Error::Spec(e.in_section("correspondence")))?;
     let closed = source.is_closed();
-    crate::pipeline::same_kind(closed, target.is_closed())?;
+    crate::contour::same_kind(closed, target.is_closed())?;
     for p in pairs {
         if p.source >= source_u.len() || p.target >= target_u.len() {
             return Err(Error::Internal(format!(

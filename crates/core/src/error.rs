@@ -8,6 +8,8 @@ use std::fmt;
 pub enum Error {
     /// The input contour is not usable.
     Contour(ContourError),
+    /// The input shape is not usable (one of its contours, or no contour at all).
+    Shape(ShapeError),
     /// A pipeline spec could not be read or holds a value no stage accepts.
     Spec(SpecError),
     /// The source and target cannot be matched (closed against open).
@@ -77,6 +79,28 @@ pub enum ContourError {
     },
 }
 
+/// Why a shape was rejected: it has no contour, or one of its contours is not valid.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ShapeError {
+    /// The path or list holds no contour that draws anything.
+    Empty,
+    /// Contour `index` (among the shape's contours, or the path's subpaths that draw, from 0)
+    /// is not valid.
+    Contour {
+        /// Which contour.
+        index: usize,
+        /// Why.
+        error: ContourError,
+    },
+    /// The path as a whole is malformed before it is split into contours (`error` names the
+    /// path element).
+    Path {
+        /// Why.
+        error: ContourError,
+    },
+}
+
 /// A spec error: which field, and what was wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SpecError {
@@ -111,6 +135,7 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Contour(e) => write!(f, "invalid contour: {e}"),
+            Error::Shape(e) => write!(f, "invalid shape: {e}"),
             Error::Spec(e) => write!(f, "invalid spec: {e}"),
             Error::Incompatible(m) => write!(f, "incompatible shapes: {m}"),
             Error::Stage { stage, message } => write!(f, "stage `{stage}` failed: {message}"),
@@ -165,6 +190,16 @@ impl fmt::Display for ContourError {
     }
 }
 
+impl fmt::Display for ShapeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ShapeError::Empty => write!(f, "the shape has no contour that draws anything"),
+            ShapeError::Contour { index, error } => write!(f, "contour {index}: {error}"),
+            ShapeError::Path { error } => write!(f, "{error}"),
+        }
+    }
+}
+
 impl fmt::Display for SpecError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.field.is_empty() {
@@ -175,13 +210,36 @@ impl fmt::Display for SpecError {
     }
 }
 
-impl std::error::Error for Error {}
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Contour(e) => Some(e),
+            Error::Shape(e) => Some(e),
+            Error::Spec(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+impl std::error::Error for ShapeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ShapeError::Contour { error, .. } | ShapeError::Path { error } => Some(error),
+            ShapeError::Empty => None,
+        }
+    }
+}
 impl std::error::Error for ContourError {}
 impl std::error::Error for SpecError {}
 
 impl From<ContourError> for Error {
     fn from(e: ContourError) -> Self {
         Error::Contour(e)
+    }
+}
+
+impl From<ShapeError> for Error {
+    fn from(e: ShapeError) -> Self {
+        Error::Shape(e)
     }
 }
 

@@ -1,26 +1,41 @@
-//! The core of shapemorph: the contour model, dense sampling, length-weighted moments, the
-//! four stage traits, the pipeline and its spec, and the vertex correspondence.
+//! The core of shapemorph: the contour and shape models, dense sampling, length-weighted
+//! moments, the five stage traits, the pipeline and its spec, the vertex correspondence, and
+//! the morphs of contours and of shapes.
 //!
 //! Stages live in plugin crates; the `shapemorph` facade crate links the bundled ones.
 
+mod analysis;
+mod assign;
 mod contour;
 mod correspondence;
 mod error;
 pub mod fixtures;
 mod moments;
+mod morph;
 mod pipeline;
 mod registry;
 mod sampling;
+mod shape;
+mod shape_morph;
+mod similarity;
 mod smoothing;
+mod spec;
 mod stage;
+
+pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
+pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};
+pub use morph::{polygon_path, MatchedPair, Morph};
+pub use shape::{FillRule, Shape};
+pub use shape_morph::{ContourParams, Placement, ShapeMorph};
+pub use similarity::Similarity;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};
 pub use correspondence::{correspond, one_to_one, Correspondence, CorrespondenceParams};
-pub use error::{check_range, check_range_open_low, ContourError, Error, SpecError};
+pub use error::{check_range, check_range_open_low, ContourError, Error, ShapeError, SpecError};
 pub use moments::{Covariance, Moments, PolylineMoments};
 pub use pipeline::{
-    polygon_path, stage_tag, Analysis, FeaturePoint, MatchedPair, Morph, Pipeline,
-    DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR, DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
+    stage_tag, Pipeline, DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR,
+    DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
 };
 pub use registry::{stages, StageInfo, StageKind};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-/// Which trait a stage implements.
+/// Which trait a stage implements; also the table of the spec's stage sections.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StageKind {
@@ -14,10 +14,25 @@ pub enum StageKind {
     Matcher,
     /// A [`crate::PathInterpolator`] (spec section `interpolator`).
     Interpolator,
+    /// A [`crate::ContourAssigner`] (spec section `assigner`).
+    Assigner,
 }
 
 impl StageKind {
+    /// Every kind, in spec order.
+    pub const ALL: [StageKind; 5] = [
+        StageKind::Detector,
+        StageKind::Descriptor,
+        StageKind::Matcher,
+        StageKind::Interpolator,
+        StageKind::Assigner,
+    ];
+
     /// The spec section that holds this kind of stage.
+    ///
+    /// ```
+    /// assert_eq!(shapemorph::StageKind::Assigner.section(), "assigner");
+    /// ```
     #[must_use]
     pub fn section(self) -> &'static str {
         match self {
@@ -25,7 +40,33 @@ impl StageKind {
             StageKind::Descriptor => "descriptor",
             StageKind::Matcher => "matcher",
             StageKind::Interpolator => "interpolator",
+            StageKind::Assigner => "assigner",
         }
+    }
+
+    /// The type tag a spec section without `type` takes: the paper's stage (and the default
+    /// contour pairing).
+    #[must_use]
+    pub fn default_tag(self) -> &'static str {
+        match self {
+            StageKind::Detector => "ipan",
+            StageKind::Descriptor => "covariance",
+            StageKind::Matcher => "skip-dp",
+            StageKind::Interpolator => "intrinsic",
+            StageKind::Assigner => "procrustes",
+        }
+    }
+
+    /// The kind whose spec section is `section`.
+    #[must_use]
+    pub fn from_section(section: &str) -> Option<StageKind> {
+        StageKind::ALL.into_iter().find(|k| k.section() == section)
+    }
+}
+
+impl std::fmt::Display for StageKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.section())
     }
 }
 

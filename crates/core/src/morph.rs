@@ -1,0 +1,135 @@
+//! The morph of one contour into another: the analyses, the matching, the vertex
+//! correspondence and the prepared interpolation.
+
+use kurbo::{BezPath, Point};
+use serde::Serialize;
+
+use crate::analysis::{Analysis, FeaturePoint};
+use crate::correspondence::Correspondence;
+use crate::stage::{FeaturePair, Interpolation, Matching};
+
+/// A matched pair in the inputs' own terms.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MatchedPair {
+    /// The source feature.
+    pub source: FeaturePoint,
+    /// The target feature.
+    pub target: FeaturePoint,
+    /// `SimCost` of the pair.
+    pub cost: f64,
+}
+
+/// A prepared morph between two contours: `frame(t)` is cheap.
+#[derive(Debug)]
+pub struct Morph {
+    source: Analysis,
+    target: Analysis,
+    matching: Matching,
+    correspondence: Correspondence,
+    interpolation: Box<dyn Interpolation>,
+}
+
+impl Morph {
+    pub(crate) fn from_parts(
+        source: Analysis,
+        target: Analysis,
+        matching: Matching,
+        correspondence: Correspondence,
+        interpolation: Box<dyn Interpolation>,
+    ) -> Morph {
+        Morph {
+            source,
+            target,
+            matching,
+            correspondence,
+            interpolation,
+        }
+    }
+
+    /// The source's analysis.
+    #[must_use]
+    pub fn source(&self) -> &Analysis {
+        &self.source
+    }
+
+    /// The target's analysis.
+    #[must_use]
+    pub fn target(&self) -> &Analysis {
+        &self.target
+    }
+
+    /// The matcher's answer (all pairs, discards, total cost, alignment).
+    #[must_use]
+    pub fn matching(&self) -> &Matching {
+        &self.matching
+    }
+
+    /// The one-to-one feature pairs in the inputs' own terms, in path order.
+    #[must_use]
+    pub fn pairs(&self) -> Vec<MatchedPair> {
+        self.correspondence
+            .pairs
+            .iter()
+            .map(|p: &FeaturePair| MatchedPair {
+                source: self.source.feature_point(p.source),
+                target: self.target.feature_point(p.target),
+                cost: p.cost,
+            })
+            .collect()
+    }
+
+    /// The vertex correspondence the frames interpolate.
+    #[must_use]
+    pub fn correspondence(&self) -> &Correspondence {
+        &self.correspondence
+    }
+
+    /// Whether the frames are closed polygons.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.correspondence.closed
+    }
+
+    /// Number of vertices of every frame.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.interpolation.vertex_count()
+    }
+
+    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0).
+    #[must_use]
+    pub fn frame(&self, t: f64) -> Vec<Point> {
+        let mut out = Vec::with_capacity(self.vertex_count());
+        self.frame_into(t, &mut out);
+        out
+    }
+
+    /// Writes the frame at `t` into `out` (replacing its contents); no allocation once `out`
+    /// has room for [`Morph::vertex_count`] points.
+    pub fn frame_into(&self, t: f64, out: &mut Vec<Point>) {
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        self.interpolation.frame_into(t, out);
+    }
+
+    /// The frame at `t` as a kurbo path (closed with `ClosePath` when the contours are).
+    #[must_use]
+    pub fn frame_path(&self, t: f64) -> BezPath {
+        polygon_path(&self.frame(t), self.is_closed())
+    }
+}
+
+/// A polygon or polyline as a kurbo path.
+#[must_use]
+pub fn polygon_path(points: &[Point], closed: bool) -> BezPath {
+    let mut path = BezPath::new();
+    if let Some((first, rest)) = points.split_first() {
+        path.move_to(*first);
+        for p in rest {
+            path.line_to(*p);
+        }
+        if closed {
+            path.close_path();
+        }
+    }
+    path
+}

@@ -1,0 +1,675 @@
+//! The morph of one shape of several contours into another: a [`Morph`] for every pair of
+//! contours, contours without a partner growing from or shrinking to a point, and the parts
+//! placed relative to each other so that they follow the motion of the whole.
+//!
+//! # Placement
+//! Each part has a *reference*: the paired part that holds its parent contour (a hole follows
+//! the contour it is a hole of), else the *anchor* (the paired outermost contour of largest
+//! area), else the assigner's similarity transform of the whole shape. In every frame the
+//! reference's motion since `t = 0` is measured by a Procrustes fit of its vertices (rotation
+//! and scale; its vertices correspond one to one), and the part's offset from the reference's
+//! vertex centroid is carried along: the offset at `t = 0` and the offset at `t = 1` (seen
+//! from the reference's turned and scaled frame) are interpolated by angle and length, then
+//! turned and scaled with the reference. So when the whole shape rotates, the holes of an "8"
+//! turn with it instead of cutting across its middle. With
+//! [`Placement::Independent`] every part is left where its own interpolator puts it.
+//!
+//! A contour without a partner shrinks to (or grows from) a point: its own vertex centroid
+//! carried along by its reference (moved inside its parent's partner if that falls outside),
+//! so a vanishing hole closes where it is, a vanishing part where it stood, and every frame
+//! keeps the same contours with the same vertex counts.
+
+use kurbo::{BezPath, Point, Shape as _, Vec2};
+use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
+
+use crate::analysis::{Analysis, ShapeAnalysis};
+use crate::assign::{Assignment, ContourPair, PairOverride};
+use crate::correspondence::{outline_vertices, CorrespondenceParams};
+use crate::error::Error;
+use crate::morph::{polygon_path, MatchedPair, Morph};
+use crate::shape::{FillRule, Shape};
+use crate::similarity::mean;
+
+/// How the parts of a shape are placed relative to each other.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Placement {
+    /// Every part follows the measured motion of its reference (see the module docs).
+    #[default]
+    Follow,
+    /// Every part is placed by its own interpolator (its vertex centroid moves on a straight
+    /// line), as in tools that morph each subpath alone.
+    Independent,
+}
+
+/// The `[contours]` section of a spec: the user's fixed pairs and the placement of parts.
+///
+/// ```
+/// let p = shapemorph::Pipeline::from_toml("[contours]\npairs = \"0=1,1=0,2=-\"\n")?;
+/// assert_eq!(p.contours.pairs.to_string(), "0=1,1=0,2=-");
+/// # Ok::<(), shapemorph::SpecError>(())
+/// ```
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContourParams {
+    /// Fixed pairs, `"SOURCE=TARGET,..."` with indices from 0 or `-` for no partner (GSAP's
+    /// `shapeIndex`); the assigner pairs the contours it does not name.
+    pub pairs: PairOverride,
+    /// `"follow"` (default) or `"independent"`.
+    pub placement: Placement,
+}
+
+/// What a frame contour is.
+#[derive(Debug)]
+enum PartKind {
+    /// A source contour morphing into a target contour.
+    Paired(Box<Morph>),
+    /// A source contour that shrinks to a point; `rest` in the source's coordinates.
+    Vanishing { rest: Vec<Point> },
+    /// A target contour that grows from a point; `rest` in the target's coordinates.
+    Appearing { rest: Vec<Point> },
+}
+
+/// Whom a part follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Reference {
+    /// Nobody: the anchor, or every part under [`Placement::Independent`].
+    Own,
+    /// Another (paired) part, by index.
+    Part(usize),
+    /// The assignment's similarity transform of the whole shape.
+    Whole,
+}
+
+#[derive(Debug)]
+struct Part {
+    kind: PartKind,
+    closed: bool,
+    reference: Reference,
+    /// Vertex centroid at `t = 0` and `t = 1`.
+    centre0: Point,
+    centre1: Point,
+    /// Offset from the reference's centroid at `t = 0`, and at `t = 1` as seen from the
+    /// reference's frame (undone rotation and scale).
+    offset0: Vec2,
+    offset1: Vec2,
+    /// Frame 0 centred on its centroid and the sum of squared lengths (for measuring this
+    /// part's motion when it is a reference); empty when it is none.
+    rest0: Vec<Vec2>,
+    rest0_norm: f64,
+    /// This part's motion at `t = 1` as a reference (`scale * e^{i rotation}` as a complex
+    /// number), and its inverse.
+    motion1: Vec2,
+    /// Slot of this part's motion in the per-frame scratch, when it is a reference.
+    slot: Option<usize>,
+}
+
+/// A prepared morph between two shapes: `frame(t)` is cheap.
+///
+/// Frame contour `k` is [`ShapeMorph::pairs`]`()[k]`: source contours first, in the source's
+/// order (each paired or vanishing), then the target contours that appear, in the target's
+/// order. Every frame has the same contours with the same vertex counts; a vanished contour
+/// is a subpath whose vertices all coincide, which draws nothing.
+///
+/// ```
+/// use shapemorph::{Shape, kurbo::{Circle, Rect, Shape as _}};
+/// let mut ring = Circle::new((0.0, 0.0), 10.0).to_path(1e-3);
+/// ring.extend(Circle::new((0.0, 0.0), 4.0).to_path(1e-3).reverse_subpaths());
+/// let square = Rect::new(-8.0, -8.0, 8.0, 8.0).to_path(1e-3);
+/// let morph = shapemorph::default_pipeline()
+///     .morph_shapes(&Shape::from_bezpath(&ring)?, &Shape::from_bezpath(&square)?)?;
+/// assert_eq!(morph.contour_count(), 2); // the hole closes up
+/// let last = morph.frame(1.0);
+/// assert!(last[1].iter().all(|p| *p == last[1][0]));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct ShapeMorph {
+    source: ShapeAnalysis,
+    target: ShapeAnalysis,
+    assignment: Assignment,
+    parts: Vec<Part>,
+    /// Parts in the order frames are built: every reference before the parts that follow it.
+    order: Vec<usize>,
+    references: usize,
+    fill_rule: FillRule,
+}
+
+/// `a * b` for complex numbers held as vectors.
+fn cmul(a: Vec2, b: Vec2) -> Vec2 {
+    Vec2::new(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x)
+}
+
+/// `1 / a` for a complex number (0 for 0).
+fn cinv(a: Vec2) -> Vec2 {
+    let n = a.hypot2();
+    if n > 0.0 && n.is_finite() {
+        Vec2::new(a.x / n, -a.y / n)
+    } else {
+        Vec2::new(1.0, 0.0)
+    }
+}
+
+/// Offsets interpolated by angle (the shorter way) and length; linearly when either is 0.
+fn polar_lerp(a: Vec2, b: Vec2, t: f64) -> Vec2 {
+    let (la, lb) = (a.hypot(), b.hypot());
+    let tiny = 1e-12 * (la + lb);
+    if la <= tiny || lb <= tiny {
+        return a.lerp(b, t);
+    }
+    let (aa, ab) = (a.atan2(), b.atan2());
+    let mut d = ab - aa;
+    if d > std::f64::consts::PI {
+        d -= std::f64::consts::TAU;
+    } else if d < -std::f64::consts::PI {
+        d += std::f64::consts::TAU;
+    }
+    Vec2::from_angle(aa + t * d) * (la + t * (lb - la))
+}
+
+/// The motion taking `rest` (centred) to `points`: `scale * e^{i rotation}` with the rotation
+/// of least squares and the scale that matches the spreads.
+fn motion(rest: &[Vec2], rest_norm: f64, points: &[Point]) -> (Vec2, Point) {
+    let g = mean(points);
+    if rest.len() != points.len() || rest_norm <= 0.0 {
+        return (Vec2::new(1.0, 0.0), g);
+    }
+    let (mut re, mut im, mut qq) = (0.0, 0.0, 0.0);
+    for (p, q) in rest.iter().zip(points) {
+        let b = *q - g;
+        re += p.x * b.x + p.y * b.y;
+        im += p.x * b.y - p.y * b.x;
+        qq += b.hypot2();
+    }
+    let len = re.hypot(im);
+    let scale = (qq / rest_norm).sqrt();
+    let rot = if len > 0.0 && len.is_finite() {
+        Vec2::new(re / len, im / len)
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    if scale.is_finite() {
+        (rot * scale, g)
+    } else {
+        (rot, g)
+    }
+}
+
+/// A point inside closed contour `j` of `shape` and outside its children, nearest to `near`:
+/// `near` itself when it is; else the nearest of a 24 x 24 grid over the contour's box; else
+/// the contour's vertex centroid.
+fn interior_point(shape: &Shape, j: usize, near: Point) -> Point {
+    let c = shape.contour(j);
+    if !c.is_closed() {
+        return near;
+    }
+    let path = c.to_bezpath();
+    let holes: Vec<BezPath> = shape
+        .children(j)
+        .into_iter()
+        .map(|k| shape.contour(k).to_bezpath())
+        .collect();
+    let inside = |p: Point| path.winding(p) != 0 && holes.iter().all(|h| h.winding(p) == 0);
+    if inside(near) {
+        return near;
+    }
+    let b = path.bounding_box();
+    let n = 24;
+    let mut best: Option<(f64, Point)> = None;
+    for a in 0..n {
+        for k in 0..n {
+            let p = Point::new(
+                b.x0 + b.width() * (a as f64 + 0.5) / n as f64,
+                b.y0 + b.height() * (k as f64 + 0.5) / n as f64,
+            );
+            if inside(p) {
+                let d = (p - near).hypot2();
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, p));
+                }
+            }
+        }
+    }
+    best.map_or_else(|| mean(&outline_vertices(c, 0.01)), |(_, p)| p)
+}
+
+impl ShapeMorph {
+    pub(crate) fn new(
+        source: ShapeAnalysis,
+        target: ShapeAnalysis,
+        assignment: Assignment,
+        morphs: Vec<Option<Morph>>,
+        params: &ContourParams,
+        correspondence: &CorrespondenceParams,
+    ) -> Result<ShapeMorph, Error> {
+        let (ss, ts) = (source.shape(), target.shape());
+        let n = assignment.pairs.len();
+        // Frame part of each source and each target contour.
+        let mut part_of_source = vec![usize::MAX; ss.len()];
+        let mut part_of_target = vec![usize::MAX; ts.len()];
+        for (k, p) in assignment.pairs.iter().enumerate() {
+            if let Some(i) = p.source {
+                part_of_source[i] = k;
+            }
+            if let Some(j) = p.target {
+                part_of_target[j] = k;
+            }
+        }
+        let mut kinds: Vec<PartKind> = Vec::with_capacity(n);
+        for (p, m) in assignment.pairs.iter().zip(morphs) {
+            kinds.push(match (p.source, p.target, m) {
+                (Some(_), Some(_), Some(m)) => PartKind::Paired(Box::new(m)),
+                (Some(i), None, _) => PartKind::Vanishing {
+                    rest: outline_vertices(ss.contour(i), correspondence.curve_resolution),
+                },
+                (None, Some(j), _) => PartKind::Appearing {
+                    rest: outline_vertices(ts.contour(j), correspondence.curve_resolution),
+                },
+                _ => {
+                    return Err(Error::Internal(
+                        "a contour pair without its morph".to_owned(),
+                    ))
+                }
+            });
+        }
+        let paired = |k: usize| matches!(kinds[k], PartKind::Paired(_));
+        // The anchor: the paired outermost contour of largest area (open: longest).
+        let size = |k: usize| {
+            let c = ss.contour(assignment.pairs[k].source.unwrap_or(0));
+            if c.is_closed() {
+                c.signed_area().abs()
+            } else {
+                c.perimeter()
+            }
+        };
+        let mut anchor: Option<usize> = None;
+        for k in (0..n).filter(|&k| paired(k)) {
+            let i = assignment.pairs[k].source.unwrap_or(0);
+            let root = ss.parent(i).is_none();
+            let better = match anchor {
+                None => true,
+                Some(a) => {
+                    let ai = assignment.pairs[a].source.unwrap_or(0);
+                    let a_root = ss.parent(ai).is_none();
+                    (root && !a_root) || (root == a_root && size(k) > size(a))
+                }
+            };
+            if better {
+                anchor = Some(k);
+            }
+        }
+        // References: the nearest paired part up the parent chain, else the anchor, else the
+        // whole.
+        let follow = params.placement == Placement::Follow;
+        let mut references: Vec<Reference> = Vec::with_capacity(n);
+        for (k, p) in assignment.pairs.iter().enumerate() {
+            if !follow || Some(k) == anchor {
+                references.push(Reference::Own);
+                continue;
+            }
+            let mut r: Option<usize> = None;
+            let mut up = match (p.source, p.target) {
+                (Some(i), _) => ss.parent(i).map(|q| part_of_source[q]),
+                (None, Some(j)) => ts.parent(j).map(|q| part_of_target[q]),
+                _ => None,
+            };
+            while let Some(q) = up {
+                if paired(q) {
+                    r = Some(q);
+                    break;
+                }
+                let pq = &assignment.pairs[q];
+                up = match (pq.source, pq.target) {
+                    (Some(i), _) => ss.parent(i).map(|x| part_of_source[x]),
+                    (None, Some(j)) => ts.parent(j).map(|x| part_of_target[x]),
+                    _ => None,
+                };
+            }
+            references.push(match r.or(anchor) {
+                Some(q) => Reference::Part(q),
+                None => Reference::Whole,
+            });
+        }
+        // Frames 0 and 1 of the paired parts, their centroids and (for references) motions.
+        let mut frames0: Vec<Vec<Point>> = Vec::with_capacity(n);
+        let mut frames1: Vec<Vec<Point>> = Vec::with_capacity(n);
+        for k in &kinds {
+            match k {
+                PartKind::Paired(m) => {
+                    frames0.push(m.frame(0.0));
+                    frames1.push(m.frame(1.0));
+                }
+                PartKind::Vanishing { rest } | PartKind::Appearing { rest } => {
+                    frames0.push(rest.clone());
+                    frames1.push(rest.clone());
+                }
+            }
+        }
+        let is_reference: Vec<bool> = (0..n)
+            .map(|k| references.contains(&Reference::Part(k)))
+            .collect();
+        let mut parts: Vec<Part> = Vec::with_capacity(n);
+        let mut slots = 0usize;
+        for (k, kind) in kinds.into_iter().enumerate() {
+            let closed = match (assignment.pairs[k].source, assignment.pairs[k].target) {
+                (Some(i), _) => ss.contour(i).is_closed(),
+                (None, Some(j)) => ts.contour(j).is_closed(),
+                _ => true,
+            };
+            let (rest0, rest0_norm, motion1, slot) = if is_reference[k] {
+                let g0 = mean(&frames0[k]);
+                let rest: Vec<Vec2> = frames0[k].iter().map(|p| *p - g0).collect();
+                let norm: f64 = rest.iter().map(|v| v.hypot2()).sum();
+                let (m1, _) = motion(&rest, norm, &frames1[k]);
+                slots += 1;
+                (rest, norm, m1, Some(slots - 1))
+            } else {
+                (Vec::new(), 0.0, Vec2::new(1.0, 0.0), None)
+            };
+            parts.push(Part {
+                centre0: mean(&frames0[k]),
+                centre1: mean(&frames1[k]),
+                kind,
+                closed,
+                reference: references[k],
+                offset0: Vec2::ZERO,
+                offset1: Vec2::ZERO,
+                rest0,
+                rest0_norm,
+                motion1,
+                slot,
+            });
+        }
+        let whole = assignment.transform;
+        let whole_pivot = ss.bounding_box().center();
+        let whole1 = Vec2::from_angle(whole.rotation) * whole.scale;
+        // The reference's centroid at both ends and its motion at t = 1.
+        let ref_ends = |parts: &[Part], r: Reference| -> (Point, Point, Vec2) {
+            match r {
+                Reference::Part(q) => (parts[q].centre0, parts[q].centre1, parts[q].motion1),
+                Reference::Whole | Reference::Own => {
+                    (whole_pivot, whole.apply(whole_pivot), whole1)
+                }
+            }
+        };
+        // Points where unpaired contours end (vanishing) or start (appearing), and the
+        // orientation of appearing contours.
+        for k in 0..n {
+            let pair = assignment.pairs[k];
+            let r = parts[k].reference;
+            let (g0, g1, m1) = ref_ends(&parts, r);
+            match &parts[k].kind {
+                PartKind::Vanishing { .. } => {
+                    let c = parts[k].centre0;
+                    let mut dest = g1 + cmul(m1, c - g0);
+                    // A hole closes inside its parent's partner.
+                    let i = pair.source.unwrap_or(0);
+                    if let Some(j) = ss
+                        .parent(i)
+                        .and_then(|q| assignment.pairs[part_of_source[q]].target)
+                    {
+                        dest = interior_point(ts, j, dest);
+                    }
+                    parts[k].centre1 = dest;
+                }
+                PartKind::Appearing { .. } => {
+                    let c = parts[k].centre1;
+                    let mut origin = g0 + cmul(cinv(m1), c - g1);
+                    let j = pair.target.unwrap_or(0);
+                    if let Some(i) = ts
+                        .parent(j)
+                        .and_then(|q| assignment.pairs[part_of_target[q]].source)
+                    {
+                        origin = interior_point(ss, i, origin);
+                    }
+                    parts[k].centre0 = origin;
+                    // Under the non-zero rule the frame keeps the source's directions: turn an
+                    // appearing contour so that it runs against (or with) its reference as it
+                    // does in the target.
+                    if let Reference::Part(q) = r {
+                        let pq = assignment.pairs[q];
+                        if let (Some(si), Some(tj)) = (pq.source, pq.target) {
+                            let a = ss.contour(si).signed_area() >= 0.0;
+                            let b = ts.contour(tj).signed_area() >= 0.0;
+                            if a != b && parts[k].closed {
+                                if let PartKind::Appearing { rest } = &mut parts[k].kind {
+                                    rest[1..].reverse();
+                                }
+                            }
+                        }
+                    }
+                }
+                PartKind::Paired(_) => {}
+            }
+            let (c0, c1) = (parts[k].centre0, parts[k].centre1);
+            parts[k].offset0 = c0 - g0;
+            parts[k].offset1 = cmul(cinv(m1), c1 - g1);
+        }
+        // Build order: a reference before its followers.
+        let mut order: Vec<usize> = Vec::with_capacity(n);
+        let mut placed = vec![false; n];
+        while order.len() < n {
+            let before = order.len();
+            for k in 0..n {
+                if placed[k] {
+                    continue;
+                }
+                let ready = match parts[k].reference {
+                    Reference::Part(q) => placed[q],
+                    _ => true,
+                };
+                if ready {
+                    placed[k] = true;
+                    order.push(k);
+                }
+            }
+            if order.len() == before {
+                return Err(Error::Internal("contour references form a cycle".into()));
+            }
+        }
+        let fill_rule = ss.fill_rule();
+        Ok(ShapeMorph {
+            source,
+            target,
+            assignment,
+            parts,
+            order,
+            references: slots,
+            fill_rule,
+        })
+    }
+
+    /// The source shape's analysis.
+    #[must_use]
+    pub fn source(&self) -> &ShapeAnalysis {
+        &self.source
+    }
+
+    /// The target shape's analysis.
+    #[must_use]
+    pub fn target(&self) -> &ShapeAnalysis {
+        &self.target
+    }
+
+    /// The contour assignment, in frame order.
+    #[must_use]
+    pub fn assignment(&self) -> &Assignment {
+        &self.assignment
+    }
+
+    /// The contour pairs with their costs, in frame order: entry `k` is frame contour `k`.
+    #[must_use]
+    pub fn pairs(&self) -> &[ContourPair] {
+        &self.assignment.pairs
+    }
+
+    /// The number of contours of every frame.
+    #[must_use]
+    pub fn contour_count(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// The morph of frame contour `k` when it is a pair (`None` for a contour that appears or
+    /// vanishes, or when `k` is out of range).
+    #[must_use]
+    pub fn morph(&self, k: usize) -> Option<&Morph> {
+        match self.parts.get(k).map(|p| &p.kind) {
+            Some(PartKind::Paired(m)) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// Whether frame contour `k` is closed.
+    ///
+    /// # Panics
+    /// When `k` is not below [`ShapeMorph::contour_count`].
+    #[must_use]
+    pub fn is_closed(&self, k: usize) -> bool {
+        self.parts[k].closed
+    }
+
+    /// The vertex count of every frame contour.
+    #[must_use]
+    pub fn vertex_counts(&self) -> Vec<usize> {
+        self.parts.iter().map(Part::vertex_count).collect()
+    }
+
+    /// All vertices of a frame.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        self.parts.iter().map(Part::vertex_count).sum()
+    }
+
+    /// The fill rule the frames are drawn with (the source's).
+    #[must_use]
+    pub fn fill_rule(&self) -> FillRule {
+        self.fill_rule
+    }
+
+    /// The matched feature pairs of every contour pair in the inputs' own terms, each with its
+    /// frame contour index.
+    #[must_use]
+    pub fn matched_pairs(&self) -> Vec<(usize, MatchedPair)> {
+        (0..self.parts.len())
+            .filter_map(|k| self.morph(k).map(|m| (k, m)))
+            .flat_map(|(k, m)| m.pairs().into_iter().map(move |p| (k, p)))
+            .collect()
+    }
+
+    /// The analyses of frame contour `k`'s source and target contours, where it has them.
+    #[must_use]
+    pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
+        let p = self.assignment.pairs[k];
+        (
+            p.source.map(|i| self.source.contour(i)),
+            p.target.map(|j| self.target.contour(j)),
+        )
+    }
+
+    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0): one point list per contour.
+    #[must_use]
+    pub fn frame(&self, t: f64) -> Vec<Vec<Point>> {
+        let mut out = Vec::new();
+        self.frame_into(t, &mut out);
+        out
+    }
+
+    /// Writes the frame at `t` into `out` (one list per contour, replacing its contents). No
+    /// allocation once `out` holds room for every contour's vertices, for shapes in which at
+    /// most 8 contours are followed by others.
+    pub fn frame_into(&self, t: f64, out: &mut Vec<Vec<Point>>) {
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        out.resize_with(self.parts.len(), Vec::new);
+        let mut motions: SmallVec<[(Vec2, Point); 8]> =
+            SmallVec::from_elem((Vec2::new(1.0, 0.0), Point::ORIGIN), self.references);
+        let whole = self.assignment.transform;
+        let pivot = self.source.shape().bounding_box().center();
+        for &k in &self.order {
+            let part = &self.parts[k];
+            let buf = &mut out[k];
+            let (z, g) = match part.reference {
+                Reference::Own => (Vec2::new(1.0, 0.0), Point::ORIGIN),
+                Reference::Part(q) => {
+                    let slot = self.parts[q].slot.unwrap_or(0);
+                    motions[slot]
+                }
+                Reference::Whole => {
+                    let s = whole.partial(t, pivot);
+                    (Vec2::from_angle(s.rotation) * s.scale, s.apply(pivot))
+                }
+            };
+            let placed = g + cmul(z, polar_lerp(part.offset0, part.offset1, t));
+            let own = part.reference == Reference::Own;
+            match &part.kind {
+                PartKind::Paired(m) => {
+                    m.frame_into(t, buf);
+                    if !own && t > 0.0 && t < 1.0 {
+                        let shift = placed - mean(buf);
+                        for p in buf.iter_mut() {
+                            *p += shift;
+                        }
+                    }
+                }
+                PartKind::Vanishing { rest } => {
+                    buf.clear();
+                    if t == 0.0 {
+                        buf.extend_from_slice(rest);
+                    } else {
+                        let (zz, at) = if own {
+                            (
+                                Vec2::new(1.0 - t, 0.0),
+                                part.centre0.lerp(part.centre1, t),
+                            )
+                        } else {
+                            (z * (1.0 - t), placed)
+                        };
+                        let c = part.centre0;
+                        buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
+                    }
+                }
+                PartKind::Appearing { rest } => {
+                    buf.clear();
+                    if t == 1.0 {
+                        buf.extend_from_slice(rest);
+                    } else {
+                        let (zz, at) = if own {
+                            (Vec2::new(t, 0.0), part.centre0.lerp(part.centre1, t))
+                        } else {
+                            let m1 = match part.reference {
+                                Reference::Part(q) => self.parts[q].motion1,
+                                _ => Vec2::from_angle(whole.rotation) * whole.scale,
+                            };
+                            (cmul(z, cinv(m1)) * t, placed)
+                        };
+                        let c = part.centre1;
+                        buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
+                    }
+                }
+            }
+            if let Some(slot) = part.slot {
+                motions[slot] = motion(&part.rest0, part.rest0_norm, buf);
+            }
+        }
+    }
+
+    /// The frame at `t` as one kurbo path, every contour a subpath (closed ones with
+    /// `ClosePath`), in frame order.
+    #[must_use]
+    pub fn frame_path(&self, t: f64) -> BezPath {
+        let mut path = BezPath::new();
+        for (k, c) in self.frame(t).iter().enumerate() {
+            path.extend(polygon_path(c, self.parts[k].closed));
+        }
+        path
+    }
+}
+
+impl Part {
+    fn vertex_count(&self) -> usize {
+        match &self.kind {
+            PartKind::Paired(m) => m.vertex_count(),
+            PartKind::Vanishing { rest } | PartKind::Appearing { rest } => rest.len(),
+        }
+    }
+}
