@@ -278,3 +278,136 @@ pub fn subdivide_edges(points: &[Point], every: usize, extra: usize) -> Vec<Poin
     }
     out
 }
+
+/// A circle of radius `r` about `centre` as a polygon of `n` vertices, counter-clockwise in
+/// the shoelace sense when `ccw`, clockwise otherwise.
+#[must_use]
+pub fn circle_polygon(centre: Point, r: f64, n: usize, ccw: bool) -> Vec<Point> {
+    let mut v: Vec<Point> = (0..n)
+        .map(|k| {
+            let a = TAU * k as f64 / n as f64;
+            Point::new(centre.x + r * a.cos(), centre.y + r * a.sin())
+        })
+        .collect();
+    if !ccw {
+        v[1..].reverse();
+    }
+    v
+}
+
+/// A compound path of closed polygons.
+#[must_use]
+pub fn compound(polygons: &[Vec<Point>]) -> BezPath {
+    let mut p = BezPath::new();
+    for poly in polygons {
+        p.extend(polygon_to_path(poly));
+    }
+    p
+}
+
+/// A ring: an outer circle of radius 50 and a hole of radius 25 running the other way,
+/// about the origin (cubic Béziers).
+#[must_use]
+pub fn ring() -> BezPath {
+    let mut p = circle(50.0);
+    p.extend(circle(25.0).reverse_subpaths());
+    p
+}
+
+/// An "8": a tall rounded outline (a polygon, 100 high) with a smaller hole above a larger one
+/// (so that no rotation maps it onto itself), holes running against the outline.
+#[must_use]
+pub fn figure_eight() -> Vec<Vec<Point>> {
+    // Outline: two overlapping discs (radii 28 above, 32 below) joined at a waist.
+    let mut outline = Vec::new();
+    let n = 48;
+    for k in 0..n {
+        let a = TAU * k as f64 / n as f64;
+        let (s, c) = a.sin_cos();
+        let (cy, r) = if s < 0.0 { (-22.0, 28.0) } else { (20.0, 32.0) };
+        let waist = 1.0 - 0.18 * (1.0 - s.abs()).powi(3);
+        outline.push(Point::new(r * c * waist, cy + r * s));
+    }
+    vec![
+        outline,
+        circle_polygon(Point::new(0.0, -24.0), 12.0, 24, false),
+        circle_polygon(Point::new(0.0, 22.0), 16.0, 24, false),
+    ]
+}
+
+/// A "B": an outline with two bowls and a hole in each (the lower one larger).
+#[must_use]
+pub fn letter_b() -> Vec<Vec<Point>> {
+    let outline = vec![
+        Point::new(0.0, 0.0),
+        Point::new(0.0, 100.0),
+        Point::new(45.0, 100.0),
+        Point::new(62.0, 92.0),
+        Point::new(68.0, 77.0),
+        Point::new(62.0, 60.0),
+        Point::new(52.0, 53.0),
+        Point::new(66.0, 46.0),
+        Point::new(72.0, 28.0),
+        Point::new(66.0, 10.0),
+        Point::new(48.0, 0.0),
+    ];
+    let upper = vec![
+        Point::new(16.0, 60.0),
+        Point::new(42.0, 60.0),
+        Point::new(51.0, 70.0),
+        Point::new(51.0, 80.0),
+        Point::new(42.0, 87.0),
+        Point::new(16.0, 87.0),
+    ];
+    let lower = vec![
+        Point::new(16.0, 13.0),
+        Point::new(45.0, 13.0),
+        Point::new(55.0, 22.0),
+        Point::new(55.0, 36.0),
+        Point::new(45.0, 45.0),
+        Point::new(16.0, 45.0),
+    ];
+    vec![outline, upper, lower]
+}
+
+/// A "P": an outline with one bowl and its hole.
+#[must_use]
+pub fn letter_p() -> Vec<Vec<Point>> {
+    let outline = vec![
+        Point::new(0.0, 0.0),
+        Point::new(0.0, 100.0),
+        Point::new(45.0, 100.0),
+        Point::new(64.0, 90.0),
+        Point::new(70.0, 72.0),
+        Point::new(64.0, 54.0),
+        Point::new(45.0, 44.0),
+        Point::new(16.0, 44.0),
+        Point::new(16.0, 0.0),
+    ];
+    let hole = vec![
+        Point::new(16.0, 58.0),
+        Point::new(42.0, 58.0),
+        Point::new(53.0, 66.0),
+        Point::new(53.0, 78.0),
+        Point::new(42.0, 86.0),
+        Point::new(16.0, 86.0),
+    ];
+    vec![outline, hole]
+}
+
+/// A face: a round head with two eyes of different sizes and a wide mouth as holes.
+#[must_use]
+pub fn face() -> Vec<Vec<Point>> {
+    let mouth: Vec<Point> = (0..24)
+        .map(|k| {
+            let a = -TAU * k as f64 / 24.0;
+            Point::new(30.0 * a.cos(), -25.0 + 8.0 * a.sin())
+        })
+        .collect();
+    vec![
+        circle_polygon(Point::ORIGIN, 60.0, 64, true),
+        circle_polygon(Point::new(-22.0, 18.0), 9.0, 20, false),
+        circle_polygon(Point::new(22.0, 18.0), 12.0, 20, false),
+        mouth,
+    ]
+}

@@ -1,0 +1,345 @@
+//! Shapes of several contours: the shape model, the contour assignment (closed forms and
+//! invariances), unequal counts, and the placement of parts in rotation morphs.
+
+use std::f64::consts::PI;
+
+use shapemorph::fixtures::{self, Lcg};
+use shapemorph::kurbo::{Affine, BezPath, Point, Shape as _};
+use shapemorph::{Contour, Error, FillRule, Pipeline, Shape, ShapeMorph};
+
+fn shape_of(polys: &[Vec<Point>]) -> Shape {
+    Shape::from_contours(
+        polys
+            .iter()
+            .map(|p| Contour::polygon(p).unwrap())
+            .collect(),
+    )
+    .unwrap()
+}
+
+/// The shape moved by `m`, contours in the order `perm` (new contour `k` is old `perm[k]`),
+/// each polygon's start moved by `k + 1` vertices and every other edge split in three.
+fn copy(polys: &[Vec<Point>], m: Affine, perm: &[usize]) -> Vec<Vec<Point>> {
+    perm.iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let p: Vec<Point> = polys[i].iter().map(|q| m * *q).collect();
+            let p = fixtures::rotate_start(&p, k + 1);
+            fixtures::subdivide_edges(&p, 2, 2)
+        })
+        .collect()
+}
+
+fn permutations(n: usize) -> Vec<Vec<usize>> {
+    if n == 1 {
+        return vec![vec![0]];
+    }
+    let mut out = Vec::new();
+    for p in permutations(n - 1) {
+        for k in 0..n {
+            let mut q = p.clone();
+            q.insert(k, n - 1);
+            out.push(q);
+        }
+    }
+    out
+}
+
+fn area(poly: &[Point]) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (poly[k], poly[(k + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+fn winding(poly: &[Point], p: Point) -> i32 {
+    let n = poly.len();
+    let mut w = 0;
+    for k in 0..n {
+        let (a, b) = (poly[k], poly[(k + 1) % n]);
+        let cross = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+        if a.y <= p.y {
+            if b.y > p.y && cross > 0.0 {
+                w += 1;
+            }
+        } else if b.y <= p.y && cross < 0.0 {
+            w -= 1;
+        }
+    }
+    w
+}
+
+#[test]
+fn nesting_and_holes_from_the_geometry() {
+    let s = shape_of(&fixtures::letter_b());
+    assert_eq!(s.len(), 3);
+    assert_eq!(s.parent(0), None);
+    assert_eq!(s.parent(1), Some(0));
+    assert_eq!(s.parent(2), Some(0));
+    assert!(!s.is_hole(0) && s.is_hole(1) && s.is_hole(2));
+    assert_eq!(s.children(0), vec![1, 2]);
+    // Holes given the same direction as the outline are no holes under nonzero, holes under
+    // evenodd.
+    let same: Vec<Vec<Point>> = fixtures::letter_b()
+        .into_iter()
+        .map(|mut p| {
+            if area(&p) < 0.0 {
+                p[1..].reverse();
+            }
+            p
+        })
+        .collect();
+    let contours: Vec<Contour> = same.iter().map(|p| Contour::polygon(p).unwrap()).collect();
+    let nz = Shape::from_contours(contours.clone()).unwrap();
+    assert!(!nz.is_hole(1));
+    let eo = Shape::from_contours_with_rule(contours, FillRule::EvenOdd).unwrap();
+    assert!(eo.is_hole(1) && eo.is_hole(2));
+    assert!((eo.area() - s.area()).abs() < 1e-9);
+}
+
+#[test]
+fn ring_area_is_the_annulus() {
+    let ring = Shape::from_bezpath(&fixtures::ring()).unwrap();
+    assert!(ring.is_hole(1));
+    let exact = PI * (50.0f64.powi(2) - 25.0f64.powi(2));
+    assert!((ring.area() - exact).abs() < 1e-3 * exact, "{}", ring.area());
+}
+
+#[test]
+fn bad_paths_name_the_subpath() {
+    let mut p = fixtures::ring();
+    p.move_to((0.0, 0.0));
+    p.line_to((0.0, 0.0));
+    p.close_path();
+    let e = Shape::from_bezpath(&p).unwrap_err();
+    assert!(matches!(e, shapemorph::ShapeError::Contour { index: 2, .. }), "{e}");
+    assert_eq!(
+        Shape::from_bezpath(&BezPath::new()).unwrap_err(),
+        shapemorph::ShapeError::Empty
+    );
+    let mut q = BezPath::new();
+    q.move_to((0.0, 0.0));
+    q.line_to((f64::NAN, 1.0));
+    let e = Shape::from_bezpath(&q).unwrap_err().to_string();
+    assert!(e.contains("non-finite x"), "{e}");
+}
+
+#[test]
+fn one_contour_shapes_morph_exactly_as_contours() {
+    let pipe = shapemorph::default_pipeline();
+    let a = Contour::from_bezpath(&fixtures::fish()).unwrap();
+    let b = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    let m = pipe.morph(&a, &b).unwrap();
+    let s = pipe
+        .morph_shapes(&Shape::from(a.clone()), &Shape::from(b.clone()))
+        .unwrap();
+    for t in [0.0, 0.25, 0.5, 0.9, 1.0] {
+        assert_eq!(s.frame(t), vec![m.frame(t)]);
+    }
+    assert_eq!(s.morph(0).unwrap().pairs(), m.pairs());
+}
+
+/// Every permutation of the contours of a small shape, rotated, scaled, moved, re-started and
+/// resampled, pairs every contour with its true image.
+#[test]
+fn assignment_is_invariant_to_order_rotation_and_sampling() {
+    let pipe = shapemorph::default_pipeline();
+    let mut rng = Lcg(7);
+    for (name, polys) in [
+        ("eight", fixtures::figure_eight()),
+        ("face", fixtures::face()),
+        ("b", fixtures::letter_b()),
+    ] {
+        let a = pipe.analyze_shape(&shape_of(&polys)).unwrap();
+        for perm in permutations(polys.len()) {
+            let m = fixtures::random_similarity(&mut rng);
+            let b = pipe.analyze_shape(&shape_of(&copy(&polys, m, &perm))).unwrap();
+            let asg = pipe.assign(&a, &b).unwrap();
+            for (i, _) in polys.iter().enumerate() {
+                let want = perm.iter().position(|&p| p == i);
+                assert_eq!(asg.target_of(i), want, "{name} {perm:?} {:?}", asg.pairs);
+            }
+            // The transform is the one applied.
+            let q = Point::new(3.0, 4.0);
+            let d = (asg.transform.to_affine() * q - m * q).hypot();
+            assert!(d < 0.02 * m.determinant().sqrt() * 100.0, "{name} {d}");
+        }
+    }
+}
+
+fn hole_inside_and_area(morph: &ShapeMorph, frames: usize, outer: usize, holes: &[usize]) {
+    let a0: f64 = {
+        let f = morph.frame(0.0);
+        area(&f[outer]).abs() - holes.iter().map(|&h| area(&f[h]).abs()).sum::<f64>()
+    };
+    for k in 0..=frames {
+        let t = k as f64 / frames as f64;
+        let f = morph.frame(t);
+        for &h in holes {
+            for p in &f[h] {
+                assert!(winding(&f[outer], *p) != 0, "t = {t}: a vertex of hole {h} is outside");
+            }
+        }
+        let a = area(&f[outer]).abs() - holes.iter().map(|&h| area(&f[h]).abs()).sum::<f64>();
+        assert!((a / a0 - 1.0).abs() < 0.02, "t = {t}: area {a} against {a0}");
+    }
+}
+
+/// Rotating an "8" by 180 degrees keeps its holes inside in every frame, with the area held.
+#[test]
+fn rotation_morphs_keep_holes_inside() {
+    let pipe = shapemorph::default_pipeline();
+    for (polys, angle) in [
+        (fixtures::figure_eight(), PI),
+        (fixtures::figure_eight(), PI / 2.0),
+        (fixtures::face(), 0.75 * PI),
+        (fixtures::letter_b(), PI),
+    ] {
+        let a = shape_of(&polys);
+        let m = Affine::rotate(angle);
+        let b = shape_of(&copy(&polys, m, &(0..polys.len()).collect::<Vec<_>>()));
+        let morph = pipe.morph_shapes(&a, &b).unwrap();
+        assert!(morph.pairs().iter().all(|p| p.is_paired()));
+        let holes: Vec<usize> = (1..polys.len()).collect();
+        hole_inside_and_area(&morph, 20, 0, &holes);
+    }
+}
+
+/// Without placement each hole moves on its own straight line: through the middle of a
+/// rotating "8".
+#[test]
+fn independent_placement_cuts_across() {
+    let mut pipe = shapemorph::default_pipeline();
+    pipe.contours.placement = shapemorph::Placement::Independent;
+    let polys = fixtures::figure_eight();
+    let a = shape_of(&polys);
+    let b = shape_of(&copy(&polys, Affine::rotate(PI), &[0, 1, 2]));
+    let morph = pipe.morph_shapes(&a, &b).unwrap();
+    let f = morph.frame(0.5);
+    let c1 = shapemorph::kurbo::Point::new(
+        f[1].iter().map(|p| p.x).sum::<f64>() / f[1].len() as f64,
+        f[1].iter().map(|p| p.y).sum::<f64>() / f[1].len() as f64,
+    );
+    assert!(c1.to_vec2().hypot() < 5.0, "{c1:?}");
+}
+
+#[test]
+fn unequal_counts_grow_and_shrink() {
+    let pipe = shapemorph::default_pipeline();
+    let b = shape_of(&fixtures::letter_b());
+    let p = shape_of(&fixtures::letter_p());
+    for (src, tgt) in [(&b, &p), (&p, &b)] {
+        let morph = pipe.morph_shapes(src, tgt).unwrap();
+        assert_eq!(morph.contour_count(), 3);
+        let first = morph.frame(0.0);
+        let last = morph.frame(1.0);
+        let counts = morph.vertex_counts();
+        for t in [0.0, 0.3, 0.7, 1.0] {
+            let f = morph.frame(t);
+            assert!(f.iter().flatten().all(|q| q.is_finite()));
+            let got: Vec<usize> = f.iter().map(Vec::len).collect();
+            assert_eq!(got, counts);
+        }
+        // The first frame is the source's contours, the last the target's; the unpaired one
+        // is a single point at its vanished end.
+        for (k, pair) in morph.pairs().iter().enumerate() {
+            match (pair.source, pair.target) {
+                (Some(i), Some(j)) => {
+                    let sa = area(&first[k]);
+                    let ta = area(&last[k]);
+                    assert!((sa - src.contour(i).signed_area()).abs() < 1e-6);
+                    assert!((ta.abs() - tgt.contour(j).signed_area().abs()).abs() < 1e-6);
+                }
+                (Some(i), None) => {
+                    assert!((area(&first[k]) - src.contour(i).signed_area()).abs() < 1e-6);
+                    assert!(last[k].iter().all(|q| *q == last[k][0]));
+                    // It closes inside the target's outline.
+                    assert!(winding(&last[0], last[k][0]) != 0);
+                }
+                (None, Some(j)) => {
+                    assert!(first[k].iter().all(|q| *q == first[k][0]));
+                    assert!((area(&last[k]).abs() - tgt.contour(j).signed_area().abs()).abs() < 1e-6);
+                }
+                (None, None) => unreachable!(),
+            }
+        }
+        // The B's upper hole pairs with the P's hole; the lower one has no partner.
+        let asg = morph.assignment();
+        if src.len() == 3 {
+            assert_eq!(asg.target_of(1), Some(1));
+            assert_eq!(asg.target_of(2), None);
+        } else {
+            assert_eq!(asg.source_of(1), Some(1));
+        }
+    }
+}
+
+#[test]
+fn user_pairs_are_honoured_and_checked() {
+    let mut pipe = shapemorph::default_pipeline();
+    let b = shape_of(&fixtures::letter_b());
+    let p = shape_of(&fixtures::letter_p());
+    pipe.contours.pairs = "2=1,1=-".parse().unwrap();
+    let morph = pipe.morph_shapes(&b, &p).unwrap();
+    assert_eq!(morph.assignment().target_of(2), Some(1));
+    assert_eq!(morph.assignment().target_of(1), None);
+    assert_eq!(morph.assignment().target_of(0), Some(0));
+    pipe.contours.pairs = "3=0".parse().unwrap();
+    let e = pipe.morph_shapes(&b, &p).unwrap_err();
+    assert!(matches!(e, Error::Spec(_)), "{e}");
+    assert!(e.to_string().contains("source contour 3 does not exist"), "{e}");
+    assert!("0=1,1=1".parse::<shapemorph::PairOverride>().is_err());
+    assert!("0:1".parse::<shapemorph::PairOverride>().is_err());
+    assert!("x=1".parse::<shapemorph::PairOverride>().is_err());
+}
+
+#[test]
+fn index_assigner_pairs_by_order() {
+    let pipe = Pipeline::from_toml("[assigner]\ntype = \"index\"\n").unwrap();
+    let polys = fixtures::face();
+    let a = pipe.analyze_shape(&shape_of(&polys)).unwrap();
+    let b = pipe
+        .analyze_shape(&shape_of(&copy(&polys, Affine::IDENTITY, &[0, 3, 1, 2])))
+        .unwrap();
+    let asg = pipe.assign(&a, &b).unwrap();
+    for i in 0..4 {
+        assert_eq!(asg.target_of(i), Some(i));
+    }
+}
+
+#[test]
+fn open_and_closed_contours_pair_only_with_their_kind() {
+    let pipe = shapemorph::default_pipeline();
+    let closed = Contour::polygon(&fixtures::square(10.0)).unwrap();
+    let open = Contour::polyline(&[Point::new(0.0, 20.0), Point::new(10.0, 25.0), Point::new(20.0, 20.0)])
+        .unwrap();
+    let a = Shape::from_contours(vec![closed.clone(), open.clone()]).unwrap();
+    let b = Shape::from_contours(vec![open, closed]).unwrap();
+    let morph = pipe.morph_shapes(&a, &b).unwrap();
+    assert_eq!(morph.assignment().target_of(0), Some(1));
+    assert_eq!(morph.assignment().target_of(1), Some(0));
+    let f = morph.frame(0.5);
+    assert!(f.iter().flatten().all(|q| q.is_finite()));
+}
+
+#[test]
+fn frames_are_deterministic_and_allocation_free_in_shape() {
+    let pipe = shapemorph::default_pipeline();
+    let a = shape_of(&fixtures::face());
+    let b = shape_of(&fixtures::letter_b());
+    let m1 = pipe.morph_shapes(&a, &b).unwrap();
+    let m2 = pipe.morph_shapes(&a, &b).unwrap();
+    let mut out = Vec::new();
+    m1.frame_into(0.4, &mut out);
+    let caps: Vec<usize> = out.iter().map(Vec::capacity).collect();
+    m1.frame_into(0.6, &mut out);
+    assert_eq!(caps, out.iter().map(Vec::capacity).collect::<Vec<_>>());
+    assert_eq!(out, m2.frame(0.6));
+    let path = m1.frame_path(0.6);
+    assert_eq!(path.segments().count() > 0, true);
+    let _ = path.bounding_box();
+}
