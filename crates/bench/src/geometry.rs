@@ -1,5 +1,5 @@
-//! Geometry for the evaluation: arc-length resampling, noise, warps, areas and
-//! self-intersection.
+//! Geometry for the evaluation: arc-length resampling, noise, warps, areas, self-intersection,
+//! crossings between polygons and winding numbers.
 
 use std::f64::consts::TAU;
 
@@ -202,6 +202,72 @@ pub fn self_intersects(p: &[Point]) -> bool {
     false
 }
 
+/// The pairs `(a, b)`, `a < b`, of closed polygons among `polygons` whose edges touch or cross
+/// (zero-length edges are skipped; a polygon's own edges are not compared with each other). A
+/// sweep over x, as in [`self_intersects`].
+#[must_use]
+pub fn crossing_pairs(polygons: &[Vec<Point>]) -> Vec<(usize, usize)> {
+    let mut edges: Vec<(f64, f64, usize, usize)> = Vec::new();
+    for (c, p) in polygons.iter().enumerate() {
+        let n = p.len();
+        for i in 0..n {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            if a != b {
+                edges.push((a.x.min(b.x), a.x.max(b.x), c, i));
+            }
+        }
+    }
+    edges.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)).then(a.3.cmp(&b.3)));
+    let seg = |c: usize, i: usize| {
+        let p = &polygons[c];
+        (p[i], p[(i + 1) % p.len()])
+    };
+    let mut found: Vec<(usize, usize)> = Vec::new();
+    for (k, &(_, max_x, c1, i)) in edges.iter().enumerate() {
+        let (a, b) = seg(c1, i);
+        for &(min_x2, _, c2, j) in &edges[k + 1..] {
+            if min_x2 > max_x {
+                break;
+            }
+            if c1 == c2 {
+                continue;
+            }
+            let key = (c1.min(c2), c1.max(c2));
+            if found.contains(&key) {
+                continue;
+            }
+            let (c, d) = seg(c2, j);
+            if a.y.max(b.y) < c.y.min(d.y) || c.y.max(d.y) < a.y.min(b.y) {
+                continue;
+            }
+            if segments_cross(a, b, c, d) {
+                found.push(key);
+            }
+        }
+    }
+    found.sort_unstable();
+    found
+}
+
+/// The winding number of the closed polygon `p` around `q` (0 outside; points on an edge
+/// may count either way).
+#[must_use]
+pub fn winding_number(p: &[Point], q: Point) -> i32 {
+    let n = p.len();
+    let mut w = 0;
+    for i in 0..n {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        if a.y <= q.y {
+            if b.y > q.y && orient(a, b, q) > 0.0 {
+                w += 1;
+            }
+        } else if b.y <= q.y && orient(a, b, q) < 0.0 {
+            w -= 1;
+        }
+    }
+    w
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -266,5 +332,52 @@ mod tests {
         }
         assert!((perimeter(&sq) - 8.0).abs() < 1e-12);
         assert!((signed_area(&sq) - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crossings_between_polygons_and_winding() {
+        let sq = shapemorph::fixtures::square(10.0);
+        let inner: Vec<Point> = shapemorph::fixtures::square(2.0)
+            .iter()
+            .map(|p| *p + Vec2::new(4.0, 4.0))
+            .collect();
+        let across: Vec<Point> = shapemorph::fixtures::square(4.0)
+            .iter()
+            .map(|p| *p + Vec2::new(8.0, 4.0))
+            .collect();
+        let far: Vec<Point> = sq.iter().map(|p| *p + Vec2::new(30.0, 0.0)).collect();
+        let polys = vec![sq.clone(), inner.clone(), across, far];
+        assert_eq!(crossing_pairs(&polys), vec![(0, 2)]);
+        assert_eq!(winding_number(&sq, Point::new(5.0, 5.0)), 1);
+        assert_eq!(winding_number(&sq, Point::new(15.0, 5.0)), 0);
+        let rev: Vec<Point> = sq.iter().rev().copied().collect();
+        assert_eq!(winding_number(&rev, Point::new(5.0, 5.0)), -1);
+        // Brute force agrees on random polygons.
+        let mut rng = Lcg(5);
+        for _ in 0..200 {
+            let polys: Vec<Vec<Point>> = (0..3)
+                .map(|_| {
+                    let n = rng.below(3, 7);
+                    (0..n)
+                        .map(|_| Point::new(rng.range(0.0, 10.0), rng.range(0.0, 10.0)))
+                        .collect()
+                })
+                .collect();
+            let mut want = Vec::new();
+            for a in 0..3 {
+                for b in a + 1..3 {
+                    let (p, q) = (&polys[a], &polys[b]);
+                    let hit = (0..p.len()).any(|i| {
+                        (0..q.len()).any(|j| {
+                            segments_cross(p[i], p[(i + 1) % p.len()], q[j], q[(j + 1) % q.len()])
+                        })
+                    });
+                    if hit {
+                        want.push((a, b));
+                    }
+                }
+            }
+            assert_eq!(crossing_pairs(&polys), want);
+        }
     }
 }

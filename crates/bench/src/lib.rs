@@ -34,5 +34,7 @@ pub fn spiky_polygon(n: usize, tips: usize) -> Vec<Point> {
         .collect()
 }
 
+pub mod centroid;
 pub mod geometry;
+pub mod multi;
 pub mod plot;

@@ -4,10 +4,12 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
-use shapemorph::{Alignment, Analysis, Contour, Error, FeatureKind, FeaturePoint, Pipeline};
+use shapemorph::{
+    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMorph,
+};
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
-    PlotShape, Shape, WriteOptions,
+    Input, PlotShape, WriteOptions,
 };
 
 use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
@@ -27,8 +29,10 @@ Examples:
   shapemorph spec --default > my-spec.toml
   shapemorph stages
 
-Inputs are SVG files (the outline with the largest area is taken, transforms applied) or
-JSON point lists [[x, y], ...] (closed polygons unless --open).
+Inputs are SVG files (every filled element and subpath, transforms applied, fill rule kept)
+or JSON point lists: [[x, y], ...] is one contour, [[[x, y], ...], ...] several (closed
+polygons unless --open). --largest keeps only each input's largest outline. Contours are
+paired automatically (shown by `match`); --pair 0=1,1=0,2=- fixes pairs by index.
 Exit codes: 0 success, 2 bad input (unreadable file, not a shape, bad spec, output equal to
 an input, bad arguments), 1 any other failure. A failed run leaves no output file behind.";
 
@@ -52,7 +56,8 @@ Formats:
           are replaced
   html    one self-contained page with a slider and a play button (page.html?t=0.5 opens at
           the frame nearest t = 0.5)
-  json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...]]}, ...]}
+  json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...], ...]}, ...]}: every
+          contour of every frame, the same count and vertex counts in every frame
 
 Examples:
   shapemorph morph cat.svg dog.svg -o cat-dog.svg
@@ -82,9 +87,11 @@ Examples:
     /// The feature correspondence of SRC and TGT (paper Figure 5 with --plot).
     #[command(after_help = "\
 With --json, prints
-  {\"cost\": f64, \"pairs\": [{\"source\": {\"x\", \"y\", \"s\", \"kind\", \"feature\"},
-   \"target\": {...}, \"cost\": f64}, ...], \"discarded_source\": [...], \"discarded_target\": [...], ...}
-with x, y in each input's own user space and s the arc-length fraction from the input's start.
+  {\"cost\": f64, \"pairs\": [{\"source\": {\"x\", \"y\", \"s\", \"kind\", \"feature\", \"contour\"},
+   \"target\": {...}, \"cost\": f64}, ...], \"contours\": [{\"source\": i|null, \"target\": j|null,
+   \"cost\": f64, \"pairs\": [...]}, ...], \"discarded_source\": [...], \"discarded_target\": [...], ...}
+with x, y in each input's own user space, s the arc-length fraction from the start of the
+feature's contour, and `pairs` every contour pair's feature pairs.
 
 Examples:
   shapemorph match cat.svg horse.svg
@@ -105,7 +112,8 @@ Examples:
     },
     /// The feature points of SHAPE (paper Figure 1 with --plot).
     #[command(after_help = "\
-With --json, prints {\"features\": [{\"x\", \"y\", \"s\", \"kind\", \"strength\"}, ...], ...}.
+With --json, prints {\"features\": [{\"x\", \"y\", \"s\", \"kind\", \"feature\", \"contour\",
+\"strength\"}, ...], \"contours\": [{\"closed\", \"hole\", \"parent\", \"samples\"}, ...], ...}.
 
 Examples:
   shapemorph features cat.svg
@@ -158,6 +166,19 @@ struct Common {
     /// Decimals kept in output coordinates.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=12))]
     precision: u8,
+    /// Keep only each input's largest outline (the closed subpath of largest area), as one
+    /// contour.
+    #[arg(long)]
+    largest: bool,
+    /// Fix contour pairs by index, SOURCE=TARGET separated by commas, `-` for no partner
+    /// (e.g. `0=1,1=0,2=-`); the others are paired automatically. Overrides the spec's
+    /// `contours.pairs`.
+    #[arg(long, value_name = "PAIRS", value_parser = parse_pairs)]
+    pair: Option<PairOverride>,
+}
+
+fn parse_pairs(s: &str) -> Result<PairOverride, String> {
+    s.parse::<PairOverride>().map_err(|e| e.message)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -237,21 +258,30 @@ fn pipeline(spec: Option<&Path>) -> Result<Pipeline, Failure> {
 /// Sorts a pipeline error into bad input (exit 2) or another failure (exit 1).
 fn failure(e: Error) -> Failure {
     match e {
-        Error::Contour(_) | Error::Spec(_) | Error::Incompatible(_) => {
+        Error::Contour(_) | Error::Shape(_) | Error::Spec(_) | Error::Incompatible(_) => {
             Failure::BadInput(e.to_string())
         }
         other => Failure::Other(other.to_string()),
     }
 }
 
-/// The input's contour, refused when the output's `precision` decimals could not show it
-/// (a shape a few 1e-300 across would be written as zeros): its perimeter must span at least
-/// 1000 units of the last decimal.
-fn contour(path: &Path, shape: &Shape, precision: u8) -> Result<Contour, Failure> {
-    let c = shape
-        .contour()
-        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
-    let per = c.perimeter();
+/// The input as a shape (every contour, or the largest one alone with `--largest`), refused
+/// when the output's `precision` decimals could not show it (a shape a few 1e-300 across
+/// would be written as zeros): its largest contour's perimeter must span at least 1000 units
+/// of the last decimal.
+fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> {
+    let bad = |e: shapemorph_svg::InputError| Failure::BadInput(format!("{}: {e}", path.display()));
+    let s = if common.largest {
+        Shape::from(input.contour().map_err(bad)?)
+    } else {
+        input.shape().map_err(bad)?
+    };
+    let per = s
+        .contours()
+        .iter()
+        .map(shapemorph::Contour::perimeter)
+        .fold(0.0, f64::max);
+    let precision = common.precision;
     if per * 10f64.powi(i32::from(precision)) < 1000.0 {
         let need = (3.0 - per.log10()).ceil();
         let hint = if need <= 12.0 {
@@ -264,7 +294,25 @@ fn contour(path: &Path, shape: &Shape, precision: u8) -> Result<Contour, Failure
             path.display()
         )));
     }
-    Ok(c)
+    Ok(s)
+}
+
+/// The pipeline of `--spec` with `--pair` applied.
+fn pipeline_for(common: &Common) -> Result<Pipeline, Failure> {
+    let mut p = pipeline(common.spec.as_deref())?;
+    if let Some(pairs) = &common.pair {
+        p.contours.pairs = pairs.clone();
+    }
+    Ok(p)
+}
+
+/// The drawn outline of an input: every subpath, or the largest with `--largest`.
+fn outline(input: &Input, common: &Common) -> shapemorph::kurbo::BezPath {
+    if common.largest {
+        input.path.clone()
+    } else {
+        input.all_paths()
+    }
 }
 
 fn display_name(path: &Path) -> String {
@@ -290,12 +338,12 @@ fn morph(
     if format != Format::Frames {
         refuse_overwrite(out, &inputs)?;
     }
-    let pipe = pipeline(common.spec.as_deref())?;
-    let a_shape = read_input(src, common.open)?;
-    let b_shape = read_input(tgt, common.open)?;
-    let a = contour(src, &a_shape, common.precision)?;
-    let b = contour(tgt, &b_shape, common.precision)?;
-    let morph = pipe.morph(&a, &b).map_err(failure)?;
+    let pipe = pipeline_for(common)?;
+    let a_input = read_input(src, common.open, common.largest)?;
+    let b_input = read_input(tgt, common.open, common.largest)?;
+    let a = shape(src, &a_input, common)?;
+    let b = shape(tgt, &b_input, common)?;
+    let morph = pipe.morph_shapes(&a, &b).map_err(failure)?;
     // Every frame is held in memory and written out: bound the total (a 65,536-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
     let points = count.saturating_mul(morph.vertex_count());
@@ -305,7 +353,10 @@ fn morph(
             morph.vertex_count()
         )));
     }
-    let frames = Frames::uniform(count, morph.is_closed(), |t| morph.frame(t));
+    let closed: Vec<bool> = (0..morph.contour_count())
+        .map(|k| morph.is_closed(k))
+        .collect();
+    let frames = Frames::uniform(count, closed, morph.fill_rule(), |t| morph.frame(t));
     if !frames.is_finite() {
         return Err(Failure::Other(
             "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
@@ -350,21 +401,24 @@ fn round(x: f64, precision: u8) -> f64 {
 struct JsonFeature {
     x: f64,
     y: f64,
-    /// Arc-length fraction from the input's start, in the input's direction.
+    /// Arc-length fraction from the contour's start, in the input's direction.
     s: f64,
     kind: FeatureKind,
-    /// Index in processing order.
+    /// Index in processing order, within its contour.
     feature: usize,
+    /// Index of the feature's contour in the input.
+    contour: usize,
 }
 
 impl JsonFeature {
-    fn new(f: &FeaturePoint, precision: u8) -> Self {
+    fn new(f: &FeaturePoint, contour: usize, precision: u8) -> Self {
         JsonFeature {
             x: round(f.point.x, precision),
             y: round(f.point.y, precision),
             s: round(f.s, precision.max(6)),
             kind: f.kind,
             feature: f.feature,
+            contour,
         }
     }
 }
@@ -377,14 +431,28 @@ struct JsonPair {
 }
 
 #[derive(Serialize)]
+struct JsonContourPair {
+    /// Source contour index, `null` for a target contour that appears.
+    source: Option<usize>,
+    /// Target contour index, `null` for a source contour that vanishes.
+    target: Option<usize>,
+    /// The assigner's cost of the entry.
+    cost: f64,
+    /// The feature matching's total cost (`null` without a partner).
+    match_cost: Option<f64>,
+    pairs: Vec<JsonPair>,
+}
+
+#[derive(Serialize)]
 struct MatchJson {
     cost: f64,
     pairs: Vec<JsonPair>,
+    contours: Vec<JsonContourPair>,
     discarded_source: Vec<JsonFeature>,
     discarded_target: Vec<JsonFeature>,
     source_features: usize,
     target_features: usize,
-    alignment: Alignment,
+    alignment: Option<Alignment>,
 }
 
 fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
@@ -393,13 +461,29 @@ fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
         .map_err(|e| Failure::Other(format!("internal error: JSON output failed: {e}")))
 }
 
-fn unpaired(analysis: &Analysis, used: &[bool], precision: u8) -> Vec<JsonFeature> {
-    analysis
-        .feature_points()
-        .iter()
-        .filter(|f| !used[f.feature])
-        .map(|f| JsonFeature::new(f, precision))
-        .collect()
+/// Every feature of the shape's contours, flattened in contour order, with the offset of each
+/// contour's first feature in the flat list.
+fn flat_features(a: &shapemorph::ShapeAnalysis) -> (Vec<FeaturePoint>, Vec<usize>) {
+    let mut flat = Vec::new();
+    let mut offsets = Vec::new();
+    for c in a.contours() {
+        offsets.push(flat.len());
+        flat.extend(c.feature_points());
+    }
+    (flat, offsets)
+}
+
+/// The one-to-one feature pairs of every contour pair (paper §4), as flat feature indices.
+fn contour_pairs(morph: &ShapeMorph, so: &[usize], to: &[usize]) -> Vec<(usize, usize, f64)> {
+    let mut out = Vec::new();
+    for (k, p) in morph.pairs().iter().enumerate() {
+        if let (Some(i), Some(j), Some(m)) = (p.source, p.target, morph.morph(k)) {
+            for fp in &m.correspondence().pairs {
+                out.push((so[i] + fp.source, to[j] + fp.target, fp.cost));
+            }
+        }
+    }
+    out
 }
 
 fn match_cmd(
@@ -416,79 +500,127 @@ fn match_cmd(
     if let Some(p) = plot {
         refuse_overwrite(p, &inputs)?;
     }
-    let pipe = pipeline(common.spec.as_deref())?;
-    let a_shape = read_input(src, common.open)?;
-    let b_shape = read_input(tgt, common.open)?;
-    let a_contour = contour(src, &a_shape, common.precision)?;
-    let b_contour = contour(tgt, &b_shape, common.precision)?;
-    if a_contour.is_closed() != b_contour.is_closed() {
-        return Err(failure(Error::Incompatible(format!(
-            "{} is {} and {} is {}; both must be closed or both open",
-            src.display(),
-            if a_contour.is_closed() {
-                "closed"
-            } else {
-                "open"
-            },
-            tgt.display(),
-            if b_contour.is_closed() {
-                "closed"
-            } else {
-                "open"
-            },
-        ))));
+    let pipe = pipeline_for(common)?;
+    let a_input = read_input(src, common.open, common.largest)?;
+    let b_input = read_input(tgt, common.open, common.largest)?;
+    let a_shape = shape(src, &a_input, common)?;
+    let b_shape = shape(tgt, &b_input, common)?;
+    if a_shape.len() == 1 && b_shape.len() == 1 {
+        let (ac, bc) = (a_shape.contour(0).is_closed(), b_shape.contour(0).is_closed());
+        if ac != bc {
+            let word = |c: bool| if c { "closed" } else { "open" };
+            return Err(failure(Error::Incompatible(format!(
+                "{} is {} and {} is {}; both must be closed or both open",
+                src.display(),
+                word(ac),
+                tgt.display(),
+                word(bc),
+            ))));
+        }
     }
-    let a = pipe.analyze(&a_contour).map_err(failure)?;
-    let b = pipe.analyze(&b_contour).map_err(failure)?;
-    let matching = pipe.match_analyses(&a, &b).map_err(failure)?;
-    // The one-to-one pairs the vertex correspondence uses (paper §4), in path order.
-    let pairs = shapemorph::one_to_one(&matching.pairs);
-    let a_points = a.feature_points();
-    let b_points = b.feature_points();
+    let morph = pipe.morph_shapes(&a_shape, &b_shape).map_err(failure)?;
+    let (a_points, so) = flat_features(morph.source());
+    let (b_points, to) = flat_features(morph.target());
+    let contour_of = |offsets: &[usize], flat: usize| offsets.partition_point(|&o| o <= flat) - 1;
+    let pairs = contour_pairs(&morph, &so, &to);
     let mut used_a = vec![false; a_points.len()];
     let mut used_b = vec![false; b_points.len()];
-    for p in &pairs {
-        used_a[p.source] = true;
-        used_b[p.target] = true;
+    for &(u, v, _) in &pairs {
+        used_a[u] = true;
+        used_b[v] = true;
     }
     let prec = common.precision;
+    let ja = |u: usize| JsonFeature::new(&a_points[u], contour_of(&so, u), prec);
+    let jb = |v: usize| JsonFeature::new(&b_points[v], contour_of(&to, v), prec);
+    let match_cost: f64 = (0..morph.contour_count())
+        .filter_map(|k| morph.morph(k).map(|m| m.matching().cost))
+        .sum();
     let output = if json {
+        let contours = morph
+            .pairs()
+            .iter()
+            .enumerate()
+            .map(|(k, p)| JsonContourPair {
+                source: p.source,
+                target: p.target,
+                cost: p.cost,
+                match_cost: morph.morph(k).map(|m| m.matching().cost),
+                pairs: pairs
+                    .iter()
+                    .filter(|&&(u, v, _)| {
+                        Some(contour_of(&so, u)) == p.source && Some(contour_of(&to, v)) == p.target
+                    })
+                    .map(|&(u, v, cost)| JsonPair {
+                        source: ja(u),
+                        target: jb(v),
+                        cost,
+                    })
+                    .collect(),
+            })
+            .collect();
         to_json(&MatchJson {
-            cost: matching.cost,
+            cost: match_cost,
             pairs: pairs
                 .iter()
-                .map(|p| JsonPair {
-                    source: JsonFeature::new(&a_points[p.source], prec),
-                    target: JsonFeature::new(&b_points[p.target], prec),
-                    cost: p.cost,
+                .map(|&(u, v, cost)| JsonPair {
+                    source: ja(u),
+                    target: jb(v),
+                    cost,
                 })
                 .collect(),
-            discarded_source: unpaired(&a, &used_a, prec),
-            discarded_target: unpaired(&b, &used_b, prec),
+            contours,
+            discarded_source: (0..a_points.len()).filter(|&u| !used_a[u]).map(ja).collect(),
+            discarded_target: (0..b_points.len()).filter(|&v| !used_b[v]).map(jb).collect(),
             source_features: a_points.len(),
             target_features: b_points.len(),
-            alignment: matching.alignment,
+            alignment: morph.morph(0).map(|m| m.matching().alignment),
         })?
     } else {
         let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
+        let side = |x: Option<usize>| x.map_or("-".to_owned(), |i| i.to_string());
         let mut s = format!(
-            "cost {}\n{} pairs of {} source and {} target features:\n",
-            matching.cost,
+            "cost {}\n{} pairs of {} source and {} target features",
+            match_cost,
             pairs.len(),
             a_points.len(),
             b_points.len()
         );
-        for (k, p) in pairs.iter().enumerate() {
-            let (u, v) = (&a_points[p.source], &b_points[p.target]);
+        if morph.contour_count() > 1 {
             s.push_str(&format!(
-                "{:>4}  ({}, {}) -> ({}, {})  cost {}\n",
-                k + 1,
-                f(u.point.x),
-                f(u.point.y),
-                f(v.point.x),
-                f(v.point.y),
-                p.cost
+                " in {} source and {} target contours",
+                morph.source().len(),
+                morph.target().len()
             ));
+        }
+        s.push_str(":\n");
+        let mut n = 0;
+        for (k, p) in morph.pairs().iter().enumerate() {
+            if morph.contour_count() > 1 {
+                s.push_str(&format!(
+                    "contour {} -> {}  cost {}\n",
+                    side(p.source),
+                    side(p.target),
+                    f(p.cost)
+                ));
+            }
+            if morph.morph(k).is_none() {
+                continue;
+            }
+            for &(u, v, cost) in pairs.iter().filter(|&&(u, v, _)| {
+                Some(contour_of(&so, u)) == p.source && Some(contour_of(&to, v)) == p.target
+            }) {
+                n += 1;
+                let (a, b) = (&a_points[u], &b_points[v]);
+                s.push_str(&format!(
+                    "{:>4}  ({}, {}) -> ({}, {})  cost {}\n",
+                    n,
+                    f(a.point.x),
+                    f(a.point.y),
+                    f(b.point.x),
+                    f(b.point.y),
+                    cost
+                ));
+            }
         }
         s.push_str(&format!(
             "discarded: {} source, {} target features\n",
@@ -498,21 +630,19 @@ fn match_cmd(
         s
     };
     if let Some(p) = plot {
+        let (a_path, b_path) = (outline(&a_input, common), outline(&b_input, common));
         let svg = correspondence_plot(
             &PlotShape {
-                path: &a_shape.path,
+                path: &a_path,
                 features: &a_points,
                 label: &display_name(src),
             },
             &PlotShape {
-                path: &b_shape.path,
+                path: &b_path,
                 features: &b_points,
                 label: &display_name(tgt),
             },
-            &pairs
-                .iter()
-                .map(|p| (p.source, p.target))
-                .collect::<Vec<_>>(),
+            &pairs.iter().map(|&(u, v, _)| (u, v)).collect::<Vec<_>>(),
             &WriteOptions {
                 precision: prec,
                 ..WriteOptions::default()
@@ -527,7 +657,16 @@ fn match_cmd(
 #[derive(Serialize)]
 struct FeatureJson {
     features: Vec<FeatureEntry>,
+    contours: Vec<ContourEntry>,
     closed: bool,
+    samples: usize,
+}
+
+#[derive(Serialize)]
+struct ContourEntry {
+    closed: bool,
+    hole: bool,
+    parent: Option<usize>,
     samples: usize,
 }
 
@@ -551,47 +690,80 @@ fn features_cmd(
     if let Some(p) = plot {
         refuse_overwrite(p, &inputs)?;
     }
-    let pipe = pipeline(common.spec.as_deref())?;
-    let shape = read_input(shape_path, common.open)?;
-    let c = contour(shape_path, &shape, common.precision)?;
-    let a = pipe.analyze(&c).map_err(failure)?;
-    let points = a.feature_points();
+    let pipe = pipeline_for(common)?;
+    let input = read_input(shape_path, common.open, common.largest)?;
+    let s = shape(shape_path, &input, common)?;
+    let a = pipe.analyze_shape(&s).map_err(failure)?;
     let prec = common.precision;
+    let samples: usize = a.contours().iter().map(|c| c.sampled.len()).sum();
     let output = if json {
         to_json(&FeatureJson {
-            features: points
+            features: a
+                .contours()
                 .iter()
-                .map(|f| FeatureEntry {
-                    point: JsonFeature::new(f, prec),
-                    strength: round(a.features[f.feature].strength, prec.max(6)),
+                .enumerate()
+                .flat_map(|(k, c)| {
+                    c.feature_points()
+                        .into_iter()
+                        .map(move |f| FeatureEntry {
+                            point: JsonFeature::new(&f, k, prec),
+                            strength: round(c.features[f.feature].strength, prec.max(6)),
+                        })
                 })
                 .collect(),
-            closed: c.is_closed(),
-            samples: a.sampled.len(),
+            contours: (0..s.len())
+                .map(|k| ContourEntry {
+                    closed: s.contour(k).is_closed(),
+                    hole: s.is_hole(k),
+                    parent: s.parent(k),
+                    samples: a.contour(k).sampled.len(),
+                })
+                .collect(),
+            closed: s.contours().iter().all(shapemorph::Contour::is_closed),
+            samples,
         })?
     } else {
         let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
-        let mut s = format!("{} features ({} samples):\n", points.len(), a.sampled.len());
-        for p in &points {
-            let kind = match p.kind {
-                FeatureKind::Corner => "corner",
-                FeatureKind::Endpoint => "endpoint",
-                FeatureKind::Virtual => "virtual",
-            };
-            s.push_str(&format!(
-                "{:>4}  ({}, {})  s {}  {kind}\n",
-                p.feature,
-                f(p.point.x),
-                f(p.point.y),
-                shapemorph_svg::fmt_num(p.s, 6)
-            ));
+        let count: usize = a.contours().iter().map(|c| c.features.len()).sum();
+        let mut out = format!("{count} features ({samples} samples)");
+        if s.len() > 1 {
+            out.push_str(&format!(" in {} contours", s.len()));
         }
-        s
+        out.push_str(":\n");
+        for (k, c) in a.contours().iter().enumerate() {
+            if s.len() > 1 {
+                let role = if s.is_hole(k) {
+                    format!("hole of contour {}", s.parent(k).unwrap_or(0))
+                } else if s.contour(k).is_closed() {
+                    "outline".to_owned()
+                } else {
+                    "open".to_owned()
+                };
+                out.push_str(&format!("contour {k} ({role}):\n"));
+            }
+            for p in c.feature_points() {
+                let kind = match p.kind {
+                    FeatureKind::Corner => "corner",
+                    FeatureKind::Endpoint => "endpoint",
+                    FeatureKind::Virtual => "virtual",
+                };
+                out.push_str(&format!(
+                    "{:>4}  ({}, {})  s {}  {kind}\n",
+                    p.feature,
+                    f(p.point.x),
+                    f(p.point.y),
+                    shapemorph_svg::fmt_num(p.s, 6)
+                ));
+            }
+        }
+        out
     };
     if let Some(p) = plot {
+        let (points, _) = flat_features(&a);
+        let path = outline(&input, common);
         let svg = feature_plot(
             &PlotShape {
-                path: &shape.path,
+                path: &path,
                 features: &points,
                 label: &display_name(shape_path),
             },

@@ -6,13 +6,13 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use shapemorph_svg::{read_shape, InputKind, Shape};
+use shapemorph_svg::{read_shape, Input, InputKind};
 
 use crate::Failure;
 
 /// Reads a shape file: SVG or JSON point list by extension (`.svg`, `.json`), otherwise by
-/// its first character.
-pub fn read_input(path: &Path, open: bool) -> Result<Shape, Failure> {
+/// its first character. With `largest`, says on stderr which subpaths are left out.
+pub fn read_input(path: &Path, open: bool, largest: bool) -> Result<Input, Failure> {
     let data = read_bytes(path)?;
     let kind = match ext(path).as_deref() {
         Some("json") => Some(InputKind::PointList),
@@ -21,7 +21,12 @@ pub fn read_input(path: &Path, open: bool) -> Result<Shape, Failure> {
     };
     let shape = read_shape(&data, kind, open)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
-    if let Some(note) = shape.left_out_note() {
+    let note = if largest {
+        shape.left_out_note()
+    } else {
+        shape.dropped_note()
+    };
+    if let Some(note) = note {
         eprintln!("shapemorph: note: {}: {note}", path.display());
     }
     Ok(shape)

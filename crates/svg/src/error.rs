@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use shapemorph::ContourError;
+use shapemorph::{ContourError, ShapeError};
 
 /// Why an input shape could not be read.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +21,8 @@ pub enum InputError {
     UnknownFormat,
     /// The point list is not well-formed JSON of the expected shape.
     PointList {
+        /// Index of the contour at fault, in a list of several contours.
+        contour: Option<usize>,
         /// Index of the point at fault, when one is.
         point: Option<usize>,
         /// Line and column (from 1) where the problem was found.
@@ -32,6 +34,8 @@ pub enum InputError {
     },
     /// A point list coordinate is `NaN`, an infinity, or too large for a double.
     NonFinite {
+        /// Index of the contour, in a list of several contours.
+        contour: Option<usize>,
         /// Index of the point.
         point: usize,
         /// `"x"` or `"y"`.
@@ -41,6 +45,8 @@ pub enum InputError {
     },
     /// The chosen outline is not a usable contour.
     Contour(ContourError),
+    /// A subpath of the shape is not a usable contour.
+    Shape(ShapeError),
 }
 
 impl fmt::Display for InputError {
@@ -59,28 +65,48 @@ impl fmt::Display for InputError {
                 "neither an SVG file nor a JSON point list [[x, y], ...]"
             ),
             InputError::PointList {
+                contour,
                 point,
                 line,
                 column,
                 message,
-            } => match point {
-                Some(p) => write!(f, "point list, point {p} (line {line}, column {column}): {message}"),
-                None => write!(f, "point list (line {line}, column {column}): {message}"),
-            },
+            } => {
+                let c = contour.map_or(String::new(), |c| format!(", contour {c}"));
+                match point {
+                    Some(p) => write!(
+                        f,
+                        "point list{c}, point {p} (line {line}, column {column}): {message}"
+                    ),
+                    None => write!(f, "point list{c} (line {line}, column {column}): {message}"),
+                }
+            }
             InputError::NonFinite {
+                contour,
                 point,
                 coordinate,
                 token,
-            } => write!(
-                f,
-                "point list, point {point}: the {coordinate} coordinate is `{token}`, not a finite number"
-            ),
+            } => {
+                let c = contour.map_or(String::new(), |c| format!(", contour {c}"));
+                write!(
+                    f,
+                    "point list{c}, point {point}: the {coordinate} coordinate is `{token}`, not a finite number"
+                )
+            }
             InputError::Contour(e) => write!(f, "not a usable contour: {e}"),
+            InputError::Shape(e) => write!(f, "not a usable shape: {e}"),
         }
     }
 }
 
-impl std::error::Error for InputError {}
+impl std::error::Error for InputError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            InputError::Contour(e) => Some(e),
+            InputError::Shape(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 impl From<ContourError> for InputError {
     fn from(e: ContourError) -> Self {

@@ -2,6 +2,7 @@
 //! functions of their inputs: the same frames give the same bytes.
 
 use shapemorph::kurbo::{Point, Rect};
+use shapemorph::FillRule;
 
 use crate::number::{fmt_num, polygon_d, push_num, xml_escape};
 
@@ -29,15 +30,17 @@ impl Default for WriteOptions {
 pub struct Frame {
     /// Time in `[0, 1]`: 0 is the source, 1 the target.
     pub t: f64,
-    /// The polygon (or polyline) of the frame, in the source's user space.
-    pub points: Vec<Point>,
+    /// The polygons (or polylines) of the frame, one per contour, in the source's user space.
+    pub contours: Vec<Vec<Point>>,
 }
 
-/// The frames of a morph.
+/// The frames of a morph: every frame has the same contours with the same vertex counts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frames {
-    /// Whether every frame is a closed polygon (an open polyline otherwise).
-    pub closed: bool,
+    /// Whether each contour is a closed polygon (an open polyline otherwise).
+    pub closed: Vec<bool>,
+    /// How the contours fill.
+    pub fill_rule: FillRule,
     /// The frames, by increasing `t`.
     pub frames: Vec<Frame>,
 }
@@ -45,7 +48,12 @@ pub struct Frames {
 impl Frames {
     /// `count` frames at evenly spaced `t` from 0 to 1 (`count` at least 2; a smaller
     /// count gives the two ends), each made by `frame(t)`.
-    pub fn uniform(count: usize, closed: bool, mut frame: impl FnMut(f64) -> Vec<Point>) -> Frames {
+    pub fn uniform(
+        count: usize,
+        closed: Vec<bool>,
+        fill_rule: FillRule,
+        mut frame: impl FnMut(f64) -> Vec<Vec<Point>>,
+    ) -> Frames {
         let count = count.max(2);
         let frames = (0..count)
             .map(|k| {
@@ -56,11 +64,30 @@ impl Frames {
                 };
                 Frame {
                     t,
-                    points: frame(t),
+                    contours: frame(t),
                 }
             })
             .collect();
-        Frames { closed, frames }
+        Frames {
+            closed,
+            fill_rule,
+            frames,
+        }
+    }
+
+    /// Frames of one contour each (a morph of two contours).
+    pub fn uniform_single(
+        count: usize,
+        closed: bool,
+        mut frame: impl FnMut(f64) -> Vec<Point>,
+    ) -> Frames {
+        Frames::uniform(count, vec![closed], FillRule::NonZero, |t| vec![frame(t)])
+    }
+
+    /// Whether every contour is closed (the frames are filled) .
+    #[must_use]
+    pub fn all_closed(&self) -> bool {
+        !self.closed.is_empty() && self.closed.iter().all(|c| *c)
     }
 
     /// Whether every coordinate of every frame is finite.
@@ -68,17 +95,37 @@ impl Frames {
     pub fn is_finite(&self) -> bool {
         self.frames
             .iter()
-            .all(|f| f.t.is_finite() && f.points.iter().all(|p| p.is_finite()))
+            .all(|f| f.t.is_finite() && f.contours.iter().flatten().all(|p| p.is_finite()))
     }
 
     /// The bounding box of all frames (`None` when there is no point).
     #[must_use]
     pub fn bounds(&self) -> Option<Rect> {
-        bounds(self.frames.iter().flat_map(|f| f.points.iter().copied()))
+        bounds(
+            self.frames
+                .iter()
+                .flat_map(|f| f.contours.iter().flatten().copied()),
+        )
     }
 
+    /// The path data of frame `k`: one subpath per contour.
     fn d(&self, k: usize, precision: u8) -> String {
-        polygon_d(&self.frames[k].points, self.closed, precision)
+        let mut out = String::new();
+        for (i, c) in self.frames[k].contours.iter().enumerate() {
+            if i > 0 {
+                out.push(' ');
+            }
+            out.push_str(&polygon_d(c, self.closed.get(i).copied().unwrap_or(true), precision));
+        }
+        out
+    }
+
+    fn style(&self, stroke: f64, precision: u8) -> String {
+        let mut s = path_style(self.all_closed(), stroke, precision);
+        if self.fill_rule == FillRule::EvenOdd {
+            s.push_str(" fill-rule=\"evenodd\"");
+        }
+        s
     }
 }
 
@@ -184,7 +231,7 @@ pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
     format!(
         "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {view}>\n<title>shapemorph: {n} frames, source to target and back</title>\n<path {style} d=\"{first}\">\n<animate attributeName=\"d\" dur=\"{dur}s\" repeatCount=\"indefinite\" calcMode=\"linear\" values=\"{values}\"/>\n</path>\n</svg>\n",
         view = view.attrs(p),
-        style = path_style(frames.closed, view.stroke, p),
+        style = frames.style(view.stroke, p),
         dur = fmt_num(dur.max(0.001), 3),
     )
 }
@@ -195,7 +242,7 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
     let view = View::around(frames.bounds());
     let p = opts.precision;
     let attrs = view.attrs(p);
-    let style = path_style(frames.closed, view.stroke, p);
+    let style = frames.style(view.stroke, p);
     (0..frames.frames.len())
         .map(|k| {
             format!(
@@ -208,8 +255,8 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
         .collect()
 }
 
-/// The JSON frames: `{"frames": [{"t": f64, "contours": [[[x, y], ...]]}, ...]}`, one frame a
-/// line.
+/// The JSON frames: `{"frames": [{"t": f64, "contours": [[[x, y], ...], ...]}, ...]}`, every
+/// contour of every frame, one frame a line.
 #[must_use]
 pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
     let p = opts.precision;
@@ -217,18 +264,25 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
     for (k, f) in frames.frames.iter().enumerate() {
         out.push_str("{\"t\": ");
         push_num(&mut out, f.t, p.max(6));
-        out.push_str(", \"contours\": [[");
-        for (i, q) in f.points.iter().enumerate() {
-            if i > 0 {
+        out.push_str(", \"contours\": [");
+        for (c, points) in f.contours.iter().enumerate() {
+            if c > 0 {
                 out.push_str(", ");
             }
             out.push('[');
-            push_num(&mut out, q.x, p);
-            out.push_str(", ");
-            push_num(&mut out, q.y, p);
+            for (i, q) in points.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                out.push('[');
+                push_num(&mut out, q.x, p);
+                out.push_str(", ");
+                push_num(&mut out, q.y, p);
+                out.push(']');
+            }
             out.push(']');
         }
-        out.push_str("]]}");
+        out.push_str("]}");
         if k + 1 < frames.frames.len() {
             out.push(',');
         }
@@ -337,7 +391,7 @@ svg {{ display: block; width: 32em; max-width: 100%; height: auto; border: 1px s
 </html>
 "##,
         view = view.attrs(p),
-        style = path_style(frames.closed, view.stroke, p),
+        style = frames.style(view.stroke, p),
         max = n.saturating_sub(1),
         step_ms = fmt_num(step_ms, 0),
     )

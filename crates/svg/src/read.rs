@@ -1,7 +1,7 @@
 //! Reading shapes: SVG files through usvg, and JSON point lists.
 
 use shapemorph::kurbo::{self, BezPath, PathEl, Point, Shape as _};
-use shapemorph::{polygon_path, Contour};
+use shapemorph::{polygon_path, Contour, ContourError, FillRule, Shape, ShapeError};
 use usvg::tiny_skia_path::PathSegment;
 
 use crate::error::InputError;
@@ -31,35 +31,130 @@ pub struct Subpath {
     pub length: f64,
 }
 
-/// A shape read from a file: the one outline that will be morphed, in the file's user space.
+/// A shape read from a file, in the file's user space (transforms applied, y-down as in the
+/// file): every subpath, the fill rule, and which subpath is the largest (what `--largest`
+/// keeps).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Shape {
-    /// The outline, with transforms applied (y-down as in the file).
+pub struct Input {
+    /// Every subpath that draws, in document order, with whether it is closed.
+    pub subpaths: Vec<(BezPath, bool)>,
+    /// The point lists they came from, for point-list inputs (one per subpath).
+    pub points: Option<Vec<Vec<Point>>>,
+    /// The fill rule (of the first filled element in an SVG; non-zero for point lists).
+    pub fill_rule: FillRule,
+    /// The largest subpath: the closed one of largest area, or when none is closed the
+    /// longest open one (ties: the earlier).
     pub path: BezPath,
-    /// Whether the outline is closed.
+    /// Whether the largest subpath is closed.
     pub closed: bool,
-    /// The point list it came from, for point-list inputs.
-    pub points: Option<Vec<Point>>,
-    /// Summary of the outline that was taken.
+    /// Summary of the largest subpath.
     pub taken: Subpath,
-    /// Subpaths that were left out (every subpath but the taken one), in document order.
+    /// Every other subpath, in document order.
     pub left_out: Vec<Subpath>,
 }
 
-impl Shape {
-    /// The outline as a validated contour.
+/// Whether a contour error only says the subpath draws nothing worth morphing (a point, a
+/// line back and forth), as opposed to a coordinate or size that is wrong.
+fn is_degenerate(e: &ContourError) -> bool {
+    matches!(
+        e,
+        ContourError::Empty | ContourError::ZeroLength | ContourError::TooFewPoints { .. }
+    )
+}
+
+impl Input {
+    fn contour_of(&self, k: usize) -> Result<Contour, ContourError> {
+        let closed = self.subpaths[k].1;
+        match &self.points {
+            Some(p) => Contour::from_points(&p[k], closed),
+            None => Contour::from_bezpath_as(&self.subpaths[k].0, closed),
+        }
+    }
+
+    /// Every subpath as a shape of several contours with the input's fill rule. Degenerate
+    /// subpaths (a point, or too few distinct points; see [`Input::dropped`]) are left out;
+    /// when every subpath is degenerate, the first one's error is returned. Any other invalid
+    /// subpath is an error naming its index.
+    ///
+    /// ```
+    /// let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+    ///   <path fill-rule="evenodd" d="M0 0H100V100H0Z M25 25H75V75H25Z"/>
+    /// </svg>"#;
+    /// let input = shapemorph_svg::read_svg(svg.as_bytes()).unwrap();
+    /// let shape = input.shape().unwrap();
+    /// assert_eq!(shape.len(), 2);
+    /// assert!(shape.is_hole(1));
+    /// assert_eq!(shape.fill_rule(), shapemorph::FillRule::EvenOdd);
+    /// ```
+    pub fn shape(&self) -> Result<Shape, InputError> {
+        let mut contours = Vec::new();
+        let mut first_degenerate: Option<ContourError> = None;
+        for k in 0..self.subpaths.len() {
+            match self.contour_of(k) {
+                Ok(c) => contours.push(c),
+                Err(e) if is_degenerate(&e) => {
+                    first_degenerate.get_or_insert(e);
+                }
+                Err(error) => {
+                    return Err(InputError::Shape(ShapeError::Contour { index: k, error }))
+                }
+            }
+        }
+        if contours.is_empty() {
+            return Err(InputError::Contour(
+                first_degenerate.unwrap_or(ContourError::Empty),
+            ));
+        }
+        Shape::from_contours_with_rule(contours, self.fill_rule).map_err(InputError::Shape)
+    }
+
+    /// The degenerate subpaths [`Input::shape`] leaves out, by index, with why.
+    #[must_use]
+    pub fn dropped(&self) -> Vec<(usize, ContourError)> {
+        (0..self.subpaths.len())
+            .filter_map(|k| match self.contour_of(k) {
+                Err(e) if is_degenerate(&e) => Some((k, e)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// A one-line note on the degenerate subpaths left out of [`Input::shape`], if any.
+    #[must_use]
+    pub fn dropped_note(&self) -> Option<String> {
+        let d = self.dropped();
+        if d.is_empty() {
+            return None;
+        }
+        let what: Vec<String> = d.iter().map(|(k, e)| format!("#{k}: {e}")).collect();
+        Some(format!(
+            "left out {} degenerate subpath{} of {} ({})",
+            d.len(),
+            if d.len() == 1 { "" } else { "s" },
+            self.subpaths.len(),
+            what.join("; ")
+        ))
+    }
+
+    /// The largest subpath as a validated contour (what `--largest` morphs).
     pub fn contour(&self) -> Result<Contour, InputError> {
-        let c = match &self.points {
-            Some(p) => Contour::from_points(p, self.closed)?,
-            None => Contour::from_bezpath_as(&self.path, self.closed)?,
-        };
-        Ok(c)
+        Ok(self.contour_of(self.taken.index)?)
     }
 
     /// How many subpaths the input had in all.
     #[must_use]
     pub fn subpath_count(&self) -> usize {
-        self.left_out.len() + 1
+        self.subpaths.len()
+    }
+
+    /// Every subpath as one path.
+    #[must_use]
+    pub fn all_paths(&self) -> BezPath {
+        let mut p = BezPath::new();
+        for (s, _) in &self.subpaths {
+            p.extend(s.iter());
+        }
+        p
     }
 
     /// A one-line note on what was left out, e.g. `left out 2 of 3 subpaths (areas 12.5,
@@ -118,7 +213,7 @@ pub fn sniff(data: &[u8]) -> Option<InputKind> {
 
 /// Reads a shape of the given kind (or the sniffed one when `kind` is `None`). `open` makes a
 /// point list an open polyline; it does not affect SVG input.
-pub fn read_shape(data: &[u8], kind: Option<InputKind>, open: bool) -> Result<Shape, InputError> {
+pub fn read_shape(data: &[u8], kind: Option<InputKind>, open: bool) -> Result<Input, InputError> {
     match kind.or_else(|| sniff(data)) {
         Some(InputKind::Svg) => read_svg(data),
         Some(InputKind::PointList) => {
@@ -151,17 +246,22 @@ fn utf8(data: &[u8]) -> Result<&str, InputError> {
 /// use shapemorph::kurbo::Shape as _;
 /// assert_eq!(shape.path.bounding_box().x0, 10.0);
 /// ```
-pub fn read_svg(data: &[u8]) -> Result<Shape, InputError> {
+pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let text = utf8(data)?;
     let opts = usvg::Options::default();
     let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
     let to_user = viewport_to_user(text, tree.size());
     let mut subpaths: Vec<(BezPath, bool)> = Vec::new();
-    collect_group(tree.root(), &to_user, &mut subpaths);
-    choose(subpaths)
+    let mut fill_rule: Option<FillRule> = None;
+    collect_group(tree.root(), &to_user, &mut subpaths, &mut fill_rule);
+    choose(subpaths, None, fill_rule.unwrap_or_default())
 }
 
-fn choose(subpaths: Vec<(BezPath, bool)>) -> Result<Shape, InputError> {
+fn choose(
+    subpaths: Vec<(BezPath, bool)>,
+    points: Option<Vec<Vec<Point>>>,
+    fill_rule: FillRule,
+) -> Result<Input, InputError> {
     let infos: Vec<Subpath> = subpaths
         .iter()
         .enumerate()
@@ -198,10 +298,12 @@ fn choose(subpaths: Vec<(BezPath, bool)>) -> Result<Shape, InputError> {
     let (path, closed) = subpaths[b].clone();
     let taken = infos[b].clone();
     let left_out = infos.into_iter().filter(|s| s.index != b).collect();
-    Ok(Shape {
+    Ok(Input {
+        subpaths,
+        points,
+        fill_rule,
         path,
         closed,
-        points: None,
         taken,
         left_out,
     })
@@ -219,10 +321,15 @@ fn closed_area(p: &BezPath) -> f64 {
 /// An affine map `[a, b, c, d, e, f]`: `x' = a x + c y + e`, `y' = b x + d y + f`.
 type Affine = kurbo::Affine;
 
-fn collect_group(g: &usvg::Group, to_user: &Affine, out: &mut Vec<(BezPath, bool)>) {
+fn collect_group(
+    g: &usvg::Group,
+    to_user: &Affine,
+    out: &mut Vec<(BezPath, bool)>,
+    fill_rule: &mut Option<FillRule>,
+) {
     for node in g.children() {
         match node {
-            usvg::Node::Group(child) => collect_group(child, to_user, out),
+            usvg::Node::Group(child) => collect_group(child, to_user, out, fill_rule),
             usvg::Node::Path(p) => {
                 if !p.is_visible() {
                     continue;
@@ -238,6 +345,12 @@ fn collect_group(g: &usvg::Group, to_user: &Affine, out: &mut Vec<(BezPath, bool
                         clean(ts.ty),
                     ]);
                 let filled = p.fill().is_some();
+                if let Some(f) = p.fill() {
+                    fill_rule.get_or_insert(match f.rule() {
+                        usvg::FillRule::EvenOdd => FillRule::EvenOdd,
+                        usvg::FillRule::NonZero => FillRule::NonZero,
+                    });
+                }
                 split_subpaths(p.data(), m, filled, out);
             }
             // Images and text carry no outline.
@@ -387,48 +500,45 @@ fn root_view_box(text: &str) -> Option<RootViewBox> {
     Some(([vb[0], vb[1], vb[2], vb[3]], align, slice))
 }
 
-/// Reads a JSON point list `[[x, y], ...]`: a closed polygon when `closed`, else an open
-/// polyline. `NaN` and `Infinity` tokens (which JSON does not allow but some tools write) are
-/// reported as non-finite coordinates of their point.
+/// Reads a JSON point list: `[[x, y], ...]` is one contour, `[[[x, y], ...], ...]` a shape of
+/// several; closed polygons when `closed`, else open polylines. `NaN` and `Infinity` tokens
+/// (which JSON does not allow but some tools write) are reported as non-finite coordinates of
+/// their point.
 ///
 /// ```
 /// let shape = shapemorph_svg::read_point_list("[[0, 0], [4, 0], [4, 3]]", true).unwrap();
 /// assert_eq!(shape.taken.area, 6.0);
 /// let err = shapemorph_svg::read_point_list("[[0, 0], [NaN, 0], [4, 3]]", true).unwrap_err();
 /// assert_eq!(err.to_string(), "point list, point 1: the x coordinate is `NaN`, not a finite number");
+/// let two = shapemorph_svg::read_point_list("[[[0, 0], [9, 0], [0, 9]], [[1, 1], [1, 3], [3, 1]]]", true).unwrap();
+/// assert_eq!(two.shape().unwrap().len(), 2);
+/// let mixed = shapemorph_svg::read_point_list("[[[0, 0], [9, 0], [0, 9]], [1, 1]]", true).unwrap_err();
+/// assert!(mixed.to_string().contains("contour 1"), "{mixed}");
 /// ```
-pub fn read_point_list(text: &str, closed: bool) -> Result<Shape, InputError> {
-    let points = PointParser::new(text).parse()?;
-    let path = polygon_path(&points, closed);
-    let length = path.perimeter(LENGTH_ACCURACY);
-    let area = if closed {
-        closed_area(&path).abs()
-    } else {
-        0.0
-    };
-    Ok(Shape {
-        path,
-        closed,
-        points: Some(points),
-        taken: Subpath {
-            index: 0,
-            closed,
-            area,
-            length,
-        },
-        left_out: Vec::new(),
-    })
+pub fn read_point_list(text: &str, closed: bool) -> Result<Input, InputError> {
+    let lists = PointParser::new(text).parse()?;
+    let subpaths: Vec<(BezPath, bool)> = lists
+        .iter()
+        .map(|p| (polygon_path(p, closed), closed))
+        .collect();
+    choose(subpaths, Some(lists), FillRule::NonZero)
 }
 
 struct PointParser<'a> {
     text: &'a str,
     pos: usize,
+    /// The contour being read, in a list of several.
+    contour: Option<usize>,
 }
 
 impl<'a> PointParser<'a> {
     fn new(text: &'a str) -> Self {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        PointParser { text, pos: 0 }
+        PointParser {
+            text,
+            pos: 0,
+            contour: None,
+        }
     }
 
     fn line_col(&self, pos: usize) -> (usize, usize) {
@@ -448,6 +558,7 @@ impl<'a> PointParser<'a> {
     fn err_at(&self, pos: usize, point: Option<usize>, message: impl Into<String>) -> InputError {
         let (line, column) = self.line_col(pos);
         InputError::PointList {
+            contour: self.contour,
             point,
             line,
             column,
@@ -480,27 +591,49 @@ impl<'a> PointParser<'a> {
         }
     }
 
-    fn parse(mut self) -> Result<Vec<Point>, InputError> {
+    /// One list of points per contour: `[[x, y], ...]` is one contour, `[[[x, y], ...], ...]`
+    /// several.
+    fn parse(mut self) -> Result<Vec<Vec<Point>>, InputError> {
         self.skip_ws();
         if self.peek() != Some('[') {
             return Err(self.err(
                 None,
                 format!(
-                    "expected a JSON array of points `[[x, y], ...]`, found {}",
+                    "expected a JSON array of points `[[x, y], ...]` or of contours `[[[x, y], ...], ...]`, found {}",
                     self.found()
                 ),
             ));
         }
-        self.pos += 1;
-        let mut points = Vec::new();
-        self.skip_ws();
-        if self.peek() == Some(']') {
+        // Look two brackets deep: `[[[` starts a list of contours.
+        let rest = self.text[self.pos + 1..].trim_start_matches([' ', '\t', '\n', '\r']);
+        let several = rest.starts_with('[')
+            && rest[1..]
+                .trim_start_matches([' ', '\t', '\n', '\r'])
+                .starts_with('[');
+        let lists = if several {
             self.pos += 1;
-        } else {
+            let mut lists = Vec::new();
             loop {
                 self.skip_ws();
-                let index = points.len();
-                points.push(self.point(index)?);
+                let k = lists.len();
+                self.contour = Some(k);
+                if self.peek() != Some('[') {
+                    return Err(self.err(
+                        None,
+                        format!("expected a contour `[[x, y], ...]`, found {}", self.found()),
+                    ));
+                }
+                let after = self.text[self.pos + 1..].trim_start_matches([' ', '\t', '\n', '\r']);
+                if !after.starts_with('[') && !after.starts_with(']') {
+                    return Err(self.err(
+                        None,
+                        format!(
+                            "expected a contour `[[x, y], ...]` (a list of points), found a point or number {}; a list of contours holds only contours",
+                            self.found()
+                        ),
+                    ));
+                }
+                lists.push(self.points()?);
                 self.skip_ws();
                 match self.peek() {
                     Some(',') => self.pos += 1,
@@ -510,16 +643,17 @@ impl<'a> PointParser<'a> {
                     }
                     _ => {
                         return Err(self.err(
-                            Some(index),
-                            format!(
-                                "expected `,` or `]` after the point, found {}",
-                                self.found()
-                            ),
+                            None,
+                            format!("expected `,` or `]` after the contour, found {}", self.found()),
                         ))
                     }
                 }
             }
-        }
+            self.contour = None;
+            lists
+        } else {
+            vec![self.points()?]
+        };
         self.skip_ws();
         if self.pos < self.text.len() {
             return Err(self.err(
@@ -527,8 +661,48 @@ impl<'a> PointParser<'a> {
                 format!("unexpected text after the point list: {}", self.found()),
             ));
         }
-        if points.is_empty() {
+        if lists.iter().all(Vec::is_empty) {
             return Err(InputError::Contour(shapemorph::ContourError::Empty));
+        }
+        Ok(lists.into_iter().filter(|l| !l.is_empty()).collect())
+    }
+
+    /// `[[x, y], ...]` at the cursor.
+    fn points(&mut self) -> Result<Vec<Point>, InputError> {
+        if self.peek() != Some('[') {
+            return Err(self.err(
+                None,
+                format!("expected a JSON array of points `[[x, y], ...]`, found {}", self.found()),
+            ));
+        }
+        self.pos += 1;
+        let mut points = Vec::new();
+        self.skip_ws();
+        if self.peek() == Some(']') {
+            self.pos += 1;
+            return Ok(points);
+        }
+        loop {
+            self.skip_ws();
+            let index = points.len();
+            points.push(self.point(index)?);
+            self.skip_ws();
+            match self.peek() {
+                Some(',') => self.pos += 1,
+                Some(']') => {
+                    self.pos += 1;
+                    break;
+                }
+                _ => {
+                    return Err(self.err(
+                        Some(index),
+                        format!(
+                            "expected `,` or `]` after the point, found {}",
+                            self.found()
+                        ),
+                    ))
+                }
+            }
         }
         Ok(points)
     }
@@ -605,6 +779,7 @@ impl<'a> PointParser<'a> {
             || bare.eq_ignore_ascii_case("inf")
         {
             return Err(InputError::NonFinite {
+                contour: self.contour,
                 point: index,
                 coordinate: if coordinate == "extra" {
                     "y"
@@ -621,6 +796,7 @@ impl<'a> PointParser<'a> {
                 Ok(v)
             }
             Ok(_) => Err(InputError::NonFinite {
+                contour: self.contour,
                 point: index,
                 coordinate: if coordinate == "extra" {
                     "y"
@@ -630,6 +806,7 @@ impl<'a> PointParser<'a> {
                 token: tok.to_owned(),
             }),
             Err(e) if e.to_string().contains("out of range") => Err(InputError::NonFinite {
+                contour: self.contour,
                 point: index,
                 coordinate: if coordinate == "extra" {
                     "y"

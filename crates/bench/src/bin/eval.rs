@@ -3,9 +3,12 @@
 //! ```text
 //! cargo run --release -p shapemorph-bench --bin eval -- all --datasets PATH [--out DIR] [--quick]
 //! cargo run --release -p shapemorph-bench --bin eval -- accuracy|timing|throughput|quality|strips ...
+//! cargo run --release -p shapemorph-bench --bin eval -- multi --datasets PATH [--fonts DIR]
 //! ```
 //!
-//! `PATH` is the folder that holds `mpeg7/` and `kimia99/` (SVG polygons). Results are
+//! `PATH` is the folder that holds `mpeg7/` and `kimia99/` (SVG polygons), and `icons/` for
+//! `multi`, which also reads font glyphs from `DIR` (default: where Debian's
+//! `fonts-liberation` puts them). Results are
 //! written as markdown tables and SVG plots to `DIR` (default `crates/bench/results`).
 //! Every random choice comes from fixed seeds: the same command gives the same tables (times
 //! aside).
@@ -25,14 +28,16 @@ use shapemorph_bench::plot::{loglog_svg, Series};
 struct Args {
     command: String,
     datasets: Option<PathBuf>,
+    fonts: Option<PathBuf>,
     out: PathBuf,
     quick: bool,
 }
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|limits> [--datasets PATH] [--out DIR] [--quick]\n\
-         PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality)"
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|limits|multi> [--datasets PATH] [--fonts DIR] [--out DIR] [--quick]\n\
+         PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
+         DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation)"
     );
     std::process::exit(2);
 }
@@ -43,12 +48,14 @@ fn parse_args() -> Args {
     let mut a = Args {
         command,
         datasets: None,
+        fonts: None,
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/results")),
         quick: false,
     };
     while let Some(x) = it.next() {
         match x.as_str() {
             "--datasets" => a.datasets = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
+            "--fonts" => a.fonts = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
             "--out" => a.out = PathBuf::from(it.next().unwrap_or_else(|| usage())),
             "--quick" => a.quick = true,
             _ => usage(),
@@ -70,12 +77,14 @@ fn main() {
         "quality" => quality(&args),
         "strips" => strips(&args),
         "limits" => limits(&args),
+        "multi" => multi(&args),
         "all" => accuracy(&args)
             .and_then(|_| timing(&args))
             .and_then(|_| throughput(&args))
             .and_then(|_| quality(&args))
             .and_then(|_| strips(&args))
-            .and_then(|_| limits(&args)),
+            .and_then(|_| limits(&args))
+            .and_then(|_| multi(&args)),
         _ => usage(),
     };
     if let Err(e) = r {
@@ -922,4 +931,25 @@ fn limits(args: &Args) -> Res<()> {
         "Regenerate: `cargo run --release -p shapemorph-bench --bin eval -- limits`"
     );
     write(args, "limits.md", &md)
+}
+
+// ---------------------------------------------------------------------------------------
+// 7. Shapes of several contours (module `shapemorph_bench::multi`).
+
+fn multi(args: &Args) -> Res<()> {
+    let d = args.datasets.as_deref().ok_or(
+        "the multi-contour evaluation needs --datasets PATH (the folder holding icons/); none given",
+    )?;
+    let fonts = args
+        .fonts
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(shapemorph_bench::multi::DEFAULT_FONTS));
+    let mut command =
+        String::from("cargo run --release -p shapemorph-bench --bin eval -- multi --datasets PATH");
+    if args.fonts.is_some() {
+        command.push_str(" --fonts DIR");
+    }
+    let md = shapemorph_bench::multi::run(&fonts, &d.join("icons"), &command)?;
+    println!("{md}");
+    write(args, "multi-contour.md", &md)
 }
