@@ -7,6 +7,29 @@
 //! ([`skip_dp`]), and interpolated intrinsically by edge lengths and turning angles
 //! ([`intrinsic`]).
 //!
+//! Shapes of several contours (holes, separate parts) morph contour by contour: a
+//! [`ContourAssigner`] ([`assign`]) decides which contour becomes which, contours without a
+//! partner grow from or shrink to a point, and the parts follow the motion of the whole.
+//!
+//! ```
+//! use shapemorph::{Shape, kurbo::{Circle, Rect, Shape as _}};
+//! // A ring (a hole running against its outline) into a square: the hole closes up.
+//! let mut ring = Circle::new((0.0, 0.0), 10.0).to_path(1e-3);
+//! ring.extend(Circle::new((0.0, 0.0), 4.0).to_path(1e-3).reverse_subpaths());
+//! let square = Rect::new(-8.0, -8.0, 8.0, 8.0).to_path(1e-3);
+//! let pipeline = shapemorph::default_pipeline();
+//! let ring = pipeline.analyze_shape(&Shape::from_bezpath(&ring)?)?; // analysed once
+//! let morph = pipeline.morph_shape_analyses(&ring, &pipeline.analyze_shape(&Shape::from_bezpath(&square)?)?)?;
+//! assert_eq!(morph.contour_count(), 2);
+//! assert_eq!(morph.pairs()[1].target, None); // the hole has no partner
+//! let last = morph.frame(1.0);
+//! assert!(last[1].iter().all(|p| *p == last[1][0])); // a point: draws nothing
+//! let mut frame = Vec::new();
+//! morph.frame_into(0.5, &mut frame); // one point list per contour
+//! assert_eq!(frame.len(), 2);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! This crate is the facade: it re-exports the core and links every bundled stage, so a
 //! spec can name any of them.
 //!

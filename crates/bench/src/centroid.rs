@@ -89,8 +89,9 @@ impl ContourAssigner for Centroid {
             a.contours()
                 .iter()
                 .map(|c| {
-                    let pts: Vec<Point> =
-                        (0..c.sampled.len()).map(|k| c.sampled.input_point(k)).collect();
+                    let pts: Vec<Point> = (0..c.sampled.len())
+                        .map(|k| c.sampled.input_point(k))
+                        .collect();
                     area_centroid(&pts)
                 })
                 .collect()
@@ -112,12 +113,7 @@ impl ContourAssigner for Centroid {
             // cost[a][b]: start piece a to end piece b.
             let cost: Vec<Vec<f64>> = free_s
                 .iter()
-                .map(|&i| {
-                    free_t
-                        .iter()
-                        .map(|&j| (cs[i] - ct[j]).hypot2())
-                        .collect()
-                })
+                .map(|&i| free_t.iter().map(|&j| (cs[i] - ct[j]).hypot2()).collect())
                 .collect();
             // order[b] = the start piece of end piece b.
             let order = best_order(&cost);
@@ -170,8 +166,8 @@ impl ContourAssigner for Centroid {
         // centroids and the ratio of the filled areas.
         let mean = |c: &[Point]| c.iter().fold(Vec2::ZERO, |s, q| s + q.to_vec2()) / c.len() as f64;
         let (ms, mt) = (mean(&cs), mean(&ct));
-        let scale = (problem.target().shape().area().abs() / problem.source().shape().area().abs())
-            .sqrt();
+        let scale =
+            (problem.target().shape().area().abs() / problem.source().shape().area().abs()).sqrt();
         let scale = if scale.is_finite() && scale > 0.0 {
             scale
         } else {

@@ -11,7 +11,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use kurbo::{Affine, BezPath, PathEl, Point};
+use kurbo::{Affine, BezPath, ParamCurve, ParamCurveNearest, PathEl, Point};
 use shapemorph::fixtures::Lcg;
 use shapemorph::{Contour, Pipeline, Placement, Shape, ShapeAnalysis, ShapeMorph};
 
@@ -41,6 +41,79 @@ const NEAR: f64 = 0.025;
 /// Frames of a rotation morph (t = 0, 0.05, ..., 1).
 const FRAMES: usize = 21;
 
+/// A rightly paired contour counts as "matched turned" when the similarity fitted from its
+/// features' true images to their partners turns by more than this (degrees).
+const TURNED: f64 = 10.0;
+
+/// Contour kinds of the point-accuracy breakdown.
+const KINDS: [&str; 4] = [
+    "largest outer contour",
+    "other outer contours (pieces, dots)",
+    "holes",
+    "islands in holes",
+];
+
+/// The kind of every contour of `s` (an index into [`KINDS`]).
+fn kinds(s: &Shape) -> Vec<usize> {
+    let largest = (0..s.len()).filter(|&i| s.is_outer(i)).max_by(|&a, &b| {
+        s.contour(a)
+            .signed_area()
+            .abs()
+            .total_cmp(&s.contour(b).signed_area().abs())
+            .then(b.cmp(&a))
+    });
+    (0..s.len())
+        .map(|i| {
+            if Some(i) == largest {
+                0
+            } else if s.is_hole(i) {
+                2
+            } else if s.is_outer(i) {
+                1
+            } else {
+                3
+            }
+        })
+        .collect()
+}
+
+/// The angle (degrees, in (-180, 180]) by which point list `b` is turned from `a` (least
+/// squares, about their centroids; the lists correspond one to one).
+fn turn_between(a: &[Point], b: &[Point]) -> f64 {
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return 0.0;
+    }
+    let ga = a[..n]
+        .iter()
+        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
+        / n as f64;
+    let gb = b[..n]
+        .iter()
+        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
+        / n as f64;
+    let (mut dot, mut cross) = (0.0, 0.0);
+    for (p, q) in a[..n].iter().zip(&b[..n]) {
+        let (u, v) = (p.to_vec2() - ga, q.to_vec2() - gb);
+        dot += u.dot(v);
+        cross += u.cross(v);
+    }
+    cross.atan2(dot).to_degrees()
+}
+
+/// Distance from `q` to the closed polygon `p`.
+fn distance_to_polygon(p: &[Point], q: Point) -> f64 {
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            kurbo::Line::new(p[i], p[(i + 1) % n])
+                .nearest(q, 1e-9)
+                .distance_sq
+        })
+        .fold(f64::INFINITY, f64::min)
+        .sqrt()
+}
+
 /// The protocol, as written into the results.
 pub const PROTOCOL: &str = "\
 Every shape of two or more contours is matched against a copy of itself under a random \
@@ -66,7 +139,8 @@ classification); frame polygons approximate the curves, so t = 0 already differs
 flattening (its own column). Shapes whose own contours already touch are left out of the \
 two frame checks.\n\n\
 Methods: the default pipeline (assigner `procrustes`); the same pipeline with the `index` \
-assigner (contour k with contour k, flubber's `interpolateAll`); the same pipeline with \
+assigner (contour k with contour k, flubber's `interpolateAll`; it cannot get a whole shape \
+right, the copy's order never being the source's); the same pipeline with \
 flubber's piece order (`bench/centroid`: the pairing of least total squared distance between \
 raw area centroids, with no alignment, exhaustive as flubber's `separate`/`combine` do for up \
 to 8 pieces); and flubber's whole method (`flubber_pipeline()` with that piece order). The \
@@ -167,7 +241,10 @@ fn load_glyphs(dir: &Path, out: &mut Inputs) {
         let face = match ttf_parser::Face::parse(&data, 0) {
             Ok(f) => f,
             Err(e) => {
-                out.notes.push(format!("font {} does not parse ({e}): skipped", path.display()));
+                out.notes.push(format!(
+                    "font {} does not parse ({e}): skipped",
+                    path.display()
+                ));
                 continue;
             }
         };
@@ -249,7 +326,8 @@ fn load_icons(dir: &Path, out: &mut Inputs) {
         let path = match BezPath::from_svg(d) {
             Ok(p) => p,
             Err(e) => {
-                out.notes.push(format!("icon {name}: path data does not parse ({e})"));
+                out.notes
+                    .push(format!("icon {name}: path data does not parse ({e})"));
                 continue;
             }
         };
@@ -381,6 +459,10 @@ struct Pairing {
     within_1: usize,
     within_near: usize,
     err_sum: f64,
+    /// Rightly paired contours whose feature pairs were scored, and those among them whose
+    /// features are matched turned by more than [`TURNED`] from the truth.
+    scored: usize,
+    turned: usize,
 }
 
 impl Pairing {
@@ -394,6 +476,8 @@ impl Pairing {
         self.within_1 += o.within_1;
         self.within_near += o.within_near;
         self.err_sum += o.err_sum;
+        self.scored += o.scored;
+        self.turned += o.turned;
     }
 }
 
@@ -446,7 +530,10 @@ fn pairing_methods() -> Vec<(&'static str, Pipeline, usize)> {
         ("default (procrustes)", shapemorph::default_pipeline(), 0),
         (
             "index assigner",
-            with_assigner(shapemorph::default_pipeline(), shapemorph::assign::Index::default()),
+            with_assigner(
+                shapemorph::default_pipeline(),
+                shapemorph::assign::Index::default(),
+            ),
             0,
         ),
         (
@@ -466,7 +553,11 @@ fn rotation_methods() -> Vec<(&'static str, Pipeline, usize)> {
     let mut independent = shapemorph::default_pipeline();
     independent.contours.placement = Placement::Independent;
     vec![
-        ("default (placement follow)", shapemorph::default_pipeline(), 0),
+        (
+            "default (placement follow)",
+            shapemorph::default_pipeline(),
+            0,
+        ),
         ("default, placement independent", independent, 0),
         ("flubber_pipeline", shapemorph::flubber_pipeline(), 1),
     ]
@@ -478,7 +569,9 @@ fn score_pairing(
     copy: &Copy,
     morph: &ShapeMorph,
     t: &mut Pairing,
+    mut by_kind: Option<&mut [Pairing; 4]>,
 ) -> Vec<(usize, Option<usize>)> {
+    let kind = kinds(src);
     let n = src.len();
     let mut wrong = Vec::new();
     t.shapes += 1;
@@ -505,20 +598,81 @@ fn score_pairing(
             continue;
         };
         let per = copy.perimeters[j];
-        for fp in m.pairs() {
-            let truth = copy.sim * fp.source.point;
-            let e = truth.distance(fp.target.point) / per;
-            t.feature_pairs += 1;
-            t.err_sum += e;
-            t.within_1 += usize::from(e <= 0.01);
-            t.within_near += usize::from(e <= NEAR);
+        let fps = m.pairs();
+        let truths: Vec<Point> = fps.iter().map(|fp| copy.sim * fp.source.point).collect();
+        let partners: Vec<Point> = fps.iter().map(|fp| fp.target.point).collect();
+        let mut c = Pairing {
+            scored: 1,
+            ..Pairing::default()
+        };
+        // Fewer than 3 features say nothing about a turn.
+        if truths.len() >= 3 && turn_between(&truths, &partners).abs() > TURNED {
+            c.turned = 1;
+        }
+        for (truth, q) in truths.iter().zip(&partners) {
+            let e = truth.distance(*q) / per;
+            c.feature_pairs += 1;
+            c.err_sum += e;
+            c.within_1 += usize::from(e <= 0.01);
+            c.within_near += usize::from(e <= NEAR);
+        }
+        t.add(&c);
+        if let Some(b) = by_kind.as_deref_mut() {
+            b[kind[i]].add(&c);
         }
     }
     wrong
 }
 
+/// How well the chosen pairing fits the copy under the assigner's own transform: the largest,
+/// over paired contours, mean distance from the transformed source outline (every k-th point
+/// of the dense outline) to its partner, over the copy's size (the square root of its filled
+/// area). Small for a wrong pairing means the shape has a symmetry that makes it as good.
+fn pairing_residual(dense: &[Vec<Point>], copy: &Copy, morph: &ShapeMorph) -> f64 {
+    let tr = morph.assignment().transform;
+    let size = copy.shape.area().abs().sqrt().max(f64::MIN_POSITIVE);
+    let mut worst = 0.0f64;
+    for p in morph.pairs() {
+        let (Some(i), Some(j)) = (p.source, p.target) else {
+            continue;
+        };
+        let tgt: Vec<Point> = copy
+            .shape
+            .contour(j)
+            .segments()
+            .iter()
+            .map(|s| s.start())
+            .collect();
+        let step = (dense[i].len() / 200).max(1);
+        let pts: Vec<Point> = dense[i].iter().step_by(step).copied().collect();
+        let mean = pts
+            .iter()
+            .map(|q| distance_to_polygon(&tgt, tr.apply(*q)))
+            .sum::<f64>()
+            / pts.len().max(1) as f64;
+        worst = worst.max(mean / size);
+    }
+    worst
+}
+
+/// What went wrong in one rotation morph.
+#[derive(Clone, Debug, Default)]
+struct RotationCase {
+    /// Frames that lose the nesting, and frames in which contours meet.
+    nest_bad: usize,
+    apart_bad: usize,
+    /// Every frame contour's turn from t = 0 to t = 0.5 (degrees), by source contour.
+    turns: Vec<(usize, f64)>,
+}
+
 /// Frame checks of one rotation morph.
-fn score_rotation(src: &Shape, morph: &ShapeMorph, check_frames: bool, t: &mut Rotation) {
+fn score_rotation(
+    src: &Shape,
+    morph: &ShapeMorph,
+    check_frames: bool,
+    t: &mut Rotation,
+) -> RotationCase {
+    let mut case = RotationCase::default();
     let area0 = src.area().abs().max(f64::MIN_POSITIVE);
     let pairs = morph.pairs();
     let mut part_of_source = vec![usize::MAX; src.len()];
@@ -548,7 +702,10 @@ fn score_rotation(src: &Shape, morph: &ShapeMorph, check_frames: bool, t: &mut R
         })
         .collect();
     let nested: Vec<(usize, usize)> = (0..src.len())
-        .filter_map(|i| src.parent(i).map(|p| (part_of_source[i], part_of_source[p])))
+        .filter_map(|i| {
+            src.parent(i)
+                .map(|p| (part_of_source[i], part_of_source[p]))
+        })
         .filter(|&(a, b)| a != usize::MAX && b != usize::MAX)
         .collect();
     let mut worst = 0.0f64;
@@ -572,6 +729,7 @@ fn score_rotation(src: &Shape, morph: &ShapeMorph, check_frames: bool, t: &mut R
         let crossings = crossing_pairs(&frame);
         t.apart_frames += 1;
         t.apart_ok += usize::from(crossings.is_empty());
+        case.apart_bad += usize::from(!crossings.is_empty());
         if !nested.is_empty() {
             t.nest_frames += 1;
             let ok = nested.iter().all(|&(k, kp)| {
@@ -582,11 +740,19 @@ fn score_rotation(src: &Shape, morph: &ShapeMorph, check_frames: bool, t: &mut R
                         .is_some_and(|q| winding_number(&frame[kp], *q) != 0)
             });
             t.nest_ok += usize::from(ok);
+            case.nest_bad += usize::from(!ok);
         }
     }
     t.morphs += 1;
     t.worst = t.worst.max(worst);
     t.worst_sum += worst;
+    let (f0, f1) = (morph.frame(0.0), morph.frame(0.5));
+    case.turns = pairs
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| p.source.map(|i| (i, turn_between(&f0[k], &f1[k]))))
+        .collect();
+    case
 }
 
 /// The analyses of one shape by each family's first pipeline (cached).
@@ -623,6 +789,8 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let mut pairing = vec![vec![[Pairing::default(); 2]; CONDITIONS.len()]; nm];
     let mut rotation = vec![vec![[Rotation::default(); 2]; 2]; rot_methods.len()];
     let mut wrong_default: Vec<String> = Vec::new();
+    let mut by_kind = vec![[Pairing::default(); 4]; CONDITIONS.len()];
+    let mut rotation_default: Vec<String> = Vec::new();
     let mut wrong_count = vec![0usize; nm];
     let mut failures: Vec<String> = Vec::new();
     let mut touching: Vec<String> = Vec::new();
@@ -668,7 +836,8 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                         continue;
                     }
                 };
-                let wrong = score_pairing(src, &copy, &morph, t);
+                let wrong =
+                    score_pairing(src, &copy, &morph, t, (mi == 0).then_some(&mut by_kind[c]));
                 if !wrong.is_empty() {
                     wrong_count[mi] += 1;
                 }
@@ -689,8 +858,24 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                             None => format!("{} was left without a partner", describe(src, i)),
                         })
                         .collect();
+                    // Whether the wrong pairs are as good a fit as the truth (only when
+                    // every contour has a partner).
+                    let fit = if wrong.iter().all(|(_, g)| g.is_some()) {
+                        let r = pairing_residual(&dense, &copy, &morph);
+                        format!(
+                            ". Under the assigner's own transform the chosen pairs fit the copy to {:.2}% of its size{}",
+                            100.0 * r,
+                            if r < 0.01 {
+                                " (below 1%: a symmetry of the shape makes them as good as the truth)"
+                            } else {
+                                ""
+                            }
+                        )
+                    } else {
+                        String::new()
+                    };
                     wrong_default.push(format!(
-                        "{} ({cname}, {} contours): {}",
+                        "{} ({cname}, {} contours): {}{fit}",
                         input.name,
                         src.len(),
                         items.join("; ")
@@ -730,7 +915,28 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                     (_, Err(e)) => Err(format!("turned analysis: {e}")),
                 };
                 match morph {
-                    Ok(m) => score_rotation(src, &m, !touches, t),
+                    Ok(m) => {
+                        let case = score_rotation(src, &m, !touches, t);
+                        if mi == 0 && (case.nest_bad > 0 || case.apart_bad > 0) {
+                            let kind = kinds(src);
+                            let turns: Vec<String> = case
+                                .turns
+                                .iter()
+                                .map(|&(i, a)| {
+                                    let what =
+                                        ["largest outer", "outer", "hole", "island"][kind[i]];
+                                    format!("#{i} {what} {a:+.0}°")
+                                })
+                                .collect();
+                            rotation_default.push(format!(
+                                "{} turned {deg}°: nesting lost in {} of {FRAMES} frames, contours meet in {}; each contour's turn at t = 0.5: {}",
+                                input.name,
+                                case.nest_bad,
+                                case.apart_bad,
+                                turns.join(", ")
+                            ));
+                        }
+                    }
                     Err(e) => {
                         t.failed += 1;
                         failures.push(format!("{} turned {deg}°, {mname}: {e}", input.name));
@@ -746,7 +952,10 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     // --- the report.
     let count = |s: Set| inputs.shapes.iter().filter(|x| x.set == s).count();
     let mut md = String::new();
-    let _ = writeln!(md, "# Shapes of several contours: pairing, accuracy, rotation morphs\n");
+    let _ = writeln!(
+        md,
+        "# Shapes of several contours: pairing, accuracy, rotation morphs\n"
+    );
     let _ = writeln!(
         md,
         "{} shapes of two or more contours: {} glyphs and {} icons ({} inputs of one contour left out).\n",
@@ -769,12 +978,24 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
         .map(|x| x.name.as_str())
         .collect();
     if !icons.is_empty() {
-        let _ = writeln!(md, "- Font Awesome Free icons ({}): {}", icons.len(), icons.join(", "));
+        let _ = writeln!(
+            md,
+            "- Font Awesome Free icons ({}): {}",
+            icons.len(),
+            icons.join(", ")
+        );
     }
     for n in &inputs.notes {
         let _ = writeln!(md, "- Skipped: {n}");
     }
-    let _ = writeln!(md, "\n{PROTOCOL}\n");
+    let _ = writeln!(
+        md,
+        "\nGlyph outlines (quadratic curves, font units) come from Debian's `fonts-liberation` \
+         (read from `--fonts DIR`, default `{DEFAULT_FONTS}`) with the `ttf-parser` crate; \
+         the characters tried are printable ASCII and `{EXTRA_CHARS}`. Icons are the `<path d>` \
+         of `PATH/icons/*.svg` (Font Awesome Free by Fonticons, Inc., CC BY 4.0), read by kurbo.\n"
+    );
+    let _ = writeln!(md, "{PROTOCOL}\n");
 
     let _ = writeln!(md, "## Contour pairing\n");
     let _ = writeln!(
@@ -805,9 +1026,9 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let _ = writeln!(md, "\n## Point accuracy on the rightly paired contours\n");
     let _ = writeln!(
         md,
-        "| method | condition | set | feature pairs | within 1% | within 2.5% | mean error % |"
+        "| method | condition | set | contours | matched turned > {TURNED}° | feature pairs | within 1% | within 2.5% | mean error % |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
     for (mi, (mname, _, _)) in methods.iter().enumerate() {
         for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
             for (set, t) in set_rows(&pairing[mi][c]) {
@@ -818,12 +1039,46 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                 };
                 let _ = writeln!(
                     md,
-                    "| {mname} | {cname} | {set} | {} | {} | {} | {mean} |",
+                    "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} | {mean} |",
+                    t.scored,
+                    t.turned,
                     t.feature_pairs,
                     pct(t.within_1, t.feature_pairs),
                     pct(t.within_near, t.feature_pairs)
                 );
             }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n'matched turned': rightly paired contours whose feature pairs, fitted by a similarity \
+         from the true images to the partners, are turned by more than {TURNED}°: the contour was \
+         matched on its own with another rotation than the shape's (nearly symmetric parts: round \
+         eyes and dots, the rectangle of an i's dot, an o).\n\n\
+         By contour kind, default pipeline:\n"
+    );
+    let _ = writeln!(
+        md,
+        "| kind | condition | contours | matched turned > {TURNED}° | feature pairs | within 1% | within 2.5% | mean error % |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    for (kk, kname) in KINDS.iter().enumerate() {
+        for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
+            let t = by_kind[c][kk];
+            let mean = if t.feature_pairs > 0 {
+                format!("{:.2}", 100.0 * t.err_sum / t.feature_pairs as f64)
+            } else {
+                "n/a".into()
+            };
+            let _ = writeln!(
+                md,
+                "| {kname} | {cname} | {} | {} | {} | {} | {} | {mean} |",
+                t.scored,
+                t.turned,
+                t.feature_pairs,
+                pct(t.within_1, t.feature_pairs),
+                pct(t.within_near, t.feature_pairs)
+            );
         }
     }
     let _ = writeln!(md, "\n## Rotation morphs\n");
@@ -870,8 +1125,27 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     if wrong_default.is_empty() {
         let _ = writeln!(md, "None.");
     } else {
-        let _ = writeln!(md, "Contours are named by their index in the source shape.\n");
+        let _ = writeln!(
+            md,
+            "Contours are named by their index in the source shape.\n"
+        );
         for w in &wrong_default {
+            let _ = writeln!(md, "- {w}");
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n## Rotation morphs of the default pipeline that fail a frame check\n"
+    );
+    if rotation_default.is_empty() {
+        let _ = writeln!(md, "None.");
+    } else {
+        let _ = writeln!(
+            md,
+            "A contour's turn is measured between its frames at t = 0 and t = 0.5 (least squares \
+             over its corresponding vertices); the whole shape turns by half the angle.\n"
+        );
+        for w in &rotation_default {
             let _ = writeln!(md, "- {w}");
         }
     }
@@ -914,12 +1188,9 @@ mod tests {
     fn a_copy_keeps_the_nesting_under_its_permutation() {
         let ring = shapemorph::fixtures::ring();
         let mut path = ring.clone();
-        path.extend(shapemorph::fixtures::compound(&[shapemorph::fixtures::circle_polygon(
-            Point::new(300.0, 0.0),
-            10.0,
-            32,
-            true,
-        )]));
+        path.extend(shapemorph::fixtures::compound(&[
+            shapemorph::fixtures::circle_polygon(Point::new(300.0, 0.0), 10.0, 32, true),
+        ]));
         let s = Shape::from_bezpath(&path).unwrap();
         assert!(s.len() >= 3);
         let dense: Vec<Vec<Point>> = s.contours().iter().map(dense_outline).collect();
@@ -936,20 +1207,25 @@ mod tests {
     }
 
     #[test]
-    fn the_default_pipeline_pairs_a_reordered_ring() {
-        let s = Shape::from_bezpath(&shapemorph::fixtures::ring()).unwrap();
+    fn the_default_pipeline_pairs_a_reordered_letter() {
+        let b = shapemorph::fixtures::compound(&shapemorph::fixtures::letter_b());
+        let s = Shape::from_bezpath(&b).unwrap();
+        assert_eq!((s.len(), s.is_hole(1), s.is_hole(2)), (3, true, true));
         let dense: Vec<Vec<Point>> = s.contours().iter().map(dense_outline).collect();
         let mut rng = Lcg(2);
         let c = make_copy(&dense, 0.0, &mut rng).unwrap();
         let p = shapemorph::default_pipeline();
         let m = p.morph_shapes(&s, &c.shape).unwrap();
         let mut t = Pairing::default();
-        let wrong = score_pairing(&s, &c, &m, &mut t);
+        let mut kinds_t = [Pairing::default(); 4];
+        let wrong = score_pairing(&s, &c, &m, &mut t, Some(&mut kinds_t));
+        assert_eq!((kinds_t[0].scored, kinds_t[2].scored), (1, 2));
         assert!(wrong.is_empty(), "{wrong:?}");
         assert_eq!((t.shapes_right, t.contours_right), (1, s.len()));
         assert!(t.within_near as f64 >= 0.9 * t.feature_pairs as f64);
         let mut r = Rotation::default();
-        score_rotation(&s, &m, true, &mut r);
+        let case = score_rotation(&s, &m, true, &mut r);
+        assert_eq!(case.turns.len(), 3);
         assert_eq!(r.morphs, 1);
         assert!(r.apart_ok > 0 && r.nest_frames == FRAMES);
     }

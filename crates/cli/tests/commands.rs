@@ -55,7 +55,7 @@ fn stages_are_listed_sorted() {
             (w.next().unwrap().to_owned(), w.next().unwrap().to_owned())
         })
         .collect();
-    let order = ["detector", "descriptor", "matcher", "interpolator"];
+    let order = ["detector", "descriptor", "matcher", "interpolator", "assigner"];
     let key = |r: &(String, String)| (order.iter().position(|k| *k == r.0).unwrap(), r.1.clone());
     let mut sorted = rows.clone();
     sorted.sort_by_key(key);
@@ -564,7 +564,12 @@ fn left_out_subpaths_are_named_on_stderr() {
         "two.svg",
         "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 200 200\"><rect x=\"10\" y=\"10\" width=\"100\" height=\"80\"/><circle cx=\"150\" cy=\"150\" r=\"10\"/></svg>",
     );
+    // Every subpath is kept, without a note.
     let o = run(["features".as_ref(), two.as_os_str()]);
+    assert!(ok(&o).contains("in 2 contours"));
+    assert_eq!(stderr(&o), "");
+    // --largest keeps one and says what it left out.
+    let o = run(["features".as_ref(), two.as_os_str(), "--largest".as_ref()]);
     ok(&o);
     let err = stderr(&o);
     assert!(

@@ -246,12 +246,24 @@ fn legal_extreme_inputs_give_correct_results() {
     );
     let open_svg2 = dir.path("line.svg");
     std::fs::rename(&open_svg, &open_svg2).unwrap();
+    // Only the largest outline of each: an open line against a closed square.
     fails_cleanly(
-        &morph_args(&open_svg2, &mix, &out_dir.path("x.svg"), &[]),
+        &morph_args(&open_svg2, &mix, &out_dir.path("x.svg"), &["--largest"]),
         "both must be closed or both open",
         &out_dir,
         &[open_svg2.clone(), mix.clone()],
     );
+    // Every contour: the line pairs with the open stroke and the square grows from a point.
+    let o = run(morph_args(
+        &open_svg2,
+        &mix,
+        &out_dir.path("y.json"),
+        &["--format", "json", "--frames", "3"],
+    ));
+    ok(&o);
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.path("y.json")).unwrap()).unwrap();
+    assert_eq!(v["frames"][0]["contours"].as_array().unwrap().len(), 2);
 }
 
 /// The reader as a library on the same catalogue: errors, no panic.

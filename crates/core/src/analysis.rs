@@ -58,17 +58,10 @@ impl Analysis {
     }
 }
 
-/// A shape analysed by a pipeline: the shape and one [`Analysis`] per contour, in the
-/// shape's order.
-///
-/// ```
-/// use shapemorph::{Shape, kurbo::{Circle, Shape as _}};
-/// let shape = Shape::from_bezpath(&Circle::new((0.0, 0.0), 5.0).to_path(1e-3))?;
-/// let analysis = shapemorph::default_pipeline().analyze_shape(&shape)?;
-/// assert_eq!(analysis.len(), 1);
-/// assert!(!analysis.contour(0).features.is_empty());
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
+/// A shape analysed by a pipeline ([`crate::Pipeline::analyze_shape`]): the shape and one
+/// [`Analysis`] per contour, in the shape's order. Analyse a shape once and morph it into any
+/// number of targets with [`crate::Pipeline::morph_shape_analyses`] (the `shapemorph` facade's
+/// crate docs show it).
 #[derive(Clone, Debug)]
 pub struct ShapeAnalysis {
     shape: Shape,

@@ -16,7 +16,7 @@ use crate::stage::Matching;
 /// side that has no partner (it grows from a point or shrinks to one).
 ///
 /// ```
-/// use shapemorph::ContourPair;
+/// use shapemorph_core::ContourPair;
 /// let p = ContourPair { source: Some(0), target: None, cost: 1.0 };
 /// assert!(!p.is_paired());
 /// ```
@@ -91,12 +91,12 @@ impl Assignment {
 /// (`-=3` leaves target 3 without one). Contours it does not name are the assigner's to pair.
 ///
 /// ```
-/// use shapemorph::PairOverride;
+/// use shapemorph_core::PairOverride;
 /// let o: PairOverride = "0=1, 1=0, 2=-".parse()?;
 /// assert_eq!(o.entries(), &[(Some(0), Some(1)), (Some(1), Some(0)), (Some(2), None)]);
 /// assert_eq!(o.to_string(), "0=1,1=0,2=-");
 /// assert!("0=1,0=2".parse::<PairOverride>().is_err());
-/// # Ok::<(), shapemorph::SpecError>(())
+/// # Ok::<(), shapemorph_core::SpecError>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct PairOverride {

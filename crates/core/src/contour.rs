@@ -24,6 +24,8 @@ pub struct Contour {
     reversed: bool,
     polygon: bool,
     signed_area: f64,
+    /// The shoelace area of the contour scaled to perimeter 1.
+    normal_area: f64,
 }
 
 /// The most segments (polygon edges, curve pieces) a contour may have; longer inputs are
@@ -264,6 +266,7 @@ impl Contour {
             reversed,
             polygon,
             signed_area,
+            normal_area,
         })
     }
 
@@ -299,6 +302,24 @@ impl Contour {
     #[must_use]
     pub fn signed_area(&self) -> f64 {
         self.signed_area
+    }
+
+    /// The size of the contour: the square root of its enclosed area (closed contours, as
+    /// `sqrt(|signed_area|)` but without overflow or underflow for extreme coordinates) or its
+    /// length (open contours).
+    ///
+    /// ```
+    /// let c = shapemorph_core::Contour::polygon(&shapemorph_core::fixtures::square(1e300))?;
+    /// assert!((c.size() / 1e300 - 1.0).abs() < 1e-12);
+    /// # Ok::<(), shapemorph_core::ContourError>(())
+    /// ```
+    #[must_use]
+    pub fn size(&self) -> f64 {
+        if self.closed {
+            self.normal_area.abs().sqrt() * self.perimeter()
+        } else {
+            self.perimeter()
+        }
     }
 
     /// Segments in processing order (counter-clockwise for closed contours).

@@ -335,6 +335,16 @@ impl Pipeline {
         a: ShapeAnalysis,
         b: ShapeAnalysis,
     ) -> Result<ShapeMorph, Error> {
+        // Nothing can pair when every contour of one shape is closed and every contour of the
+        // other open: that is an incompatibility, as for two contours.
+        let kinds = |s: &ShapeAnalysis| {
+            let closed = s.shape().contours().iter().filter(|c| c.is_closed()).count();
+            (closed > 0, closed < s.len())
+        };
+        let ((a_closed, a_open), (b_closed, b_open)) = (kinds(&a), kinds(&b));
+        if !(a_closed && b_closed) && !(a_open && b_open) {
+            same_kind(a_closed, b_closed)?;
+        }
         let (assignment, mut matchings) = self.assign_keeping(&a, &b)?;
         let mut morphs: Vec<Option<Morph>> = Vec::with_capacity(assignment.pairs.len());
         for p in &assignment.pairs {

@@ -31,7 +31,7 @@ impl StageKind {
     /// The spec section that holds this kind of stage.
     ///
     /// ```
-    /// assert_eq!(shapemorph::StageKind::Assigner.section(), "assigner");
+    /// assert_eq!(shapemorph_core::StageKind::Assigner.section(), "assigner");
     /// ```
     #[must_use]
     pub fn section(self) -> &'static str {

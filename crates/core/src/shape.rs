@@ -12,7 +12,7 @@ use crate::error::{ContourError, ShapeError};
 /// How a shape of several contours says what is inside (SVG's `fill-rule`).
 ///
 /// ```
-/// use shapemorph::FillRule;
+/// use shapemorph_core::FillRule;
 /// assert_eq!(FillRule::default(), FillRule::NonZero);
 /// assert_eq!(FillRule::EvenOdd.to_string(), "evenodd");
 /// ```
@@ -48,7 +48,7 @@ impl fmt::Display for FillRule {
 /// inside. Contours keep the order, the coordinates and the direction they were given in.
 ///
 /// ```
-/// use shapemorph::{Shape, kurbo::{Circle, BezPath, Shape as _}};
+/// use shapemorph_core::{Shape, kurbo::{Circle, BezPath, Shape as _}};
 /// // A ring: an outer circle and a hole running the other way round.
 /// let mut path = Circle::new((0.0, 0.0), 10.0).to_path(1e-3);
 /// path.extend(Circle::new((0.0, 0.0), 5.0).to_path(1e-3).reverse_subpaths());
@@ -57,7 +57,7 @@ impl fmt::Display for FillRule {
 /// assert_eq!(ring.parent(1), Some(0));
 /// assert!(ring.is_hole(1) && !ring.is_hole(0));
 /// assert!((ring.area() - std::f64::consts::PI * 75.0).abs() < 0.1);
-/// # Ok::<(), shapemorph::ShapeError>(())
+/// # Ok::<(), shapemorph_core::ShapeError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
@@ -372,7 +372,7 @@ fn nesting(contours: &[Contour]) -> Vec<Option<usize>> {
     let n = contours.len();
     let paths: Vec<BezPath> = contours.iter().map(Contour::to_bezpath).collect();
     let boxes: Vec<Rect> = paths.iter().map(|p| p.bounding_box()).collect();
-    let areas: Vec<f64> = contours.iter().map(|c| c.signed_area().abs()).collect();
+    let areas: Vec<f64> = contours.iter().map(Contour::size).collect();
     // Three probe points on each contour: a majority decides, so a contour that touches its
     // parent at one point is still inside it.
     let probes: Vec<[Point; 3]> = contours

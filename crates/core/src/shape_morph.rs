@@ -46,9 +46,11 @@ pub enum Placement {
 /// The `[contours]` section of a spec: the user's fixed pairs and the placement of parts.
 ///
 /// ```
-/// let p = shapemorph::Pipeline::from_toml("[contours]\npairs = \"0=1,1=0,2=-\"\n")?;
-/// assert_eq!(p.contours.pairs.to_string(), "0=1,1=0,2=-");
-/// # Ok::<(), shapemorph::SpecError>(())
+/// use shapemorph_core::{ContourParams, Placement};
+/// let p: ContourParams = serde_json::from_str(r#"{"pairs": "0=1,1=0,2=-"}"#)?;
+/// assert_eq!(p.pairs.to_string(), "0=1,1=0,2=-");
+/// assert_eq!(p.placement, Placement::Follow);
+/// # Ok::<(), serde_json::Error>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -98,6 +100,8 @@ struct Part {
     /// part's motion when it is a reference); empty when it is none.
     rest0: Vec<Vec2>,
     rest0_norm: f64,
+    /// The length `rest0` was divided by (its largest coordinate).
+    rest0_unit: f64,
     /// This part's motion at `t = 1` as a reference (`scale * e^{i rotation}` as a complex
     /// number), and its inverse.
     motion1: Vec2,
@@ -110,20 +114,9 @@ struct Part {
 /// Frame contour `k` is [`ShapeMorph::pairs`]`()[k]`: source contours first, in the source's
 /// order (each paired or vanishing), then the target contours that appear, in the target's
 /// order. Every frame has the same contours with the same vertex counts; a vanished contour
-/// is a subpath whose vertices all coincide, which draws nothing.
-///
-/// ```
-/// use shapemorph::{Shape, kurbo::{Circle, Rect, Shape as _}};
-/// let mut ring = Circle::new((0.0, 0.0), 10.0).to_path(1e-3);
-/// ring.extend(Circle::new((0.0, 0.0), 4.0).to_path(1e-3).reverse_subpaths());
-/// let square = Rect::new(-8.0, -8.0, 8.0, 8.0).to_path(1e-3);
-/// let morph = shapemorph::default_pipeline()
-///     .morph_shapes(&Shape::from_bezpath(&ring)?, &Shape::from_bezpath(&square)?)?;
-/// assert_eq!(morph.contour_count(), 2); // the hole closes up
-/// let last = morph.frame(1.0);
-/// assert!(last[1].iter().all(|p| *p == last[1][0]));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
+/// is a subpath whose vertices all coincide, which draws nothing. Built by
+/// [`crate::Pipeline::morph_shapes`]; the `shapemorph` facade's crate docs show a ring
+/// morphing into a square.
 #[derive(Debug)]
 pub struct ShapeMorph {
     source: ShapeAnalysis,
@@ -170,14 +163,14 @@ fn polar_lerp(a: Vec2, b: Vec2, t: f64) -> Vec2 {
 
 /// The motion taking `rest` (centred) to `points`: `scale * e^{i rotation}` with the rotation
 /// of least squares and the scale that matches the spreads.
-fn motion(rest: &[Vec2], rest_norm: f64, points: &[Point]) -> (Vec2, Point) {
+fn motion(rest: &[Vec2], rest_norm: f64, unit: f64, points: &[Point]) -> (Vec2, Point) {
     let g = mean(points);
-    if rest.len() != points.len() || rest_norm <= 0.0 {
+    if rest.len() != points.len() || rest_norm <= 0.0 || !(unit > 0.0) {
         return (Vec2::new(1.0, 0.0), g);
     }
     let (mut re, mut im, mut qq) = (0.0, 0.0, 0.0);
     for (p, q) in rest.iter().zip(points) {
-        let b = *q - g;
+        let b = (*q - g) / unit;
         re += p.x * b.x + p.y * b.y;
         im += p.x * b.y - p.y * b.x;
         qq += b.hypot2();
@@ -275,14 +268,7 @@ impl ShapeMorph {
         }
         let paired = |k: usize| matches!(kinds[k], PartKind::Paired(_));
         // The anchor: the paired outermost contour of largest area (open: longest).
-        let size = |k: usize| {
-            let c = ss.contour(assignment.pairs[k].source.unwrap_or(0));
-            if c.is_closed() {
-                c.signed_area().abs()
-            } else {
-                c.perimeter()
-            }
-        };
+        let size = |k: usize| ss.contour(assignment.pairs[k].source.unwrap_or(0)).size();
         let mut anchor: Option<usize> = None;
         for k in (0..n).filter(|&k| paired(k)) {
             let i = assignment.pairs[k].source.unwrap_or(0);
@@ -357,15 +343,22 @@ impl ShapeMorph {
                 (None, Some(j)) => ts.contour(j).is_closed(),
                 _ => true,
             };
-            let (rest0, rest0_norm, motion1, slot) = if is_reference[k] {
+            let (rest0, rest0_norm, rest0_unit, motion1, slot) = if is_reference[k] {
                 let g0 = mean(&frames0[k]);
-                let rest: Vec<Vec2> = frames0[k].iter().map(|p| *p - g0).collect();
+                // In units of the largest coordinate, so that squares neither over- nor
+                // underflow.
+                let unit = frames0[k]
+                    .iter()
+                    .map(|p| (p.x - g0.x).abs().max((p.y - g0.y).abs()))
+                    .fold(0.0, f64::max);
+                let unit = if unit > 0.0 && unit.is_finite() { unit } else { 1.0 };
+                let rest: Vec<Vec2> = frames0[k].iter().map(|p| (*p - g0) / unit).collect();
                 let norm: f64 = rest.iter().map(|v| v.hypot2()).sum();
-                let (m1, _) = motion(&rest, norm, &frames1[k]);
+                let (m1, _) = motion(&rest, norm, unit, &frames1[k]);
                 slots += 1;
-                (rest, norm, m1, Some(slots - 1))
+                (rest, norm, unit, m1, Some(slots - 1))
             } else {
-                (Vec::new(), 0.0, Vec2::new(1.0, 0.0), None)
+                (Vec::new(), 0.0, 1.0, Vec2::new(1.0, 0.0), None)
             };
             parts.push(Part {
                 centre0: mean(&frames0[k]),
@@ -377,6 +370,7 @@ impl ShapeMorph {
                 offset1: Vec2::ZERO,
                 rest0,
                 rest0_norm,
+                rest0_unit,
                 motion1,
                 slot,
             });
@@ -648,7 +642,7 @@ impl ShapeMorph {
                 }
             }
             if let Some(slot) = part.slot {
-                motions[slot] = motion(&part.rest0, part.rest0_norm, buf);
+                motions[slot] = motion(&part.rest0, part.rest0_norm, part.rest0_unit, buf);
             }
         }
     }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 /// (counter-clockwise in y-up coordinates), a uniform `scale` and a translation.
 ///
 /// ```
-/// use shapemorph::{Similarity, kurbo::{Point, Vec2}};
+/// use shapemorph_core::{Similarity, kurbo::{Point, Vec2}};
 /// let s = Similarity { scale: 2.0, rotation: std::f64::consts::FRAC_PI_2, translation: Vec2::new(1.0, 0.0) };
 /// let q = s.apply(Point::new(1.0, 0.0));
 /// assert!((q - Point::new(1.0, 2.0)).hypot() < 1e-12);
@@ -105,10 +105,21 @@ impl Similarity {
         }
         let cs = mean(source);
         let ct = mean(target);
+        // Each set scaled to unit size first, so that neither 1e300 nor 1e-300 coordinates
+        // over- or underflow the squares.
+        let spread = |p: &[Point], c: Point| {
+            p.iter()
+                .map(|q| (q.x - c.x).abs().max((q.y - c.y).abs()))
+                .fold(0.0, f64::max)
+        };
+        let (ks, kt) = (spread(source, cs), spread(target, ct));
+        if !(ks > 0.0 && kt > 0.0 && ks.is_finite() && kt.is_finite()) {
+            return None;
+        }
         let (mut re, mut im, mut ss, mut tt) = (0.0, 0.0, 0.0, 0.0);
         for (p, q) in source.iter().zip(target) {
-            let a = *p - cs;
-            let b = *q - ct;
+            let a = (*p - cs) / ks;
+            let b = (*q - ct) / kt;
             // Σ conj(a) b
             re += a.x * b.x + a.y * b.y;
             im += a.x * b.y - a.y * b.x;
@@ -119,7 +130,7 @@ impl Similarity {
             return None;
         }
         let rotation = im.atan2(re);
-        let scale = (tt / ss).sqrt();
+        let scale = (tt / ss).sqrt() * (kt / ks);
         let lin = Similarity {
             scale,
             rotation,
@@ -157,14 +168,13 @@ pub(crate) fn mean(points: &[Point]) -> Point {
     if points.is_empty() {
         return Point::ORIGIN;
     }
-    let mut x = 0.0;
-    let mut y = 0.0;
-    for p in points {
-        x += p.x;
-        y += p.y;
+    // A running mean: no overflow for coordinates near the largest doubles.
+    let mut m = points[0];
+    for (k, p) in points.iter().enumerate().skip(1) {
+        let w = 1.0 / (k + 1) as f64;
+        m = Point::new(m.x + (p.x - m.x) * w, m.y + (p.y - m.y) * w);
     }
-    let n = points.len() as f64;
-    Point::new(x / n, y / n)
+    m
 }
 
 #[cfg(test)]

@@ -402,7 +402,7 @@ mod tests {
     use super::*;
 
     fn square_frames() -> Frames {
-        Frames::uniform(3, true, |t| {
+        Frames::uniform_single(3, true, |t| {
             let s = 1.0 + t;
             vec![
                 Point::new(0.0, 0.0),

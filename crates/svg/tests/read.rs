@@ -203,7 +203,7 @@ fn sniffing() {
 fn point_lists() {
     let s = read_point_list(" [ [0, 0], [1.5, -2e1] ,[3,4] ] \n", true).unwrap();
     assert_eq!(
-        s.points.as_deref().unwrap(),
+        s.points.as_deref().unwrap()[0],
         &[
             Point::new(0.0, 0.0),
             Point::new(1.5, -20.0),
@@ -327,7 +327,7 @@ fn no_panic_on_garbled_input() {
             .map(|_| alphabet[rng.below(0, alphabet.len())])
             .collect();
         match read_point_list(&text, true) {
-            Ok(s) => assert!(s.points.unwrap().iter().all(|p| p.is_finite())),
+            Ok(s) => assert!(s.points.unwrap().iter().flatten().all(|p| p.is_finite())),
             Err(e) => assert!(!e.to_string().is_empty()),
         }
     }

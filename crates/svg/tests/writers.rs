@@ -16,7 +16,7 @@ fn settings() -> insta::Settings {
 
 /// A unit square growing into a 2x1 rectangle, with a wobble that needs rounding.
 fn frames() -> Frames {
-    Frames::uniform(3, true, |t| {
+    Frames::uniform_single(3, true, |t| {
         let w = 1.0 + t + 1e-7;
         vec![
             Point::new(0.0, 0.0),
@@ -47,7 +47,10 @@ fn morph_writers() {
     );
     assert!(two.contains("L1.5 0 L1.5 0.33 L0 1 Z"), "{two}");
     // An open polyline is not filled.
-    let open = Frames { closed: false, ..f };
+    let open = Frames {
+        closed: vec![false],
+        ..f
+    };
     let s = animated_svg(&open, &o);
     assert!(s.contains("fill=\"none\"") && !s.contains(" Z"));
 }

@@ -9,7 +9,7 @@
 //! - `"index"` ([`Index`]): contour `k` with contour `k` (flubber's `interpolateAll`), the
 //!   baseline.
 
-use kurbo::{Point, Vec2};
+use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
     check_range, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, ShapeAnalysis,
@@ -104,21 +104,18 @@ fn stats(a: &ShapeAnalysis) -> Vec<Stats> {
         .map(|i| {
             let an = a.contour(i);
             let c = &an.contour;
-            let pts: Vec<Point> = (0..an.sampled.len())
-                .map(|k| an.sampled.input_point(k))
-                .collect();
+            // In the perimeter-normalised frame, mapped back: no overflow for any input size.
+            let pts = an.sampled.points();
             let closed = c.is_closed();
+            let centroid = if closed {
+                area_centroid(pts)
+            } else {
+                length_centroid(pts)
+            };
             Stats {
-                centroid: if closed {
-                    area_centroid(&pts)
-                } else {
-                    length_centroid(&pts)
-                },
-                size: if closed {
-                    c.signed_area().abs().sqrt()
-                } else {
-                    c.perimeter()
-                },
+                centroid: an.sampled.frame().to_input(centroid),
+                // A closed contour that encloses (almost) nothing still has a size.
+                size: c.size().max(c.perimeter() * 1e-6),
                 closed,
                 hole: shape.is_hole(i),
                 depth: shape.depth(i),
@@ -154,31 +151,33 @@ fn area_centroid(p: &[Point]) -> Point {
 
 /// The centroid of a polyline, weighted by length.
 fn length_centroid(p: &[Point]) -> Point {
-    let (mut w, mut sum) = (0.0, Vec2::ZERO);
+    let mut w = 0.0;
+    let mut c = p.first().copied().unwrap_or(Point::ORIGIN);
     for s in p.windows(2) {
         let l = (s[1] - s[0]).hypot();
-        w += l;
-        sum += s[0].midpoint(s[1]).to_vec2() * l;
+        if l > 0.0 {
+            w += l;
+            c += (s[0].midpoint(s[1]) - c) * (l / w);
+        }
     }
-    if w > 0.0 && sum.is_finite() {
-        (sum / w).to_point()
-    } else {
-        p.first().copied().unwrap_or(Point::ORIGIN)
-    }
+    c
 }
 
-/// The size of a whole shape: the square root of its outer contours' total area (a quarter
-/// of the open contours' total length where it encloses nothing).
+/// The size of a whole shape: the square root of its outermost contours' total area, an open
+/// contour counting as a square a quarter of its length on a side.
 fn shape_size(st: &[Stats]) -> f64 {
-    let area: f64 = st
+    // An open contour counts as a square of a quarter of its length.
+    let outer: Vec<f64> = st
         .iter()
-        .filter(|s| s.closed && !s.hole && s.depth == 0)
-        .map(|s| s.size * s.size)
-        .sum();
-    if area > 0.0 {
-        area.sqrt()
+        .filter(|s| !s.hole && s.depth == 0)
+        .map(|s| if s.closed { s.size } else { s.size / 4.0 })
+        .collect();
+    // sqrt(Σ size²), scaled by the largest so that the squares stay in range.
+    let big = outer.iter().copied().fold(0.0, f64::max);
+    if big > 0.0 && big.is_finite() {
+        big * outer.iter().map(|s| (s / big) * (s / big)).sum::<f64>().sqrt()
     } else {
-        let len: f64 = st.iter().map(|s| s.size).sum();
+        let len = st.iter().map(|s| s.size / st.len() as f64).sum::<f64>() * st.len() as f64;
         (len / 4.0).max(f64::MIN_POSITIVE)
     }
 }
@@ -186,17 +185,18 @@ fn shape_size(st: &[Stats]) -> f64 {
 /// The similarity from the centroids and sizes of the two shapes alone (no rotation).
 fn plain_transform(s: &[Stats], t: &[Stats]) -> Similarity {
     let weighted = |st: &[Stats]| {
-        let (mut w, mut sum) = (0.0, Vec2::ZERO);
+        let mut w = 0.0;
+        // Weights relative to the largest part; a running weighted mean keeps sums in range.
+        let big = st.iter().map(|x| x.size).fold(0.0, f64::max);
+        let mut c = st[0].centroid;
         for x in st.iter().filter(|x| x.depth == 0 && !x.hole) {
-            let k = x.size * x.size;
-            w += k;
-            sum += x.centroid.to_vec2() * k;
+            let k = if big > 0.0 { (x.size / big).powi(2) } else { 1.0 };
+            if k > 0.0 {
+                w += k;
+                c += (x.centroid - c) * (k / w);
+            }
         }
-        if w > 0.0 {
-            (sum / w).to_point()
-        } else {
-            st[0].centroid
-        }
+        c
     };
     let (cs, ct) = (weighted(s), weighted(t));
     let scale = shape_size(t) / shape_size(s);
@@ -473,9 +473,11 @@ impl ContourAssigner for Procrustes {
 /// surplus on either side.
 ///
 /// ```
-/// let p = shapemorph::Pipeline::from_toml("[assigner]\ntype = \"index\"\n")?;
-/// assert_eq!(shapemorph::stage_tag(&*p.assigner), "index");
-/// # Ok::<(), shapemorph::SpecError>(())
+/// use shapemorph_core::ContourAssigner;
+/// let a: Box<dyn ContourAssigner> = serde_json::from_str(r#"{"type": "index"}"#)?;
+/// assert_eq!(shapemorph_core::stage_tag(&*a), "index");
+/// # let _ = shapemorph_assign::Index::default();
+/// # Ok::<(), serde_json::Error>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
