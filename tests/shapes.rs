@@ -8,13 +8,7 @@ use shapemorph::kurbo::{Affine, BezPath, Point, Shape as _};
 use shapemorph::{Contour, Error, FillRule, Pipeline, Shape, ShapeMorph};
 
 fn shape_of(polys: &[Vec<Point>]) -> Shape {
-    Shape::from_contours(
-        polys
-            .iter()
-            .map(|p| Contour::polygon(p).unwrap())
-            .collect(),
-    )
-    .unwrap()
+    Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap()
 }
 
 /// The shape moved by `m`, contours in the order `perm` (new contour `k` is old `perm[k]`),
@@ -106,7 +100,11 @@ fn ring_area_is_the_annulus() {
     let ring = Shape::from_bezpath(&fixtures::ring()).unwrap();
     assert!(ring.is_hole(1));
     let exact = PI * (50.0f64.powi(2) - 25.0f64.powi(2));
-    assert!((ring.area() - exact).abs() < 1e-3 * exact, "{}", ring.area());
+    assert!(
+        (ring.area() - exact).abs() < 1e-3 * exact,
+        "{}",
+        ring.area()
+    );
 }
 
 #[test]
@@ -116,7 +114,10 @@ fn bad_paths_name_the_subpath() {
     p.line_to((0.0, 0.0));
     p.close_path();
     let e = Shape::from_bezpath(&p).unwrap_err();
-    assert!(matches!(e, shapemorph::ShapeError::Contour { index: 2, .. }), "{e}");
+    assert!(
+        matches!(e, shapemorph::ShapeError::Contour { index: 2, .. }),
+        "{e}"
+    );
     assert_eq!(
         Shape::from_bezpath(&BezPath::new()).unwrap_err(),
         shapemorph::ShapeError::Empty
@@ -157,7 +158,9 @@ fn assignment_is_invariant_to_order_rotation_and_sampling() {
         let a = pipe.analyze_shape(&shape_of(&polys)).unwrap();
         for perm in permutations(polys.len()) {
             let m = fixtures::random_similarity(&mut rng);
-            let b = pipe.analyze_shape(&shape_of(&copy(&polys, m, &perm))).unwrap();
+            let b = pipe
+                .analyze_shape(&shape_of(&copy(&polys, m, &perm)))
+                .unwrap();
             let asg = pipe.assign(&a, &b).unwrap();
             for (i, _) in polys.iter().enumerate() {
                 let want = perm.iter().position(|&p| p == i);
@@ -181,11 +184,17 @@ fn hole_inside_and_area(morph: &ShapeMorph, frames: usize, outer: usize, holes: 
         let f = morph.frame(t);
         for &h in holes {
             for p in &f[h] {
-                assert!(winding(&f[outer], *p) != 0, "t = {t}: a vertex of hole {h} is outside");
+                assert!(
+                    winding(&f[outer], *p) != 0,
+                    "t = {t}: a vertex of hole {h} is outside"
+                );
             }
         }
         let a = area(&f[outer]).abs() - holes.iter().map(|&h| area(&f[h]).abs()).sum::<f64>();
-        assert!((a / a0 - 1.0).abs() < 0.02, "t = {t}: area {a} against {a0}");
+        assert!(
+            (a / a0 - 1.0).abs() < 0.02,
+            "t = {t}: area {a} against {a0}"
+        );
     }
 }
 
@@ -262,7 +271,9 @@ fn unequal_counts_grow_and_shrink() {
                 }
                 (None, Some(j)) => {
                     assert!(first[k].iter().all(|q| *q == first[k][0]));
-                    assert!((area(&last[k]).abs() - tgt.contour(j).signed_area().abs()).abs() < 1e-6);
+                    assert!(
+                        (area(&last[k]).abs() - tgt.contour(j).signed_area().abs()).abs() < 1e-6
+                    );
                 }
                 (None, None) => unreachable!(),
             }
@@ -291,7 +302,10 @@ fn user_pairs_are_honoured_and_checked() {
     pipe.contours.pairs = "3=0".parse().unwrap();
     let e = pipe.morph_shapes(&b, &p).unwrap_err();
     assert!(matches!(e, Error::Spec(_)), "{e}");
-    assert!(e.to_string().contains("source contour 3 does not exist"), "{e}");
+    assert!(
+        e.to_string().contains("source contour 3 does not exist"),
+        "{e}"
+    );
     assert!("0=1,1=1".parse::<shapemorph::PairOverride>().is_err());
     assert!("0:1".parse::<shapemorph::PairOverride>().is_err());
     assert!("x=1".parse::<shapemorph::PairOverride>().is_err());
@@ -315,8 +329,12 @@ fn index_assigner_pairs_by_order() {
 fn open_and_closed_contours_pair_only_with_their_kind() {
     let pipe = shapemorph::default_pipeline();
     let closed = Contour::polygon(&fixtures::square(10.0)).unwrap();
-    let open = Contour::polyline(&[Point::new(0.0, 20.0), Point::new(10.0, 25.0), Point::new(20.0, 20.0)])
-        .unwrap();
+    let open = Contour::polyline(&[
+        Point::new(0.0, 20.0),
+        Point::new(10.0, 25.0),
+        Point::new(20.0, 20.0),
+    ])
+    .unwrap();
     let a = Shape::from_contours(vec![closed.clone(), open.clone()]).unwrap();
     let b = Shape::from_contours(vec![open, closed]).unwrap();
     let morph = pipe.morph_shapes(&a, &b).unwrap();

@@ -506,7 +506,10 @@ fn match_cmd(
     let a_shape = shape(src, &a_input, common)?;
     let b_shape = shape(tgt, &b_input, common)?;
     if a_shape.len() == 1 && b_shape.len() == 1 {
-        let (ac, bc) = (a_shape.contour(0).is_closed(), b_shape.contour(0).is_closed());
+        let (ac, bc) = (
+            a_shape.contour(0).is_closed(),
+            b_shape.contour(0).is_closed(),
+        );
         if ac != bc {
             let word = |c: bool| if c { "closed" } else { "open" };
             return Err(failure(Error::Incompatible(format!(
@@ -569,8 +572,14 @@ fn match_cmd(
                 })
                 .collect(),
             contours,
-            discarded_source: (0..a_points.len()).filter(|&u| !used_a[u]).map(ja).collect(),
-            discarded_target: (0..b_points.len()).filter(|&v| !used_b[v]).map(jb).collect(),
+            discarded_source: (0..a_points.len())
+                .filter(|&u| !used_a[u])
+                .map(ja)
+                .collect(),
+            discarded_target: (0..b_points.len())
+                .filter(|&v| !used_b[v])
+                .map(jb)
+                .collect(),
             source_features: a_points.len(),
             target_features: b_points.len(),
             alignment: morph.morph(0).map(|m| m.matching().alignment),
@@ -703,12 +712,10 @@ fn features_cmd(
                 .iter()
                 .enumerate()
                 .flat_map(|(k, c)| {
-                    c.feature_points()
-                        .into_iter()
-                        .map(move |f| FeatureEntry {
-                            point: JsonFeature::new(&f, k, prec),
-                            strength: round(c.features[f.feature].strength, prec.max(6)),
-                        })
+                    c.feature_points().into_iter().map(move |f| FeatureEntry {
+                        point: JsonFeature::new(&f, k, prec),
+                        strength: round(c.features[f.feature].strength, prec.max(6)),
+                    })
                 })
                 .collect(),
             contours: (0..s.len())

@@ -55,7 +55,13 @@ fn stages_are_listed_sorted() {
             (w.next().unwrap().to_owned(), w.next().unwrap().to_owned())
         })
         .collect();
-    let order = ["detector", "descriptor", "matcher", "interpolator", "assigner"];
+    let order = [
+        "detector",
+        "descriptor",
+        "matcher",
+        "interpolator",
+        "assigner",
+    ];
     let key = |r: &(String, String)| (order.iter().position(|k| *k == r.0).unwrap(), r.1.clone());
     let mut sorted = rows.clone();
     sorted.sort_by_key(key);

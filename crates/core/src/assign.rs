@@ -141,13 +141,19 @@ impl PairOverride {
             if let Some(i) = s.filter(|i| *i >= m) {
                 return Err(Error::Spec(SpecError::new(
                     "contours.pairs",
-                    format!("source contour {i} does not exist: the source has {m} (0 to {})", m - 1),
+                    format!(
+                        "source contour {i} does not exist: the source has {m} (0 to {})",
+                        m - 1
+                    ),
                 )));
             }
             if let Some(j) = t.filter(|j| *j >= n) {
                 return Err(Error::Spec(SpecError::new(
                     "contours.pairs",
-                    format!("target contour {j} does not exist: the target has {n} (0 to {})", n - 1),
+                    format!(
+                        "target contour {j} does not exist: the target has {n} (0 to {})",
+                        n - 1
+                    ),
                 )));
             }
         }
@@ -220,7 +226,8 @@ impl Serialize for PairOverride {
 impl<'de> Deserialize<'de> for PairOverride {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let text = String::deserialize(d)?;
-        text.parse().map_err(|e: SpecError| serde::de::Error::custom(e.message))
+        text.parse()
+            .map_err(|e: SpecError| serde::de::Error::custom(e.message))
     }
 }
 
@@ -406,7 +413,10 @@ pub(crate) fn check_assignment(
         return Err(err(format!("target contour {j} is not named")));
     }
     if !a.transform.is_finite() {
-        return Err(err(format!("the transform is not finite: {:?}", a.transform)));
+        return Err(err(format!(
+            "the transform is not finite: {:?}",
+            a.transform
+        )));
     }
     a.sort();
     Ok(())

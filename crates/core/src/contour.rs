@@ -764,4 +764,3 @@ mod tests {
         assert!(ts.iter().any(|t| (t - 0.5).abs() < 1e-6), "{ts:?}");
     }
 }
-

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::analysis::{Analysis, ShapeAnalysis};
-use crate::assign::{check_assignment, AssignProblem, Assignment, ContourAssigner};
+use crate::assign::{check_assignment, AssignProblem, Assignment, ContourAssigner, ContourPair};
 use crate::contour::{same_kind, Contour};
 use crate::correspondence::{correspond, CorrespondenceParams};
 use crate::error::{Error, SpecError};
@@ -12,9 +12,10 @@ use crate::morph::Morph;
 use crate::registry::StageKind;
 use crate::sampling::{SampledContour, SamplingParams};
 use crate::shape::Shape;
-use crate::shape_morph::{ContourParams, ShapeMorph};
+use crate::shape_morph::{anchor_part, ContourParams, Placement, ShapeMorph};
+use crate::similarity::Similarity;
 use crate::stage::{
-    Alignment, Descriptor, Feature, FeatureDetector, MatchProblem, Matcher, Matching,
+    Alignment, CostTables, Descriptor, Feature, FeatureDetector, MatchProblem, Matcher, Matching,
     PathInterpolator,
 };
 
@@ -116,6 +117,9 @@ impl Pipeline {
         self.correspondence
             .validate()
             .map_err(|e| e.in_section("correspondence"))?;
+        self.contours
+            .validate()
+            .map_err(|e| e.in_section("contours"))?;
         Ok(())
     }
 
@@ -157,10 +161,9 @@ impl Pipeline {
             .enumerate()
             .map(|(index, c)| {
                 self.analyze_valid(c).map_err(|e| match e {
-                    Error::Contour(error) => Error::Shape(crate::error::ShapeError::Contour {
-                        index,
-                        error,
-                    }),
+                    Error::Contour(error) => {
+                        Error::Shape(crate::error::ShapeError::Contour { index, error })
+                    }
                     other => other,
                 })
             })
@@ -170,18 +173,31 @@ impl Pipeline {
 
     /// Matches the features of two analysed contours.
     pub fn match_analyses(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
+        self.match_tables(source, target, &|_, _| {})
+    }
+
+    /// Matches with the cost tables changed by `adjust` (told whether the target runs
+    /// backwards) before the matcher sees them.
+    fn match_tables(
+        &self,
+        source: &Analysis,
+        target: &Analysis,
+        adjust: &dyn Fn(&mut CostTables, bool),
+    ) -> Result<Matching, Error> {
         let closed = source.sampled.is_closed();
         same_kind(closed, target.sampled.is_closed())?;
-        let forward = self
+        let mut forward = self
             .descriptor
             .costs(&source.descriptors, &target.descriptors)?;
         forward.check()?;
+        adjust(&mut forward, false);
         let reversed_tables = if closed {
             None
         } else {
             let rev = self.descriptor.reversed(&target.descriptors)?;
-            let t = self.descriptor.costs(&source.descriptors, &rev)?;
+            let mut t = self.descriptor.costs(&source.descriptors, &rev)?;
             t.check()?;
+            adjust(&mut t, true);
             Some(t)
         };
         let problem = MatchProblem {
@@ -225,6 +241,17 @@ impl Pipeline {
         b: Analysis,
         matching: Matching,
     ) -> Result<Morph, Error> {
+        self.morph_turning(a, b, matching, None)
+    }
+
+    /// As `morph_matched`, the interpolation told the turn to take when one is given.
+    fn morph_turning(
+        &self,
+        a: Analysis,
+        b: Analysis,
+        matching: Matching,
+        turn: Option<f64>,
+    ) -> Result<Morph, Error> {
         let su: Vec<f64> = a
             .features
             .iter()
@@ -245,11 +272,19 @@ impl Pipeline {
             reversed,
             &self.correspondence,
         )?;
-        let interpolation = self.interpolator.prepare(
-            &correspondence.source,
-            &correspondence.target,
-            correspondence.closed,
-        )?;
+        let interpolation = match turn {
+            Some(t) => self.interpolator.prepare_turning(
+                &correspondence.source,
+                &correspondence.target,
+                correspondence.closed,
+                t,
+            )?,
+            None => self.interpolator.prepare(
+                &correspondence.source,
+                &correspondence.target,
+                correspondence.closed,
+            )?,
+        };
         if interpolation.vertex_count() != correspondence.source.len() {
             return Err(stage_error(
                 &*self.interpolator,
@@ -284,10 +319,14 @@ impl Pipeline {
         &self,
         source: &ShapeAnalysis,
         target: &ShapeAnalysis,
-    ) -> Result<(Assignment, std::collections::BTreeMap<(usize, usize), Matching>), Error> {
-        self.contours
-            .pairs
-            .check(source.len(), target.len())?;
+    ) -> Result<
+        (
+            Assignment,
+            std::collections::BTreeMap<(usize, usize), Matching>,
+        ),
+        Error,
+    > {
+        self.contours.pairs.check(source.len(), target.len())?;
         for &(i, j) in self.contours.pairs.entries() {
             if let (Some(i), Some(j)) = (i, j) {
                 let (a, b) = (
@@ -338,7 +377,12 @@ impl Pipeline {
         // Nothing can pair when every contour of one shape is closed and every contour of the
         // other open: that is an incompatibility, as for two contours.
         let kinds = |s: &ShapeAnalysis| {
-            let closed = s.shape().contours().iter().filter(|c| c.is_closed()).count();
+            let closed = s
+                .shape()
+                .contours()
+                .iter()
+                .filter(|c| c.is_closed())
+                .count();
             (closed > 0, closed < s.len())
         };
         let ((a_closed, a_open), (b_closed, b_open)) = (kinds(&a), kinds(&b));
@@ -346,21 +390,121 @@ impl Pipeline {
             same_kind(a_closed, b_closed)?;
         }
         let (assignment, mut matchings) = self.assign_keeping(&a, &b)?;
-        let mut morphs: Vec<Option<Morph>> = Vec::with_capacity(assignment.pairs.len());
-        for p in &assignment.pairs {
-            morphs.push(match (p.source, p.target) {
-                (Some(i), Some(j)) => {
-                    let m = match matchings.remove(&(i, j)) {
-                        Some(m) => m,
-                        None => self.match_analyses(a.contour(i), b.contour(j))?,
-                    };
-                    Some(self.morph_matched(a.contour(i).clone(), b.contour(j).clone(), m)?)
+        let n = assignment.pairs.len();
+        let paired: Vec<bool> = assignment
+            .pairs
+            .iter()
+            .map(ContourPair::is_paired)
+            .collect();
+        let anchor = anchor_part(&assignment, a.shape(), &paired);
+        // Shapes of several contours: each pair after the anchor is matched with a prior on
+        // position in the frame of its reference (its parent's pair, else the whole), and
+        // turns on the branch nearest its reference's turn; so round eyes do not spin and
+        // the halves of a 180° turn go the same way round.
+        let multi = a.len() > 1 || b.len() > 1;
+        let follow = self.contours.placement == Placement::Follow;
+        let mut order: Vec<usize> = (0..n).filter(|&k| paired[k]).collect();
+        order.sort_by_key(|&k| {
+            (
+                Some(k) != anchor,
+                assignment.pairs[k].source.map_or(0, |i| a.shape().depth(i)),
+                k,
+            )
+        });
+        let part_of_source = |i: usize| assignment.pairs.iter().position(|p| p.source == Some(i));
+        let mut morphs: Vec<Option<Morph>> = (0..n).map(|_| None).collect();
+        let mut fits: Vec<Option<Similarity>> = vec![None; n];
+        let mut turns: Vec<Option<f64>> = vec![None; n];
+        for &k in &order {
+            let (Some(i), Some(j)) = (assignment.pairs[k].source, assignment.pairs[k].target)
+            else {
+                continue;
+            };
+            let reference = a
+                .shape()
+                .parent(i)
+                .and_then(part_of_source)
+                .filter(|&q| morphs[q].is_some())
+                .or(anchor.filter(|&q| q != k && morphs[q].is_some()));
+            let frame = reference
+                .and_then(|q| fits[q])
+                .unwrap_or(assignment.transform);
+            let prior = self.contours.position_prior;
+            let m = if multi && Some(k) != anchor && prior > 0.0 {
+                self.match_with_prior(a.contour(i), b.contour(j), &frame, prior)?
+            } else {
+                match matchings.remove(&(i, j)) {
+                    Some(m) => m,
+                    None => self.match_analyses(a.contour(i), b.contour(j))?,
                 }
+            };
+            let turn = match reference.and_then(|q| turns[q]) {
+                Some(t) if multi && follow => Some(t),
                 _ => None,
-            });
+            };
+            let morph = self.morph_turning(a.contour(i).clone(), b.contour(j).clone(), m, turn)?;
+            let c = morph.correspondence();
+            fits[k] = Similarity::fit(&c.source, &c.target);
+            turns[k] = match turn {
+                Some(t) => fits[k].map(|f| unwrap_near(f.rotation, t)),
+                // The turn the interpolator took, on the branch of its frame at t = 1/2.
+                None => {
+                    let half = Similarity::fit(&morph.frame(0.0), &morph.frame(0.5));
+                    match (fits[k], half) {
+                        (Some(f), Some(h)) => Some(unwrap_near(f.rotation, 2.0 * h.rotation)),
+                        (Some(f), None) => Some(f.rotation),
+                        _ => None,
+                    }
+                }
+            };
+            morphs[k] = Some(morph);
         }
-        ShapeMorph::new(a, b, assignment, morphs, &self.contours, &self.correspondence)
+        ShapeMorph::new(
+            a,
+            b,
+            assignment,
+            morphs,
+            &self.contours,
+            &self.correspondence,
+        )
     }
+
+    /// The matching of two contours with `weight` times the distance of every feature pair
+    /// in the common frame `frame` (source mapped onto target, per target perimeter, over the
+    /// larger feature count) added to its similarity cost.
+    fn match_with_prior(
+        &self,
+        source: &Analysis,
+        target: &Analysis,
+        frame: &Similarity,
+        weight: f64,
+    ) -> Result<Matching, Error> {
+        let sp: Vec<kurbo::Point> = (0..source.features.len())
+            .map(|k| frame.apply(source.feature_point(k).point))
+            .collect();
+        let tp: Vec<kurbo::Point> = target.feature_points().iter().map(|f| f.point).collect();
+        let per = target.contour.perimeter();
+        let scale = weight / (sp.len().max(tp.len()).max(1) as f64);
+        let add = |t: &mut crate::stage::CostTables, reversed: bool| {
+            let n = tp.len();
+            let cols = t.similarity.cols;
+            for (r, p) in sp.iter().enumerate() {
+                for c in 0..cols {
+                    let q = tp[if reversed { n - 1 - c } else { c }];
+                    let d = ((*p - q).hypot() / per).min(1.0);
+                    if d.is_finite() {
+                        t.similarity.data[r * cols + c] += scale * d;
+                    }
+                }
+            }
+        };
+        self.match_tables(source, target, &add)
+    }
+}
+
+/// `h + 2πk` nearest `near`.
+fn unwrap_near(h: f64, near: f64) -> f64 {
+    h + std::f64::consts::TAU * ((near - h) / std::f64::consts::TAU).round()
 }
 
 fn check_features(
@@ -407,7 +551,6 @@ fn check_matching(m: &Matching, ns: usize, nt: usize, matcher: &dyn Matcher) -> 
     }
     Ok(())
 }
-
 
 fn stage_error<S: serde::Serialize + ?Sized>(stage: &S, message: String) -> Error {
     Error::Stage {

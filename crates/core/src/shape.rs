@@ -142,7 +142,10 @@ impl Shape {
     }
 
     /// Every subpath of `path` as a contour, under `fill_rule`.
-    pub fn from_bezpath_with_rule(path: &BezPath, fill_rule: FillRule) -> Result<Shape, ShapeError> {
+    pub fn from_bezpath_with_rule(
+        path: &BezPath,
+        fill_rule: FillRule,
+    ) -> Result<Shape, ShapeError> {
         let subpaths = split_subpaths(path)?;
         let contours = subpaths
             .iter()
@@ -377,7 +380,13 @@ fn nesting(contours: &[Contour]) -> Vec<Option<usize>> {
     // parent at one point is still inside it.
     let probes: Vec<[Point; 3]> = contours
         .iter()
-        .map(|c| [c.point_at(0.0), c.point_at(1.0 / 3.0), c.point_at(2.0 / 3.0)])
+        .map(|c| {
+            [
+                c.point_at(0.0),
+                c.point_at(1.0 / 3.0),
+                c.point_at(2.0 / 3.0),
+            ]
+        })
         .collect();
     (0..n)
         .map(|i| {

@@ -52,7 +52,7 @@ pub enum Placement {
 /// assert_eq!(p.placement, Placement::Follow);
 /// # Ok::<(), serde_json::Error>(())
 /// ```
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ContourParams {
     /// Fixed pairs, `"SOURCE=TARGET,..."` with indices from 0 or `-` for no partner (GSAP's
@@ -60,6 +60,31 @@ pub struct ContourParams {
     pub pairs: PairOverride,
     /// `"follow"` (default) or `"independent"`.
     pub placement: Placement,
+    /// Weight of the position prior with which every contour pair but the anchor is matched
+    /// in a shape of several contours: each feature pair's distance in the common frame (the
+    /// reference pair's fitted similarity), per target perimeter and capped at 1, over the
+    /// larger feature count, added to its similarity cost (default 3; 0 turns it off; measured by
+    /// `eval multi`: feature pairs within 2.5% of the perimeter over every rightly paired contour
+    /// of 120 glyphs and icons, clean / noisy: 0.5: 84.5 / 80.2, 3: 91.3 / 85.0, 10: 91.1 / 87.0 with fewer pairs).
+    /// Round parts (eyes, dots) then keep the turn of the whole instead of an arbitrary one.
+    pub position_prior: f64,
+}
+
+impl Default for ContourParams {
+    fn default() -> Self {
+        ContourParams {
+            pairs: PairOverride::default(),
+            placement: Placement::Follow,
+            position_prior: 3.0,
+        }
+    }
+}
+
+impl ContourParams {
+    /// Checks the parameters; the error names the field.
+    pub fn validate(&self) -> Result<(), crate::SpecError> {
+        crate::check_range("position_prior", self.position_prior, 0.0, 100.0)
+    }
 }
 
 /// What a frame contour is.
@@ -227,6 +252,29 @@ fn interior_point(shape: &Shape, j: usize, near: Point) -> Point {
     best.map_or_else(|| mean(&outline_vertices(c, 0.01)), |(_, p)| p)
 }
 
+/// The anchor among the paired entries: the paired outermost contour of largest size (any
+/// paired contour when no outermost one is paired).
+pub(crate) fn anchor_part(assignment: &Assignment, ss: &Shape, paired: &[bool]) -> Option<usize> {
+    let size = |k: usize| ss.contour(assignment.pairs[k].source.unwrap_or(0)).size();
+    let mut anchor: Option<usize> = None;
+    for k in (0..assignment.pairs.len()).filter(|&k| paired[k]) {
+        let i = assignment.pairs[k].source.unwrap_or(0);
+        let root = ss.parent(i).is_none();
+        let better = match anchor {
+            None => true,
+            Some(a) => {
+                let ai = assignment.pairs[a].source.unwrap_or(0);
+                let a_root = ss.parent(ai).is_none();
+                (root && !a_root) || (root == a_root && size(k) > size(a))
+            }
+        };
+        if better {
+            anchor = Some(k);
+        }
+    }
+    anchor
+}
+
 impl ShapeMorph {
     pub(crate) fn new(
         source: ShapeAnalysis,
@@ -266,25 +314,12 @@ impl ShapeMorph {
                 }
             });
         }
-        let paired = |k: usize| matches!(kinds[k], PartKind::Paired(_));
-        // The anchor: the paired outermost contour of largest area (open: longest).
-        let size = |k: usize| ss.contour(assignment.pairs[k].source.unwrap_or(0)).size();
-        let mut anchor: Option<usize> = None;
-        for k in (0..n).filter(|&k| paired(k)) {
-            let i = assignment.pairs[k].source.unwrap_or(0);
-            let root = ss.parent(i).is_none();
-            let better = match anchor {
-                None => true,
-                Some(a) => {
-                    let ai = assignment.pairs[a].source.unwrap_or(0);
-                    let a_root = ss.parent(ai).is_none();
-                    (root && !a_root) || (root == a_root && size(k) > size(a))
-                }
-            };
-            if better {
-                anchor = Some(k);
-            }
-        }
+        let paired_flags: Vec<bool> = kinds
+            .iter()
+            .map(|k| matches!(k, PartKind::Paired(_)))
+            .collect();
+        let paired = |k: usize| paired_flags[k];
+        let anchor = anchor_part(&assignment, ss, &paired_flags);
         // References: the nearest paired part up the parent chain, else the anchor, else the
         // whole.
         let follow = params.placement == Placement::Follow;
@@ -351,7 +386,11 @@ impl ShapeMorph {
                     .iter()
                     .map(|p| (p.x - g0.x).abs().max((p.y - g0.y).abs()))
                     .fold(0.0, f64::max);
-                let unit = if unit > 0.0 && unit.is_finite() { unit } else { 1.0 };
+                let unit = if unit > 0.0 && unit.is_finite() {
+                    unit
+                } else {
+                    1.0
+                };
                 let rest: Vec<Vec2> = frames0[k].iter().map(|p| (*p - g0) / unit).collect();
                 let norm: f64 = rest.iter().map(|v| v.hypot2()).sum();
                 let (m1, _) = motion(&rest, norm, unit, &frames1[k]);
@@ -611,10 +650,7 @@ impl ShapeMorph {
                         buf.extend_from_slice(rest);
                     } else {
                         let (zz, at) = if own {
-                            (
-                                Vec2::new(1.0 - t, 0.0),
-                                part.centre0.lerp(part.centre1, t),
-                            )
+                            (Vec2::new(1.0 - t, 0.0), part.centre0.lerp(part.centre1, t))
                         } else {
                             (z * (1.0 - t), placed)
                         };

@@ -214,4 +214,3 @@ fn clean_serde(msg: &str) -> String {
         None => msg.to_owned(),
     }
 }
-

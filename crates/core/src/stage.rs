@@ -286,6 +286,21 @@ pub trait PathInterpolator: Debug + Send + Sync {
         target: &[Point],
         closed: bool,
     ) -> Result<Box<dyn Interpolation>, Error>;
+
+    /// As [`PathInterpolator::prepare`], told the turn (radians, on any branch: `+π` and
+    /// `-π` differ) that the polygon as a whole should take from source to target, so that
+    /// the parts of a shape turn the same way round. An interpolator that rotates takes the
+    /// branch of its own rotation nearest `turn`; the default ignores it.
+    fn prepare_turning(
+        &self,
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+        turn: f64,
+    ) -> Result<Box<dyn Interpolation>, Error> {
+        let _ = turn;
+        self.prepare(source, target, closed)
+    }
 }
 
 /// A prepared interpolation: frames are cheap.

@@ -115,7 +115,11 @@ impl Frames {
             if i > 0 {
                 out.push(' ');
             }
-            out.push_str(&polygon_d(c, self.closed.get(i).copied().unwrap_or(true), precision));
+            out.push_str(&polygon_d(
+                c,
+                self.closed.get(i).copied().unwrap_or(true),
+                precision,
+            ));
         }
         out
     }

@@ -644,7 +644,10 @@ impl<'a> PointParser<'a> {
                     _ => {
                         return Err(self.err(
                             None,
-                            format!("expected `,` or `]` after the contour, found {}", self.found()),
+                            format!(
+                                "expected `,` or `]` after the contour, found {}",
+                                self.found()
+                            ),
                         ))
                     }
                 }
@@ -672,7 +675,10 @@ impl<'a> PointParser<'a> {
         if self.peek() != Some('[') {
             return Err(self.err(
                 None,
-                format!("expected a JSON array of points `[[x, y], ...]`, found {}", self.found()),
+                format!(
+                    "expected a JSON array of points `[[x, y], ...]`, found {}",
+                    self.found()
+                ),
             ));
         }
         self.pos += 1;

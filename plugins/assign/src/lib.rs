@@ -175,7 +175,11 @@ fn shape_size(st: &[Stats]) -> f64 {
     // sqrt(Σ size²), scaled by the largest so that the squares stay in range.
     let big = outer.iter().copied().fold(0.0, f64::max);
     if big > 0.0 && big.is_finite() {
-        big * outer.iter().map(|s| (s / big) * (s / big)).sum::<f64>().sqrt()
+        big * outer
+            .iter()
+            .map(|s| (s / big) * (s / big))
+            .sum::<f64>()
+            .sqrt()
     } else {
         let len = st.iter().map(|s| s.size / st.len() as f64).sum::<f64>() * st.len() as f64;
         (len / 4.0).max(f64::MIN_POSITIVE)
@@ -190,7 +194,11 @@ fn plain_transform(s: &[Stats], t: &[Stats]) -> Similarity {
         let big = st.iter().map(|x| x.size).fold(0.0, f64::max);
         let mut c = st[0].centroid;
         for x in st.iter().filter(|x| x.depth == 0 && !x.hole) {
-            let k = if big > 0.0 { (x.size / big).powi(2) } else { 1.0 };
+            let k = if big > 0.0 {
+                (x.size / big).powi(2)
+            } else {
+                1.0
+            };
             if k > 0.0 {
                 w += k;
                 c += (x.centroid - c) * (k / w);
@@ -348,7 +356,8 @@ impl Procrustes {
             }
             let mut cost = geo.clone();
             for a in 0..r {
-                let mut order: Vec<usize> = (0..c).filter(|&b| geo[a * c + b] < FORBIDDEN).collect();
+                let mut order: Vec<usize> =
+                    (0..c).filter(|&b| geo[a * c + b] < FORBIDDEN).collect();
                 order.sort_by(|&x, &y| geo[a * c + x].total_cmp(&geo[a * c + y]).then(x.cmp(&y)));
                 for (rank, &b) in order.iter().enumerate() {
                     let sc = if rank < self.candidates {

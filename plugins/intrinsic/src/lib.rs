@@ -96,6 +96,22 @@ impl PathInterpolator for Intrinsic {
             self.anchor,
         )?))
     }
+
+    fn prepare_turning(
+        &self,
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+        turn: f64,
+    ) -> Result<Box<dyn Interpolation>, Error> {
+        Ok(Box::new(IntrinsicInterpolation::with_turn(
+            source,
+            target,
+            closed,
+            self.anchor,
+            Some(turn),
+        )?))
+    }
 }
 
 /// What a frame needs of one edge, all computed once: heading `α_i(t) = a + t b`, length
@@ -292,6 +308,19 @@ impl IntrinsicInterpolation {
         closed: bool,
         anchor: Anchor,
     ) -> Result<Self, Error> {
+        IntrinsicInterpolation::with_turn(source, target, closed, anchor, None)
+    }
+
+    /// As [`IntrinsicInterpolation::new`], with the first edge's heading turning on the branch
+    /// nearest `turn` (radians) instead of the shorter arc, when given: the parts of a shape
+    /// then turn the same way round (two halves of a 180° turn could each take either way).
+    pub fn with_turn(
+        source: &[Point],
+        target: &[Point],
+        closed: bool,
+        anchor: Anchor,
+        turn: Option<f64>,
+    ) -> Result<Self, Error> {
         let min = if closed { 3 } else { 2 };
         if source.len() != target.len() || source.len() < min {
             return Err(stage_error(format!(
@@ -328,11 +357,15 @@ impl IntrinsicInterpolation {
             0
         };
 
-        // Headings: α_0 along the shorter arc, then running sums of the turning angles. Each
+        // Headings: α_0 along the shorter arc (or the branch nearest the turn asked for), then running sums of the turning angles. Each
         // running sum is snapped to the branch of the edge's own heading at t = 0 and t = 1, so
         // the prefix sums' rounding does not drift and the ends reproduce the inputs.
         let m = a.len.len();
-        let delta0 = shorter_arc(b.heading[0] - a.heading[0]);
+        let raw0 = b.heading[0] - a.heading[0];
+        let delta0 = match turn {
+            Some(t) if t.is_finite() => unwrap_near(raw0, t),
+            _ => shorter_arc(raw0),
+        };
         let (mut sum_a, mut sum_b) = (a.heading[0], a.heading[0] + delta0);
         let longest = a.len.iter().chain(&b.len).copied().fold(0.0, f64::max);
         let max_change = (0..m)
