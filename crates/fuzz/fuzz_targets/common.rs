@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use shapemorph::kurbo::Point;
-use shapemorph::{fixtures, Contour, Pipeline};
+use shapemorph::{fixtures, Contour, Pipeline, Shape};
 
 pub const MAX_INPUT: usize = 64 * 1024;
 pub const MAX_SEGMENTS: usize = 2_000;
@@ -62,5 +62,61 @@ pub fn morph_checked(pipeline: &Pipeline, c: &Contour) {
         );
         let again = pipeline.morph(a, b).expect("the same morph succeeded once");
         assert_eq!(again.frame(0.5), half, "not deterministic");
+    }
+}
+
+/// At most this many contours in a fuzzed shape (the assigner's work grows with their product).
+pub const MAX_CONTOURS: usize = 24;
+
+/// A fixed shape of several contours: a "B" (an outline and two holes) beside an open stroke.
+pub fn partner_shape() -> Shape {
+    let mut contours: Vec<Contour> = fixtures::letter_b()
+        .iter()
+        .map(|p| Contour::polygon(p).expect("fixture"))
+        .collect();
+    contours.push(partner(false));
+    Shape::from_contours(contours).expect("fixture")
+}
+
+/// Morphs `s` with the fixed shape both ways under `pipeline`; on success every frame has the
+/// same contours with the same vertex counts, all finite, contour by contour equal to the
+/// inputs' at `t = 0` and `t = 1` where paired, and the same morph twice gives the same frame.
+pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
+    if s.len() > MAX_CONTOURS
+        || s.contours().iter().map(|c| c.segments().len()).sum::<usize>() > MAX_SEGMENTS
+    {
+        return;
+    }
+    let Ok(a) = pipeline.analyze_shape(s) else {
+        return;
+    };
+    if a.contours().iter().any(|c| c.features.len() > MAX_FEATURES) {
+        return;
+    }
+    let other = partner_shape();
+    for (x, y) in [(s, &other), (&other, s)] {
+        let Ok(m) = pipeline.morph_shapes(x, y) else {
+            continue;
+        };
+        let counts = m.vertex_counts();
+        assert_eq!(counts.len(), m.contour_count());
+        for t in [0.0, 0.37, 0.5, 1.0] {
+            let f = m.frame(t);
+            let got: Vec<usize> = f.iter().map(Vec::len).collect();
+            assert_eq!(got, counts, "vertex counts change at t = {t}");
+            assert!(
+                f.iter().flatten().all(|p| p.x.is_finite() && p.y.is_finite()),
+                "frame({t}) has a non-finite point"
+            );
+        }
+        let (f0, f1) = (m.frame(0.0), m.frame(1.0));
+        for k in 0..m.contour_count() {
+            if let Some(pm) = m.morph(k) {
+                assert_eq!(f0[k], pm.correspondence().source, "frame(0) contour {k}");
+                assert_eq!(f1[k], pm.correspondence().target, "frame(1) contour {k}");
+            }
+        }
+        let again = pipeline.morph_shapes(x, y).expect("the same morph succeeded once");
+        assert_eq!(again.frame(0.5), m.frame(0.5), "not deterministic");
     }
 }

@@ -1,5 +1,6 @@
 //! Specs: TOML or JSON text through `Pipeline::from_toml` / `from_json`; a spec that parses
-//! round-trips through its own TOML and JSON and drives a small morph.
+//! round-trips through its own TOML and JSON and drives a small morph of two contours and one
+//! of two shapes of several contours (its assigner and `[contours]` section).
 //!
 //! First byte: bit 0 = JSON (else TOML).
 #![no_main]
@@ -43,4 +44,13 @@ fuzz_target!(|data: &[u8]| {
     }
     let a = Contour::polygon(&fixtures::l_shape()).expect("fixture");
     common::morph_checked(&p, &a);
+    // The spec's assigner and contour section on a shape of several contours.
+    let face = shapemorph::Shape::from_contours(
+        fixtures::face()
+            .iter()
+            .map(|q| Contour::polygon(q).expect("fixture"))
+            .collect(),
+    )
+    .expect("fixture");
+    common::shape_morph_checked(&p, &face);
 });

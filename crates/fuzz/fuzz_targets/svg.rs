@@ -1,5 +1,6 @@
-//! SVG bytes through `shapemorph_svg::read_shape` (sniffed: SVG or point list) and the
-//! default pipeline.
+//! SVG bytes through `shapemorph_svg::read_svg`: every subpath as a shape against a fixed
+//! shape of several contours, and the largest outline as a contour against a fixed contour,
+//! both through the default pipeline.
 #![no_main]
 
 mod common;
@@ -14,8 +15,16 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let _ = shape.left_out_note();
+    let _ = shape.dropped_note();
+    let pipeline = shapemorph::default_pipeline();
+    match shape.shape() {
+        Ok(s) => common::shape_morph_checked(&pipeline, &s),
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
     let Ok(c) = shape.contour() else {
         return;
     };
-    common::morph_checked(&shapemorph::default_pipeline(), &c);
+    common::morph_checked(&pipeline, &c);
 });
