@@ -357,7 +357,15 @@ fn frames_are_deterministic_and_allocation_free_in_shape() {
     m1.frame_into(0.6, &mut out);
     assert_eq!(caps, out.iter().map(Vec::capacity).collect::<Vec<_>>());
     assert_eq!(out, m2.frame(0.6));
+    // The frame as a path: one closed subpath per contour, through the frame's points.
     let path = m1.frame_path(0.6);
-    assert_eq!(path.segments().count() > 0, true);
-    let _ = path.bounding_box();
+    let moves = path
+        .elements()
+        .iter()
+        .filter(|e| matches!(e, shapemorph::kurbo::PathEl::MoveTo(_)))
+        .count();
+    assert_eq!(moves, m1.contour_count());
+    let n: usize = out.iter().map(Vec::len).sum();
+    assert_eq!(path.segments().count(), n);
+    assert!(path.bounding_box().area() > 0.0);
 }

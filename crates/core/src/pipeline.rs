@@ -319,13 +319,7 @@ impl Pipeline {
         &self,
         source: &ShapeAnalysis,
         target: &ShapeAnalysis,
-    ) -> Result<
-        (
-            Assignment,
-            std::collections::BTreeMap<(usize, usize), Matching>,
-        ),
-        Error,
-    > {
+    ) -> Result<(Assignment, Matchings), Error> {
         self.contours.pairs.check(source.len(), target.len())?;
         for &(i, j) in self.contours.pairs.entries() {
             if let (Some(i), Some(j)) = (i, j) {
@@ -386,7 +380,7 @@ impl Pipeline {
             (closed > 0, closed < s.len())
         };
         let ((a_closed, a_open), (b_closed, b_open)) = (kinds(&a), kinds(&b));
-        if !(a_closed && b_closed) && !(a_open && b_open) {
+        if !((a_closed && b_closed) || (a_open && b_open)) {
             same_kind(a_closed, b_closed)?;
         }
         let (assignment, mut matchings) = self.assign_keeping(&a, &b)?;
@@ -501,6 +495,9 @@ impl Pipeline {
         self.match_tables(source, target, &add)
     }
 }
+
+/// The matchings an assigner computed, by `(source contour, target contour)`.
+type Matchings = std::collections::BTreeMap<(usize, usize), Matching>;
 
 /// `h + 2πk` nearest `near`.
 fn unwrap_near(h: f64, near: f64) -> f64 {

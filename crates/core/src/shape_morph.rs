@@ -190,7 +190,7 @@ fn polar_lerp(a: Vec2, b: Vec2, t: f64) -> Vec2 {
 /// of least squares and the scale that matches the spreads.
 fn motion(rest: &[Vec2], rest_norm: f64, unit: f64, points: &[Point]) -> (Vec2, Point) {
     let g = mean(points);
-    if rest.len() != points.len() || rest_norm <= 0.0 || !(unit > 0.0) {
+    if rest.len() != points.len() || rest_norm <= 0.0 || unit.is_nan() || unit <= 0.0 {
         return (Vec2::new(1.0, 0.0), g);
     }
     let (mut re, mut im, mut qq) = (0.0, 0.0, 0.0);
