@@ -80,16 +80,21 @@ pub fn default_pipeline() -> Pipeline {
 }
 
 /// flubber's method as a pipeline: every sample a feature, centred positions, the best cyclic
-/// offset, linear blending.
+/// offset, linear blending; for shapes of several contours, contour `k` with contour `k`
+/// (`interpolateAll`), each contour placed by its own blend, no priors.
 #[must_use]
 pub fn flubber_pipeline() -> Pipeline {
-    Pipeline::new(
+    let mut p = Pipeline::new(
         baseline::EverySample::default(),
         baseline::Position::default(),
         baseline::CyclicOffset::default(),
         linear::Linear::default(),
         assign::Index::default(),
-    )
+    );
+    p.contours.placement = Placement::Independent;
+    p.contours.position_prior = 0.0;
+    p.contours.anchor_prior = 0.0;
+    p
 }
 
 /// Morphs `source` into `target` with the default pipeline.

@@ -58,7 +58,8 @@ fn a_spec_names_only_what_it_changes() {
     assert_ne!(p.to_json().unwrap(), d);
     // The flubber baseline from a spec.
     let flubber = "[detector]\ntype = \"every-sample\"\n[descriptor]\ntype = \"position\"\n\
-                   [matcher]\ntype = \"cyclic-offset\"\n[interpolator]\ntype = \"linear\"\n[assigner]\ntype = \"index\"\n";
+                   [matcher]\ntype = \"cyclic-offset\"\n[interpolator]\ntype = \"linear\"\n[assigner]\ntype = \"index\"\n\
+                   [contours]\nplacement = \"independent\"\nposition_prior = 0.0\nanchor_prior = 0.0\n";
     let p = Pipeline::from_toml(flubber).unwrap();
     assert_eq!(
         p.to_toml().unwrap(),

@@ -37,4 +37,5 @@ pub fn spiky_polygon(n: usize, tips: usize) -> Vec<Point> {
 pub mod centroid;
 pub mod geometry;
 pub mod multi;
+pub mod multi_strips;
 pub mod plot;

@@ -15,8 +15,8 @@ use crate::shape::Shape;
 use crate::shape_morph::{anchor_part, ContourParams, Placement, ShapeMorph};
 use crate::similarity::Similarity;
 use crate::stage::{
-    Alignment, CostTables, Descriptor, Feature, FeatureDetector, MatchProblem, Matcher, Matching,
-    PathInterpolator,
+    Alignment, CostTables, Descriptor, Feature, FeatureDetector, FeatureKind, MatchProblem,
+    Matcher, Matching, PathInterpolator,
 };
 
 /// Type tag of the default feature detector (IPAN99, paper §2).
@@ -337,7 +337,14 @@ impl Pipeline {
                 }
             }
         }
-        let matcher = |a: &Analysis, b: &Analysis| self.match_analyses(a, b);
+        let multi = source.len() > 1 || target.len() > 1;
+        let matcher = |a: &Analysis, b: &Analysis| {
+            if multi {
+                self.match_least_turn(a, b)
+            } else {
+                self.match_analyses(a, b)
+            }
+        };
         let problem = AssignProblem::new(source, target, &self.contours.pairs, &matcher);
         let mut assignment = self.assigner.assign(&problem)?;
         check_assignment(&mut assignment, &problem, stage_tag(&*self.assigner))?;
@@ -426,9 +433,11 @@ impl Pipeline {
             let prior = self.contours.position_prior;
             let m = if multi && Some(k) != anchor && prior > 0.0 {
                 self.match_with_prior(a.contour(i), b.contour(j), &frame, prior)?
+                    .0
             } else {
                 match matchings.remove(&(i, j)) {
                     Some(m) => m,
+                    None if multi => self.match_least_turn(a.contour(i), b.contour(j))?,
                     None => self.match_analyses(a.contour(i), b.contour(j))?,
                 }
             };
@@ -465,34 +474,115 @@ impl Pipeline {
 
     /// The matching of two contours with `weight` times the distance of every feature pair
     /// in the common frame `frame` (source mapped onto target, per target perimeter, over the
-    /// larger feature count) added to its similarity cost.
+    /// larger feature count) added to its similarity cost (a quarter of that for two
+    /// corners), and the sum of the prior over the pairs it chose.
     fn match_with_prior(
         &self,
         source: &Analysis,
         target: &Analysis,
         frame: &Similarity,
         weight: f64,
-    ) -> Result<Matching, Error> {
+    ) -> Result<(Matching, f64), Error> {
+        let prior = Prior::new(source, target, frame, weight);
+        let add = |t: &mut CostTables, reversed: bool| {
+            let n = prior.tp.len();
+            let cols = t.similarity.cols;
+            for r in 0..prior.sp.len() {
+                for c in 0..cols {
+                    let j = if reversed { n - 1 - c } else { c };
+                    t.similarity.data[r * cols + c] += prior.cost(r, j);
+                }
+            }
+        };
+        let m = self.match_tables(source, target, &add)?;
+        let sum = m.pairs.iter().map(|p| prior.cost(p.source, p.target)).sum();
+        Ok((m, sum))
+    }
+
+    /// The pipeline's matching of two contours of shapes: where another alignment that
+    /// turns less (in the frame of the two contours' box centres and sizes, without
+    /// rotation) costs at most [`TURN_TIE`] more by the descriptors alone, that one. An
+    /// outline its descriptors cannot orient (an O, a ring) then turns the least; any other
+    /// keeps the paper's rotation-free match. Off when `contours.anchor_prior` is 0.
+    fn match_least_turn(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
+        let m0 = self.match_analyses(source, target)?;
+        let w = self.contours.anchor_prior;
+        let (ca, cb) = (&source.contour, &target.contour);
+        let (ba, bb) = (
+            kurbo::Shape::bounding_box(&ca.to_bezpath()),
+            kurbo::Shape::bounding_box(&cb.to_bezpath()),
+        );
+        let scale = cb.size() / ca.size();
+        let plain = Similarity {
+            scale,
+            rotation: 0.0,
+            translation: bb.center().to_vec2() - ba.center().to_vec2() * scale,
+        };
+        if w <= 0.0 || !plain.is_finite() {
+            return Ok(m0);
+        }
+        let (m1, prior) = self.match_with_prior(source, target, &plain, w)?;
+        let own = m1.cost - prior;
+        Ok(if own <= m0.cost * (1.0 + TURN_TIE) + 1e-12 {
+            m1
+        } else {
+            m0
+        })
+    }
+}
+
+/// How much more (relative) than the best match by the descriptors a match that turns less
+/// may cost and still be taken (see `Pipeline::match_least_turn`). Measured by `eval multi`
+/// and `eval strips-multi`: 0.02 keeps 91.9% of feature pairs within 2.5% on rotated copies
+/// and stops 0 -> 8 turning, 0.1 keeps 91.1% and stops keyhole -> ring turning too; rotation
+/// morphs keep every hole inside with either.
+const TURN_TIE: f64 = 0.1;
+
+/// The position prior of a contour pair's feature pairs (see `ContourParams::position_prior`).
+struct Prior {
+    sp: Vec<kurbo::Point>,
+    tp: Vec<kurbo::Point>,
+    sv: Vec<bool>,
+    tv: Vec<bool>,
+    per: f64,
+    scale: f64,
+}
+
+impl Prior {
+    fn new(source: &Analysis, target: &Analysis, frame: &Similarity, weight: f64) -> Prior {
         let sp: Vec<kurbo::Point> = (0..source.features.len())
             .map(|k| frame.apply(source.feature_point(k).point))
             .collect();
         let tp: Vec<kurbo::Point> = target.feature_points().iter().map(|f| f.point).collect();
-        let per = target.contour.perimeter();
-        let scale = weight / (sp.len().max(tp.len()).max(1) as f64);
-        let add = |t: &mut crate::stage::CostTables, reversed: bool| {
-            let n = tp.len();
-            let cols = t.similarity.cols;
-            for (r, p) in sp.iter().enumerate() {
-                for c in 0..cols {
-                    let q = tp[if reversed { n - 1 - c } else { c }];
-                    let d = ((*p - q).hypot() / per).min(1.0);
-                    if d.is_finite() {
-                        t.similarity.data[r * cols + c] += scale * d;
-                    }
-                }
-            }
+        let virt = |a: &Analysis| -> Vec<bool> {
+            a.features
+                .iter()
+                .map(|f| f.kind == FeatureKind::Virtual)
+                .collect()
         };
-        self.match_tables(source, target, &add)
+        let scale = weight / (sp.len().max(tp.len()).max(1) as f64);
+        Prior {
+            sv: virt(source),
+            tv: virt(target),
+            per: target.contour.perimeter(),
+            scale,
+            sp,
+            tp,
+        }
+    }
+
+    /// The prior of source feature `r` with target feature `j` (in the target's order).
+    /// Corners pair mostly by their shape (a quarter of the weight): the prior decides where
+    /// a virtual feature (on a smooth arc, where the descriptors cannot tell one place from
+    /// another) takes part, and between the corners of a symmetric part.
+    fn cost(&self, r: usize, j: usize) -> f64 {
+        let w = if self.sv[r] || self.tv[j] { 1.0 } else { 0.25 };
+        let d = ((self.sp[r] - self.tp[j]).hypot() / self.per).min(1.0);
+        if d.is_finite() {
+            w * self.scale * d
+        } else {
+            0.0
+        }
     }
 }
 

@@ -63,11 +63,21 @@ pub struct ContourParams {
     /// Weight of the position prior with which every contour pair but the anchor is matched
     /// in a shape of several contours: each feature pair's distance in the common frame (the
     /// reference pair's fitted similarity), per target perimeter and capped at 1, over the
-    /// larger feature count, added to its similarity cost (default 3; 0 turns it off; measured by
+    /// larger feature count, added to its similarity cost where one of the two is a virtual
+    /// feature (corner pairs keep their own cost) (default 3; 0 turns it off; measured by
     /// `eval multi`: feature pairs within 2.5% of the perimeter over every rightly paired contour
     /// of 120 glyphs and icons, clean / noisy: 0.5: 84.5 / 80.2, 3: 91.3 / 85.0, 10: 91.1 / 87.0 with fewer pairs).
     /// Round parts (eyes, dots) then keep the turn of the whole instead of an arbitrary one.
     pub position_prior: f64,
+    /// Weight of the same prior for the anchor (the main outline) in the frame of no turn
+    /// (the two outlines' box centres and sizes), in a shape of several contours: an outline
+    /// that its descriptors cannot orient (an O, a ring, a rounded plate) then turns less.
+    /// Default 0: the anchor keeps the paper's rotation-free matching. Measured by `eval
+    /// multi` (rotated copies of 120 glyphs and icons): 0.05 takes the main outlines' feature
+    /// pairs within 2.5% from 96.4% to 91.2% and the 180° rotation morphs' frames with holes
+    /// inside from 100% to 97.3%; it stops the keyhole -> ring and 0 -> 8 examples turning
+    /// (`eval strips-multi`).
+    pub anchor_prior: f64,
 }
 
 impl Default for ContourParams {
@@ -76,6 +86,7 @@ impl Default for ContourParams {
             pairs: PairOverride::default(),
             placement: Placement::Follow,
             position_prior: 3.0,
+            anchor_prior: 0.5,
         }
     }
 }
@@ -83,7 +94,8 @@ impl Default for ContourParams {
 impl ContourParams {
     /// Checks the parameters; the error names the field.
     pub fn validate(&self) -> Result<(), crate::SpecError> {
-        crate::check_range("position_prior", self.position_prior, 0.0, 100.0)
+        crate::check_range("position_prior", self.position_prior, 0.0, 100.0)?;
+        crate::check_range("anchor_prior", self.anchor_prior, 0.0, 100.0)
     }
 }
 

@@ -43,8 +43,10 @@ shapemorph_core::register_stage!(
 /// size of the target parent (the whole target shape for outermost contours), `cost_ij` the
 /// pipeline's matching cost of the two contours with `m_i` and `n_j` features, and `nesting`
 /// equal to `nesting_cost` when the two contours' parents are not paired with each other. A
-/// contour left alone costs `unpaired_cost`. Every candidate transform (one per pair of the
-/// `anchors` largest outermost contours of each side) is tried; the least total cost wins.
+/// contour left alone costs `unpaired_cost`. Every candidate transform is tried and the least
+/// total cost wins: one per pair of the `anchors` largest outermost contours of each side
+/// (fitted to their matched features), and one per two such pairs (the similarity taking the
+/// two source centroids onto the two target centroids).
 ///
 /// ```
 /// use shapemorph_assign::Procrustes;
@@ -457,6 +459,29 @@ impl ContourAssigner for Procrustes {
                 if s[i].closed == t[j].closed {
                     if let Some(tr) = anchor_transform(problem, i, j) {
                         transforms.push(tr);
+                    }
+                }
+            }
+        }
+        // Two parts on each side: the similarity that takes one part's centroid onto one
+        // partner's and another's onto another's (exact for a rotated copy, and the only
+        // reliable estimate when the parts are round, as the dots of a colon are).
+        let (rs, rt) = (
+            largest_roots(&s, self.anchors),
+            largest_roots(&t, self.anchors),
+        );
+        for (x, &a) in rs.iter().enumerate() {
+            for &a2 in &rs[x + 1..] {
+                for &b in &rt {
+                    for &b2 in &rt {
+                        if b == b2 || s[a].closed != t[b].closed || s[a2].closed != t[b2].closed {
+                            continue;
+                        }
+                        let src = [s[a].centroid, s[a2].centroid];
+                        let tgt = [t[b].centroid, t[b2].centroid];
+                        if let Some(tr) = Similarity::fit(&src, &tgt) {
+                            transforms.push(tr);
+                        }
                     }
                 }
             }

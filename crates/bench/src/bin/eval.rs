@@ -4,6 +4,7 @@
 //! cargo run --release -p shapemorph-bench --bin eval -- all --datasets PATH [--out DIR] [--quick]
 //! cargo run --release -p shapemorph-bench --bin eval -- accuracy|timing|throughput|quality|strips ...
 //! cargo run --release -p shapemorph-bench --bin eval -- multi --datasets PATH [--fonts DIR]
+//! cargo run --release -p shapemorph-bench --bin eval -- strips-multi [--examples DIR]
 //! ```
 //!
 //! `PATH` is the folder that holds `mpeg7/` and `kimia99/` (SVG polygons), and `icons/` for
@@ -29,15 +30,17 @@ struct Args {
     command: String,
     datasets: Option<PathBuf>,
     fonts: Option<PathBuf>,
+    examples: Option<PathBuf>,
     out: PathBuf,
     quick: bool,
 }
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|limits|multi> [--datasets PATH] [--fonts DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
-         DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation)"
+         DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
+         --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
     );
     std::process::exit(2);
 }
@@ -49,6 +52,7 @@ fn parse_args() -> Args {
         command,
         datasets: None,
         fonts: None,
+        examples: None,
         out: PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/results")),
         quick: false,
     };
@@ -56,6 +60,7 @@ fn parse_args() -> Args {
         match x.as_str() {
             "--datasets" => a.datasets = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
             "--fonts" => a.fonts = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
+            "--examples" => a.examples = Some(PathBuf::from(it.next().unwrap_or_else(|| usage()))),
             "--out" => a.out = PathBuf::from(it.next().unwrap_or_else(|| usage())),
             "--quick" => a.quick = true,
             _ => usage(),
@@ -76,6 +81,7 @@ fn main() {
         "throughput" => throughput(&args),
         "quality" => quality(&args),
         "strips" => strips(&args),
+        "strips-multi" => strips_multi(&args),
         "limits" => limits(&args),
         "multi" => multi(&args),
         "all" => accuracy(&args)
@@ -83,6 +89,7 @@ fn main() {
             .and_then(|_| throughput(&args))
             .and_then(|_| quality(&args))
             .and_then(|_| strips(&args))
+            .and_then(|_| strips_multi(&args))
             .and_then(|_| limits(&args))
             .and_then(|_| multi(&args)),
         _ => usage(),
@@ -952,4 +959,20 @@ fn multi(args: &Args) -> Res<()> {
     let md = shapemorph_bench::multi::run(&fonts, &d.join("icons"), &command)?;
     println!("{md}");
     write(args, "multi-contour.md", &md)
+}
+
+// ---------------------------------------------------------------------------------------
+// 8. Frame strips of shapes of several contours (module `shapemorph_bench::multi_strips`).
+
+fn strips_multi(args: &Args) -> Res<()> {
+    let dir = args
+        .examples
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/shapes"));
+    let (svg, log) =
+        shapemorph_bench::multi_strips::strips_svg(&dir, &shapemorph_bench::multi_strips::PAIRS)?;
+    for line in log {
+        eprintln!("strips-multi: {line}");
+    }
+    write(args, "multi-strips.svg", &svg)
 }
