@@ -475,7 +475,8 @@ impl Pipeline {
     /// The matching of two contours with `weight` times the distance of every feature pair
     /// in the common frame `frame` (source mapped onto target, per target perimeter, over the
     /// larger feature count) added to its similarity cost (a quarter of that for two
-    /// corners), and the sum of the prior over the pairs it chose.
+    /// corners), and the sum of the prior over the pairs it chose. The matching reports the
+    /// descriptors' own costs (the prior taken out of every pair and of the total).
     fn match_with_prior(
         &self,
         source: &Analysis,
@@ -494,8 +495,15 @@ impl Pipeline {
                 }
             }
         };
-        let m = self.match_tables(source, target, &add)?;
-        let sum = m.pairs.iter().map(|p| prior.cost(p.source, p.target)).sum();
+        let mut m = self.match_tables(source, target, &add)?;
+        // Report the descriptors' own costs: the prior chose the pairs, it is no `SimCost`.
+        let mut sum = 0.0;
+        for p in &mut m.pairs {
+            let c = prior.cost(p.source, p.target);
+            sum += c;
+            p.cost = (p.cost - c).max(0.0);
+        }
+        m.cost = (m.cost - sum).max(0.0);
         Ok((m, sum))
     }
 
@@ -521,9 +529,8 @@ impl Pipeline {
         if w <= 0.0 || !plain.is_finite() {
             return Ok(m0);
         }
-        let (m1, prior) = self.match_with_prior(source, target, &plain, w)?;
-        let own = m1.cost - prior;
-        Ok(if own <= m0.cost * (1.0 + TURN_TIE) + 1e-12 {
+        let (m1, _) = self.match_with_prior(source, target, &plain, w)?;
+        Ok(if m1.cost <= m0.cost * (1.0 + TURN_TIE) + 1e-12 {
             m1
         } else {
             m0

@@ -45,8 +45,9 @@ shapemorph_core::register_stage!(
 /// equal to `nesting_cost` when the two contours' parents are not paired with each other. A
 /// contour left alone costs `unpaired_cost`. Every candidate transform is tried and the least
 /// total cost wins: one per pair of the `anchors` largest outermost contours of each side
-/// (fitted to their matched features), and one per two such pairs (the similarity taking the
-/// two source centroids onto the two target centroids).
+/// (fitted to their matched features), and one per two pairs of the `anchors` largest
+/// contours of any depth, alike in kind (the similarity taking the two source centroids onto
+/// the two target centroids).
 ///
 /// ```
 /// use shapemorph_assign::Procrustes;
@@ -237,6 +238,14 @@ fn anchor_transform(problem: &AssignProblem<'_>, i: usize, j: usize) -> Option<S
         .map(|p| b.feature_point(p.target).point)
         .collect();
     Similarity::fit(&src, &tgt)
+}
+
+/// Indices of the `k` largest contours of any depth (ties: the earlier), largest first.
+fn largest(st: &[Stats], k: usize) -> Vec<usize> {
+    let mut v: Vec<usize> = (0..st.len()).collect();
+    v.sort_by(|&a, &b| st[b].size.total_cmp(&st[a].size).then(a.cmp(&b)));
+    v.truncate(k);
+    v
 }
 
 /// Indices of the `k` largest outermost contours (ties: the earlier), largest first.
@@ -463,18 +472,17 @@ impl ContourAssigner for Procrustes {
                 }
             }
         }
-        // Two parts on each side: the similarity that takes one part's centroid onto one
-        // partner's and another's onto another's (exact for a rotated copy, and the only
-        // reliable estimate when the parts are round, as the dots of a colon are).
-        let (rs, rt) = (
-            largest_roots(&s, self.anchors),
-            largest_roots(&t, self.anchors),
-        );
+        // Two contours on each side (of the largest, holes too): the similarity that takes
+        // one contour's centroid onto one partner's and another's onto another's (exact for
+        // a rotated copy, and the only reliable estimate when the parts are round, as the
+        // dots of a colon or the outline of a face are).
+        let (rs, rt) = (largest(&s, self.anchors), largest(&t, self.anchors));
+        let like = |i: usize, j: usize| s[i].closed == t[j].closed && s[i].hole == t[j].hole;
         for (x, &a) in rs.iter().enumerate() {
             for &a2 in &rs[x + 1..] {
                 for &b in &rt {
                     for &b2 in &rt {
-                        if b == b2 || s[a].closed != t[b].closed || s[a2].closed != t[b2].closed {
+                        if b == b2 || !like(a, b) || !like(a2, b2) {
                             continue;
                         }
                         let src = [s[a].centroid, s[a2].centroid];
