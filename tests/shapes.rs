@@ -342,6 +342,16 @@ fn open_and_closed_contours_pair_only_with_their_kind() {
     assert_eq!(morph.assignment().target_of(1), Some(0));
     let f = morph.frame(0.5);
     assert!(f.iter().flatten().all(|q| q.is_finite()));
+    // A fixed pair of a closed and an open contour is refused, naming both.
+    let mut pipe = shapemorph::default_pipeline();
+    pipe.contours.pairs = "0=0".parse().unwrap();
+    let e = pipe.morph_shapes(&a, &b).unwrap_err();
+    assert!(matches!(e, Error::Incompatible(_)), "{e}");
+    assert!(
+        e.to_string()
+            .contains("the fixed pair 0=0 joins a closed source contour to an open target contour"),
+        "{e}"
+    );
 }
 
 #[test]

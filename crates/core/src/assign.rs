@@ -42,6 +42,23 @@ impl ContourPair {
 /// An assigner's answer: every source and every target contour named exactly once, and the
 /// similarity transform that brings the source shape onto the target's place, size and
 /// rotation (used to place the contours that have no partner).
+///
+/// ```
+/// use shapemorph_core::{Assignment, ContourPair, Similarity};
+/// let mut a = Assignment {
+///     pairs: vec![
+///         ContourPair { source: None, target: Some(0), cost: 1.0 },
+///         ContourPair { source: Some(1), target: Some(1), cost: 0.25 },
+///         ContourPair { source: Some(0), target: None, cost: 1.0 },
+///     ],
+///     transform: Similarity::IDENTITY,
+/// };
+/// a.sort(); // frame order: by source, then the appearing targets
+/// assert_eq!(a.pairs[0].source, Some(0));
+/// assert_eq!(a.target_of(1), Some(1));
+/// assert_eq!(a.source_of(0), None);
+/// assert_eq!(a.cost(), 2.25);
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Assignment {
     /// The entries. The pipeline puts them in frame order: entries with a source contour by
@@ -347,6 +364,48 @@ impl<'a> AssignProblem<'a> {
 /// An assigner names every source and every target contour exactly once (paired, or alone),
 /// pairs only closed with closed and open with open, honours [`AssignProblem::fixed`], and
 /// gives finite costs of 0 or more; the pipeline checks all of that.
+///
+/// A custom assigner is one impl (its crate depends on `serde` and `typetag`); a spec then
+/// names it by its tag under `[assigner]`:
+///
+/// ```
+/// use serde::{Deserialize, Serialize};
+/// use shapemorph_core::{AssignProblem, Assignment, ContourAssigner, ContourPair, Error, Similarity};
+///
+/// /// Pairs the `k`-th source contour with the `k`-th target contour from the end.
+/// #[derive(Debug, Default, Serialize, Deserialize)]
+/// #[serde(deny_unknown_fields)]
+/// struct Reversed {}
+///
+/// #[typetag::serde(name = "mycrate/reversed")]
+/// impl ContourAssigner for Reversed {
+///     fn assign(&self, problem: &AssignProblem<'_>) -> Result<Assignment, Error> {
+///         let (m, n) = (problem.source().len(), problem.target().len());
+///         let mut pairs = Vec::new();
+///         for i in 0..m.max(n) {
+///             let (s, t) = ((i < m).then_some(i), (i < n).then(|| n - 1 - i));
+///             match (s, t) {
+///                 (Some(i), Some(j)) if problem.allowed(i, j) => pairs.push(ContourPair {
+///                     source: Some(i), target: Some(j), cost: 0.0,
+///                 }),
+///                 _ => {
+///                     // Kinds differ or one side is done: each alone.
+///                     for (source, target) in [(s, None), (None, t)] {
+///                         if source.is_some() || target.is_some() {
+///                             pairs.push(ContourPair { source, target, cost: 0.0 });
+///                         }
+///                     }
+///                 }
+///             }
+///         }
+///         Ok(Assignment { pairs, transform: Similarity::IDENTITY })
+///     }
+/// }
+///
+/// let a: Box<dyn ContourAssigner> = serde_json::from_str(r#"{"type": "mycrate/reversed"}"#)?;
+/// assert_eq!(shapemorph_core::stage_tag(&*a), "mycrate/reversed");
+/// # Ok::<(), serde_json::Error>(())
+/// ```
 #[typetag::serde(tag = "type")]
 pub trait ContourAssigner: Debug + Send + Sync {
     /// Checks the parameters; the error names the field (without the section).

@@ -453,7 +453,8 @@ fn check_point(index: usize, p: Point) -> Result<(), ContourError> {
     Ok(())
 }
 
-fn el_points(el: &PathEl) -> Vec<Point> {
+/// The points of a path element (none for `ClosePath`).
+pub(crate) fn el_points(el: &PathEl) -> Vec<Point> {
     match *el {
         PathEl::MoveTo(p) | PathEl::LineTo(p) => vec![p],
         PathEl::QuadTo(a, b) => vec![a, b],

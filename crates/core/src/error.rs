@@ -80,6 +80,21 @@ pub enum ContourError {
 }
 
 /// Why a shape was rejected: it has no contour, or one of its contours is not valid.
+///
+/// ```
+/// use shapemorph_core::{Shape, ShapeError, ContourError, kurbo::BezPath};
+/// let mut p = BezPath::new();
+/// p.move_to((0.0, 0.0));
+/// p.line_to((1.0, 0.0));
+/// p.line_to((0.0, 1.0));
+/// p.close_path();
+/// p.move_to((5.0, 5.0));
+/// p.line_to((5.0, 5.0)); // a point: no contour
+/// let e = Shape::from_bezpath(&p).unwrap_err();
+/// assert!(matches!(e, ShapeError::Contour { index: 1, error: ContourError::TooFewPoints { .. } }), "{e}");
+/// assert_eq!(e.to_string(), "contour 1: an open contour needs at least 2 distinct points, found 1");
+/// assert!(std::error::Error::source(&e).is_some());
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum ShapeError {
@@ -162,8 +177,8 @@ impl fmt::Display for ContourError {
                 closed,
             } => write!(
                 f,
-                "a {} contour needs at least {needed} distinct points, found {found}",
-                if *closed { "closed" } else { "open" }
+                "{} contour needs at least {needed} distinct points, found {found}",
+                if *closed { "a closed" } else { "an open" }
             ),
             ContourError::ZeroLength => write!(f, "the contour has zero length"),
             ContourError::MultipleSubpaths { count } => write!(

@@ -328,9 +328,9 @@ impl Pipeline {
                     target.shape().contour(j).is_closed(),
                 );
                 if a != b {
-                    let word = |c: bool| if c { "closed" } else { "open" };
+                    let word = |c: bool| if c { "a closed" } else { "an open" };
                     return Err(Error::Incompatible(format!(
-                        "the fixed pair {i}={j} joins a {} source contour to an {} target contour; both must be closed or both open",
+                        "the fixed pair {i}={j} joins {} source contour to {} target contour; both must be closed or both open",
                         word(a),
                         word(b)
                     )));

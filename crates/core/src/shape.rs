@@ -6,7 +6,7 @@ use std::fmt;
 use kurbo::{BezPath, PathEl, Point, Rect, Shape as _};
 use serde::{Deserialize, Serialize};
 
-use crate::contour::Contour;
+use crate::contour::{el_points, Contour};
 use crate::error::{ContourError, ShapeError};
 
 /// How a shape of several contours says what is inside (SVG's `fill-rule`).
@@ -359,15 +359,6 @@ pub(crate) fn split_subpaths(path: &BezPath) -> Result<Vec<BezPath>, ShapeError>
         return Err(ShapeError::Empty);
     }
     Ok(out)
-}
-
-fn el_points(el: &PathEl) -> Vec<Point> {
-    match *el {
-        PathEl::MoveTo(p) | PathEl::LineTo(p) => vec![p],
-        PathEl::QuadTo(a, b) => vec![a, b],
-        PathEl::CurveTo(a, b, c) => vec![a, b, c],
-        PathEl::ClosePath => vec![],
-    }
 }
 
 /// The parent of every contour: the closed contour of least area that encloses it.

@@ -32,6 +32,14 @@ use crate::shape::{FillRule, Shape};
 use crate::similarity::mean;
 
 /// How the parts of a shape are placed relative to each other.
+///
+/// ```
+/// use shapemorph_core::Placement;
+/// assert_eq!(Placement::default(), Placement::Follow);
+/// let p: Placement = serde_json::from_str("\"independent\"")?;
+/// assert_eq!(p, Placement::Independent);
+/// # Ok::<(), serde_json::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Placement {
