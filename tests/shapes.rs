@@ -379,3 +379,33 @@ fn frames_are_deterministic_and_allocation_free_in_shape() {
     assert_eq!(path.segments().count(), n);
     assert!(path.bounding_box().area() > 0.0);
 }
+
+/// A grid of round parts whose sizes vary independently on the two sides (no largest part is
+/// the image of a largest one): every part pairs with the one in its place.
+#[test]
+fn a_grid_of_parts_pairs_by_place() {
+    let mut rng = Lcg(11);
+    let grid = |rng: &mut Lcg, jitter: f64, n: usize| -> Vec<Vec<Point>> {
+        (0..36)
+            .map(|i| {
+                let c = Point::new(
+                    30.0 * (i % 6) as f64 + rng.range(0.0, jitter),
+                    30.0 * (i / 6) as f64 + rng.range(0.0, jitter),
+                );
+                fixtures::circle_polygon(c, rng.range(8.0, 11.0), n, true)
+            })
+            .collect()
+    };
+    let a = shape_of(&grid(&mut rng, 0.0, 24));
+    let b = shape_of(&grid(&mut rng, 5.0, 30));
+    let pipe = shapemorph::default_pipeline();
+    let asg = pipe
+        .assign(
+            &pipe.analyze_shape(&a).unwrap(),
+            &pipe.analyze_shape(&b).unwrap(),
+        )
+        .unwrap();
+    for i in 0..36 {
+        assert_eq!(asg.target_of(i), Some(i), "{:?}", asg.pairs);
+    }
+}

@@ -45,9 +45,9 @@ shapemorph_core::register_stage!(
 /// equal to `nesting_cost` when the two contours' parents are not paired with each other. A
 /// contour left alone costs `unpaired_cost`. Every candidate transform is tried and the least
 /// total cost wins: one per pair of the `anchors` largest outermost contours of each side
-/// (fitted to their matched features), and one per two pairs of the `anchors` largest
-/// contours of any depth, alike in kind (the similarity taking the two source centroids onto
-/// the two target centroids).
+/// (fitted to their matched features), one per two pairs of the `anchors` largest contours
+/// of any depth, alike in kind (the similarity taking the two source centroids onto the two
+/// target centroids), and the frame of the two shapes' centres and sizes without a turn.
 ///
 /// ```
 /// use shapemorph_assign::Procrustes;
@@ -494,9 +494,10 @@ impl ContourAssigner for Procrustes {
                 }
             }
         }
-        if transforms.is_empty() {
-            transforms.push(plain_transform(&s, &t));
-        }
+        // And the frame of centres and sizes alone (no turn): the one that holds when no
+        // largest contour of one side is the image of a largest of the other (a grid of
+        // parts whose sizes vary).
+        transforms.push(plain_transform(&s, &t));
         let mut best: Option<(Vec<ContourPair>, f64, Similarity)> = None;
         for tr in transforms {
             let (pairs, total) = self.assign_with(problem, &s, &t, &tr)?;
