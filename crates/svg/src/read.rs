@@ -612,46 +612,26 @@ impl<'a> PointParser<'a> {
                 .starts_with('[');
         let lists = if several {
             self.pos += 1;
-            let mut lists = Vec::new();
-            loop {
-                self.skip_ws();
-                let k = lists.len();
-                self.contour = Some(k);
-                if self.peek() != Some('[') {
-                    return Err(self.err(
+            let lists = self.items("after the contour", |_| None, |p, k| {
+                p.contour = Some(k);
+                if p.peek() != Some('[') {
+                    return Err(p.err(
                         None,
-                        format!("expected a contour `[[x, y], ...]`, found {}", self.found()),
+                        format!("expected a contour `[[x, y], ...]`, found {}", p.found()),
                     ));
                 }
-                let after = self.text[self.pos + 1..].trim_start_matches([' ', '\t', '\n', '\r']);
+                let after = p.text[p.pos + 1..].trim_start_matches([' ', '\t', '\n', '\r']);
                 if !after.starts_with('[') && !after.starts_with(']') {
-                    return Err(self.err(
+                    return Err(p.err(
                         None,
                         format!(
                             "expected a contour `[[x, y], ...]` (a list of points), found a point or number {}; a list of contours holds only contours",
-                            self.found()
+                            p.found()
                         ),
                     ));
                 }
-                lists.push(self.points()?);
-                self.skip_ws();
-                match self.peek() {
-                    Some(',') => self.pos += 1,
-                    Some(']') => {
-                        self.pos += 1;
-                        break;
-                    }
-                    _ => {
-                        return Err(self.err(
-                            None,
-                            format!(
-                                "expected `,` or `]` after the contour, found {}",
-                                self.found()
-                            ),
-                        ))
-                    }
-                }
-            }
+                p.points()
+            })?;
             self.contour = None;
             lists
         } else {
@@ -682,35 +662,43 @@ impl<'a> PointParser<'a> {
             ));
         }
         self.pos += 1;
-        let mut points = Vec::new();
         self.skip_ws();
         if self.peek() == Some(']') {
             self.pos += 1;
-            return Ok(points);
+            return Ok(Vec::new());
         }
+        self.items("after the point", Some, |p, k| p.point(k))
+    }
+
+    /// The items of a bracketed list whose `[` was just read, up to and past its `]`: `item`
+    /// reads the `k`-th at the cursor; when neither `,` nor `]` follows one, the error says
+    /// `expected ... {after}` and names the point `point(k)`.
+    fn items<T>(
+        &mut self,
+        after: &str,
+        point: impl Fn(usize) -> Option<usize>,
+        mut item: impl FnMut(&mut Self, usize) -> Result<T, InputError>,
+    ) -> Result<Vec<T>, InputError> {
+        let mut out = Vec::new();
         loop {
             self.skip_ws();
-            let index = points.len();
-            points.push(self.point(index)?);
+            let k = out.len();
+            out.push(item(self, k)?);
             self.skip_ws();
             match self.peek() {
                 Some(',') => self.pos += 1,
                 Some(']') => {
                     self.pos += 1;
-                    break;
+                    return Ok(out);
                 }
                 _ => {
                     return Err(self.err(
-                        Some(index),
-                        format!(
-                            "expected `,` or `]` after the point, found {}",
-                            self.found()
-                        ),
+                        point(k),
+                        format!("expected `,` or `]` {after}, found {}", self.found()),
                     ))
                 }
             }
         }
-        Ok(points)
     }
 
     fn point(&mut self, index: usize) -> Result<Point, InputError> {
@@ -722,38 +710,22 @@ impl<'a> PointParser<'a> {
         }
         let start = self.pos;
         self.pos += 1;
-        let mut coords: Vec<f64> = Vec::with_capacity(2);
         self.skip_ws();
         if self.peek() == Some(']') {
             return Err(self.err(Some(index), "the point is empty; expected `[x, y]`"));
         }
-        loop {
-            self.skip_ws();
-            let k = coords.len();
-            let coordinate = match k {
-                0 => "x",
-                1 => "y",
-                _ => "extra",
-            };
-            coords.push(self.number(index, coordinate)?);
-            self.skip_ws();
-            match self.peek() {
-                Some(',') => self.pos += 1,
-                Some(']') => {
-                    self.pos += 1;
-                    break;
-                }
-                _ => {
-                    return Err(self.err(
-                        Some(index),
-                        format!(
-                            "expected `,` or `]` inside the point, found {}",
-                            self.found()
-                        ),
-                    ))
-                }
-            }
-        }
+        let coords = self.items(
+            "inside the point",
+            |_| Some(index),
+            |p, k| {
+                let coordinate = match k {
+                    0 => "x",
+                    1 => "y",
+                    _ => "extra",
+                };
+                p.number(index, coordinate)
+            },
+        )?;
         if coords.len() != 2 {
             return Err(self.err_at(
                 start,
