@@ -464,7 +464,12 @@ impl ShapeMorph {
                     {
                         dest = interior_point(ts, j, dest);
                     }
-                    parts[k].centre1 = dest;
+                    // Past the range of doubles: it closes where it is.
+                    parts[k].centre1 = if dest.is_finite() {
+                        dest
+                    } else {
+                        parts[k].centre0
+                    };
                 }
                 PartKind::Appearing { .. } => {
                     let c = parts[k].centre1;
@@ -476,7 +481,11 @@ impl ShapeMorph {
                     {
                         origin = interior_point(ss, i, origin);
                     }
-                    parts[k].centre0 = origin;
+                    parts[k].centre0 = if origin.is_finite() {
+                        origin
+                    } else {
+                        parts[k].centre1
+                    };
                     // Under the non-zero rule the frame keeps the source's directions: turn an
                     // appearing contour so that it runs against (or with) its reference as it
                     // does in the target.
@@ -498,6 +507,9 @@ impl ShapeMorph {
             let (c0, c1) = (parts[k].centre0, parts[k].centre1);
             parts[k].offset0 = c0 - g0;
             parts[k].offset1 = cmul(cinv(m1), c1 - g1);
+            if !(parts[k].offset0.is_finite() && parts[k].offset1.is_finite()) {
+                parts[k].reference = Reference::Own;
+            }
         }
         // Build order: a reference before its followers.
         let mut order: Vec<usize> = Vec::with_capacity(n);
@@ -653,52 +665,67 @@ impl ShapeMorph {
                 }
             };
             let placed = g + cmul(z, polar_lerp(part.offset0, part.offset1, t));
-            let own = part.reference == Reference::Own;
-            match &part.kind {
-                PartKind::Paired(m) => {
-                    m.frame_into(t, buf);
-                    if !own && t > 0.0 && t < 1.0 {
+            // Placed by its reference, unless that overflows (parts of wildly different
+            // sizes near the limits of double precision): then on its own.
+            let followed = part.reference != Reference::Own && placed.is_finite() && z.is_finite();
+            self.write_part(part, t, buf, followed.then_some((z, placed)));
+            if followed && !buf.iter().all(|p| p.is_finite()) {
+                self.write_part(part, t, buf, None);
+            }
+            if let Some(slot) = part.slot {
+                motions[slot] = motion(&part.rest0, part.rest0_norm, part.rest0_unit, buf);
+            }
+        }
+    }
+
+    /// Writes part `part` at `t` into `buf`: placed at `placed` and turned and scaled by `z`
+    /// (its reference's motion) when `follow` is given, else where its own interpolation (or
+    /// a straight line, for a part without a partner) puts it.
+    fn write_part(&self, part: &Part, t: f64, buf: &mut Vec<Point>, follow: Option<(Vec2, Point)>) {
+        let whole = self.assignment.transform;
+        match &part.kind {
+            PartKind::Paired(m) => {
+                m.frame_into(t, buf);
+                if let Some((_, placed)) = follow {
+                    if t > 0.0 && t < 1.0 {
                         let shift = placed - mean(buf);
                         for p in buf.iter_mut() {
                             *p += shift;
                         }
                     }
                 }
-                PartKind::Vanishing { rest } => {
-                    buf.clear();
-                    if t == 0.0 {
-                        buf.extend_from_slice(rest);
-                    } else {
-                        let (zz, at) = if own {
-                            (Vec2::new(1.0 - t, 0.0), part.centre0.lerp(part.centre1, t))
-                        } else {
-                            (z * (1.0 - t), placed)
-                        };
-                        let c = part.centre0;
-                        buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
-                    }
+            }
+            PartKind::Vanishing { rest } => {
+                buf.clear();
+                if t == 0.0 {
+                    buf.extend_from_slice(rest);
+                } else {
+                    let (zz, at) = match follow {
+                        Some((z, placed)) => (z * (1.0 - t), placed),
+                        None => (Vec2::new(1.0 - t, 0.0), part.centre0.lerp(part.centre1, t)),
+                    };
+                    let c = part.centre0;
+                    buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
                 }
-                PartKind::Appearing { rest } => {
-                    buf.clear();
-                    if t == 1.0 {
-                        buf.extend_from_slice(rest);
-                    } else {
-                        let (zz, at) = if own {
-                            (Vec2::new(t, 0.0), part.centre0.lerp(part.centre1, t))
-                        } else {
+            }
+            PartKind::Appearing { rest } => {
+                buf.clear();
+                if t == 1.0 {
+                    buf.extend_from_slice(rest);
+                } else {
+                    let (zz, at) = match follow {
+                        Some((z, placed)) => {
                             let m1 = match part.reference {
                                 Reference::Part(q) => self.parts[q].motion1,
                                 _ => Vec2::from_angle(whole.rotation) * whole.scale,
                             };
                             (cmul(z, cinv(m1)) * t, placed)
-                        };
-                        let c = part.centre1;
-                        buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
-                    }
+                        }
+                        None => (Vec2::new(t, 0.0), part.centre0.lerp(part.centre1, t)),
+                    };
+                    let c = part.centre1;
+                    buf.extend(rest.iter().map(|p| at + cmul(zz, *p - c)));
                 }
-            }
-            if let Some(slot) = part.slot {
-                motions[slot] = motion(&part.rest0, part.rest0_norm, part.rest0_unit, buf);
             }
         }
     }
