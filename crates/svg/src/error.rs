@@ -47,6 +47,15 @@ pub enum InputError {
     Contour(ContourError),
     /// A subpath of the shape is not a usable contour.
     Shape(ShapeError),
+    /// Path data holds an arc whose radius is over [`crate::MAX_ARC_RADIUS`].
+    ArcTooLarge {
+        /// The element's tag name.
+        element: String,
+        /// The element's index among the document's elements, in document order from 0.
+        index: usize,
+        /// The larger of the arc's two radii.
+        radius: f64,
+    },
 }
 
 impl fmt::Display for InputError {
@@ -94,6 +103,15 @@ impl fmt::Display for InputError {
             }
             InputError::Contour(e) => write!(f, "not a usable contour: {e}"),
             InputError::Shape(e) => write!(f, "not a usable shape: {e}"),
+            InputError::ArcTooLarge {
+                element,
+                index,
+                radius,
+            } => write!(
+                f,
+                "<{element}> (element {index}) has an arc of radius {radius:e}, more than the {:e} accepted (it would become billions of curve pieces)",
+                crate::MAX_ARC_RADIUS
+            ),
         }
     }
 }

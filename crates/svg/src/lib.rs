@@ -19,4 +19,6 @@ pub use output::{
     animated_svg, frame_svgs, frames_json, html_preview, Frame, Frames, WriteOptions,
 };
 pub use plot::{correspondence_plot, feature_plot, PlotShape};
-pub use read::{read_point_list, read_shape, read_svg, sniff, Input, InputKind, Subpath};
+pub use read::{
+    read_point_list, read_shape, read_svg, sniff, Input, InputKind, Subpath, MAX_ARC_RADIUS,
+};

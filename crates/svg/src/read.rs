@@ -248,6 +248,7 @@ fn utf8(data: &[u8]) -> Result<&str, InputError> {
 /// ```
 pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let text = utf8(data)?;
+    check_arcs(text)?;
     let opts = usvg::Options::default();
     let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
     let to_user = viewport_to_user(text, tree.size());
@@ -307,6 +308,43 @@ fn choose(
         taken,
         left_out,
     })
+}
+
+/// The largest arc radius accepted in path data. usvg turns an arc into cubics within a fixed
+/// tolerance, so the count grows with the square root of the radius: a large arc of radius
+/// 1e9 is already about half a million pieces (more than a contour may have), one of 2e62
+/// would take more memory than any machine has (found by fuzzing).
+pub const MAX_ARC_RADIUS: f64 = 1e9;
+
+/// Refuses path data with an arc radius over [`MAX_ARC_RADIUS`] (a document that does not
+/// parse is left for usvg to report).
+fn check_arcs(text: &str) -> Result<(), InputError> {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let Ok(doc) = roxmltree::Document::parse_with_options(text, opts) else {
+        return Ok(());
+    };
+    for (element, node) in doc.descendants().filter(|n| n.is_element()).enumerate() {
+        let Some(d) = node.attribute("d") else {
+            continue;
+        };
+        for seg in svgtypes::PathParser::from(d) {
+            let Ok(seg) = seg else { break };
+            if let svgtypes::PathSegment::EllipticalArc { rx, ry, .. } = seg {
+                let radius = rx.abs().max(ry.abs());
+                if radius > MAX_ARC_RADIUS {
+                    return Err(InputError::ArcTooLarge {
+                        element: node.tag_name().name().to_owned(),
+                        index: element,
+                        radius,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Signed area of a subpath, closing it with a line when its end is not its start.

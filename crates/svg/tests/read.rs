@@ -351,3 +351,26 @@ fn no_panic_on_garbled_input() {
         );
     }
 }
+
+/// Found by the `svg` fuzz target: an arc of radius 2.2e62 drawn the long way round made usvg
+/// (through kurbo's arc to cubics) allocate 24 GB. Now refused before usvg sees it.
+#[test]
+fn fuzz_svg_giant_arc_is_refused() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 200"><path d="M 15 100 A 85 85 0 1 1 185 100 A 85 222222222222222222222222222222222222222222222222222222222222285 0 1 1 15 100 Z M 70 128 Q 108 156 140 118 Q 1120 14 70 128 Z"/></svg>"#;
+    let e = shapemorph_svg::read_svg(svg.as_bytes()).unwrap_err();
+    assert!(matches!(e, InputError::ArcTooLarge { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("<path> (element 1) has an arc of radius 2.2"),
+        "{e}"
+    );
+    // An ordinary arc still reads.
+    let ok = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 15 100 A 85 85 0 1 1 185 100 A 85 85 0 1 1 15 100 Z"/></svg>"#;
+    assert_eq!(
+        shapemorph_svg::read_svg(ok.as_bytes())
+            .unwrap()
+            .subpaths
+            .len(),
+        1
+    );
+}
