@@ -316,7 +316,8 @@ fn choose(
 /// would take more memory than any machine has (found by fuzzing).
 pub const MAX_ARC_RADIUS: f64 = 1e9;
 
-/// Refuses path data with an arc radius over [`MAX_ARC_RADIUS`] (a document that does not
+/// Refuses path data with an arc whose radius (as written, or half its chord, to which SVG
+/// scales radii that are too small) is over [`MAX_ARC_RADIUS`] (a document that does not
 /// parse is left for usvg to report).
 fn check_arcs(text: &str) -> Result<(), InputError> {
     let opts = roxmltree::ParsingOptions {
@@ -330,11 +331,38 @@ fn check_arcs(text: &str) -> Result<(), InputError> {
         let Some(d) = node.attribute("d") else {
             continue;
         };
+        // The current point, for the chord of each arc: SVG scales radii that are too small
+        // up to half the chord, so a far end point makes a huge arc too.
+        let (mut cur, mut start) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
         for seg in svgtypes::PathParser::from(d) {
             let Ok(seg) = seg else { break };
-            if let svgtypes::PathSegment::EllipticalArc { rx, ry, .. } = seg {
-                let radius = rx.abs().max(ry.abs());
-                if radius > MAX_ARC_RADIUS {
+            use svgtypes::PathSegment as S;
+            let to = |abs: bool, x: f64, y: f64, cur: (f64, f64)| {
+                if abs {
+                    (x, y)
+                } else {
+                    (cur.0 + x, cur.1 + y)
+                }
+            };
+            let end = match seg {
+                S::MoveTo { abs, x, y } => {
+                    start = to(abs, x, y, cur);
+                    start
+                }
+                S::LineTo { abs, x, y }
+                | S::CurveTo { abs, x, y, .. }
+                | S::SmoothCurveTo { abs, x, y, .. }
+                | S::Quadratic { abs, x, y, .. }
+                | S::SmoothQuadratic { abs, x, y }
+                | S::EllipticalArc { abs, x, y, .. } => to(abs, x, y, cur),
+                S::HorizontalLineTo { abs, x } => (if abs { x } else { cur.0 + x }, cur.1),
+                S::VerticalLineTo { abs, y } => (cur.0, if abs { y } else { cur.1 + y }),
+                S::ClosePath { .. } => start,
+            };
+            if let S::EllipticalArc { rx, ry, .. } = seg {
+                let chord = (end.0 - cur.0).hypot(end.1 - cur.1);
+                let radius = rx.abs().max(ry.abs()).max(chord / 2.0);
+                if radius > MAX_ARC_RADIUS || radius.is_nan() {
                     return Err(InputError::ArcTooLarge {
                         element: node.tag_name().name().to_owned(),
                         index: element,
@@ -342,6 +370,7 @@ fn check_arcs(text: &str) -> Result<(), InputError> {
                     });
                 }
             }
+            cur = end;
         }
     }
     Ok(())

@@ -374,3 +374,17 @@ fn fuzz_svg_giant_arc_is_refused() {
         1
     );
 }
+
+/// Found by the `svg` fuzz target: an arc of radii 10 and 14 whose end point is 7.8e36 away
+/// (SVG scales the radii up to half the chord) ran usvg for minutes. Refused too.
+#[test]
+fn fuzz_svg_far_arc_end_is_refused() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 62 78 A 10 14 0 1 0 82 78 A 10 14 0 1 0 7777777777777777777777777777777777777762 78 Z"/></svg>"#;
+    let e = shapemorph_svg::read_svg(svg.as_bytes()).unwrap_err();
+    assert!(matches!(e, InputError::ArcTooLarge { .. }), "{e}");
+    // Relative arcs add up from the current point.
+    let rel = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 l 5e9 0 a 1 1 0 1 0 -3e9 0 z"/></svg>"#;
+    assert!(shapemorph_svg::read_svg(rel.as_bytes()).is_err());
+    let near = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 l 50 0 a 1 1 0 1 0 -30 0 z"/></svg>"#;
+    assert!(shapemorph_svg::read_svg(near.as_bytes()).is_ok());
+}
