@@ -171,6 +171,8 @@ pub struct ShapeMorph {
     /// Parts in the order frames are built: every reference before the parts that follow it.
     order: Vec<usize>,
     references: usize,
+    /// The point the whole-shape transform turns about: the source's box centre.
+    pivot: Point,
     fill_rule: FillRule,
 }
 
@@ -541,6 +543,7 @@ impl ShapeMorph {
             parts,
             order,
             references: slots,
+            pivot: whole_pivot,
             fill_rule,
         })
     }
@@ -649,7 +652,7 @@ impl ShapeMorph {
         let mut motions: SmallVec<[(Vec2, Point); 8]> =
             SmallVec::from_elem((Vec2::new(1.0, 0.0), Point::ORIGIN), self.references);
         let whole = self.assignment.transform;
-        let pivot = self.source.shape().bounding_box().center();
+        let pivot = self.pivot;
         for &k in &self.order {
             let part = &self.parts[k];
             let buf = &mut out[k];
