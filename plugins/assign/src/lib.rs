@@ -128,8 +128,8 @@ fn stats(a: &ShapeAnalysis) -> Vec<Stats> {
         .collect()
 }
 
-/// The centroid of the region a closed polygon encloses (its vertex mean when it encloses
-/// none).
+/// The centroid of the region a closed polygon encloses (its length centroid when it
+/// encloses none).
 fn area_centroid(p: &[Point]) -> Point {
     let n = p.len();
     if n == 0 {
