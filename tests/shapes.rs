@@ -409,3 +409,35 @@ fn a_grid_of_parts_pairs_by_place() {
         assert_eq!(asg.target_of(i), Some(i), "{:?}", asg.pairs);
     }
 }
+
+/// Round parts (a circular head, round eyes) have no corners to say how they turn: their
+/// feature points must go where the whole shape's similarity takes them (the frame refined
+/// on every outline, virtual features placed through it), not wherever each circle's own
+/// samples put them.
+#[test]
+fn round_parts_turn_with_the_whole() {
+    let pipe = shapemorph::default_pipeline();
+    let mut rng = Lcg(11);
+    let polys = fixtures::face();
+    let a = pipe.analyze_shape(&shape_of(&polys)).unwrap();
+    for perm in [vec![0, 1, 2, 3], vec![2, 0, 3, 1], vec![3, 2, 1, 0]] {
+        let m = fixtures::random_similarity(&mut rng);
+        let b = pipe
+            .analyze_shape(&shape_of(&copy(&polys, m, &perm)))
+            .unwrap();
+        let morph = pipe.morph_shape_analyses(&a, &b).unwrap();
+        for (k, pair) in morph.pairs().iter().enumerate() {
+            let i = pair.source.unwrap();
+            assert_eq!(pair.target, perm.iter().position(|&p| p == i));
+            let per = morph.morph(k).unwrap().target().contour.perimeter();
+            for fp in morph.morph(k).unwrap().pairs() {
+                let d = (m * fp.source.point - fp.target.point).hypot();
+                assert!(
+                    d <= 0.01 * per,
+                    "{perm:?} contour {i}: feature off its image by {:.2}% of the perimeter",
+                    100.0 * d / per
+                );
+            }
+        }
+    }
+}

@@ -114,6 +114,85 @@ fn distance_to_polygon(p: &[Point], q: Point) -> f64 {
         .sqrt()
 }
 
+/// A shape's own turn symmetries: rotations about the length centroid of its outlines by
+/// `k / n` of a turn (n = 2..=8) that lay every outline over the shape's outlines to within
+/// [`SYMMETRY`] of the square root of its filled area on average (an O, an 8, a #, the two
+/// bars of an =). The source alone decides them, whatever a method does.
+fn symmetries(src: &Shape, dense: &[Vec<Point>]) -> Vec<Symmetry> {
+    let (mut sum, mut len) = (kurbo::Vec2::ZERO, 0.0);
+    for d in dense {
+        for k in 0..d.len() {
+            let (p, q) = (d[k], d[(k + 1) % d.len()]);
+            let l = p.distance(q);
+            sum += l * p.midpoint(q).to_vec2();
+            len += l;
+        }
+    }
+    if len.is_nan() || len <= 0.0 {
+        return Vec::new();
+    }
+    let c = (sum / len).to_point();
+    let size = src.area().abs().sqrt();
+    let thin = |d: &Vec<Point>, most: usize| -> Vec<Point> {
+        d.iter().step_by((d.len() / most).max(1)).copied().collect()
+    };
+    let probes: Vec<Vec<Point>> = dense.iter().map(|d| thin(d, 100)).collect();
+    let outlines: Vec<Vec<Point>> = dense.iter().map(|d| thin(d, 1500)).collect();
+    let mut out: Vec<(f64, Affine)> = Vec::new();
+    for n in 2..=8u32 {
+        for k in 1..n {
+            let angle = std::f64::consts::TAU * f64::from(k) / f64::from(n);
+            if out.iter().any(|(a, _)| (a - angle).abs() < 1e-9) {
+                continue;
+            }
+            let r = Affine::translate(c.to_vec2())
+                * Affine::rotate(angle)
+                * Affine::translate(-c.to_vec2());
+            let (mut total, mut count) = (0.0, 0usize);
+            for q in probes.iter().flatten() {
+                let m = r * *q;
+                total += outlines
+                    .iter()
+                    .map(|o| distance_to_polygon(o, m))
+                    .fold(f64::INFINITY, f64::min);
+                count += 1;
+            }
+            if count > 0 && total / (count as f64) <= SYMMETRY * size {
+                out.push((angle, r));
+            }
+        }
+    }
+    // Where each contour lands: the contour whose centroid is nearest its turned centroid.
+    let centroids: Vec<Point> = dense
+        .iter()
+        .map(|d| {
+            let n = d.len().max(1) as f64;
+            d.iter().fold(Point::ORIGIN, |a, p| a + p.to_vec2() / n)
+        })
+        .collect();
+    out.into_iter()
+        .map(|(_, r)| Symmetry {
+            turn: r,
+            onto: centroids
+                .iter()
+                .map(|c| {
+                    let m = r * *c;
+                    (0..centroids.len())
+                        .min_by(|&a, &b| {
+                            centroids[a]
+                                .distance(m)
+                                .total_cmp(&centroids[b].distance(m))
+                        })
+                        .unwrap_or(0)
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// See [`symmetries`]: 0.5%.
+const SYMMETRY: f64 = 0.005;
+
 /// The protocol, as written into the results.
 pub const PROTOCOL: &str = "\
 Every shape of two or more contours is matched against a copy of itself under a random \
@@ -463,6 +542,11 @@ struct Pairing {
     /// features are matched turned by more than [`TURNED`] from the truth.
     scored: usize,
     turned: usize,
+    /// The same up to the shape's own symmetries (see [`score_pairing`]).
+    sym_shapes_right: usize,
+    sym_contours_right: usize,
+    sym_feature_pairs: usize,
+    sym_within_near: usize,
 }
 
 impl Pairing {
@@ -478,6 +562,10 @@ impl Pairing {
         self.err_sum += o.err_sum;
         self.scored += o.scored;
         self.turned += o.turned;
+        self.sym_shapes_right += o.sym_shapes_right;
+        self.sym_contours_right += o.sym_contours_right;
+        self.sym_feature_pairs += o.sym_feature_pairs;
+        self.sym_within_near += o.sym_within_near;
     }
 }
 
@@ -563,63 +651,115 @@ fn rotation_methods() -> Vec<(&'static str, Pipeline, usize)> {
     ]
 }
 
-/// Scores a morph against the copy: the pairing, and the feature pairs of the right pairs.
+/// One of a shape's own symmetries (see [`symmetries`]): the turn, and the source contour
+/// each contour's turned outline lands on.
+#[derive(Clone, Debug)]
+struct Symmetry {
+    turn: Affine,
+    onto: Vec<usize>,
+}
+
+/// Scores a morph against the copy: the pairing, and the feature pairs of the right pairs;
+/// strictly (the known similarity is the truth) into `t` and `by_kind`, and up to the
+/// shape's own symmetries (the truth composed with whichever of them, or none, pairs the
+/// most contours right and then gives the least total error) into `t`'s `sym_` counts.
 fn score_pairing(
     src: &Shape,
     copy: &Copy,
     morph: &ShapeMorph,
+    syms: &[Symmetry],
     t: &mut Pairing,
     mut by_kind: Option<&mut [Pairing; 4]>,
 ) -> Vec<(usize, Option<usize>)> {
     let kind = kinds(src);
     let n = src.len();
+    let identity = Symmetry {
+        turn: Affine::IDENTITY,
+        onto: (0..n).collect(),
+    };
+    // Per contour: right or not, and its feature pairs' counts.
+    let score = |sym: &Symmetry| -> (Vec<bool>, Vec<Option<Pairing>>) {
+        let right: Vec<bool> = (0..n)
+            .map(|i| morph.assignment().target_of(i) == Some(copy.image[sym.onto[i]]))
+            .collect();
+        let mut per_contour: Vec<Option<Pairing>> = vec![None; n];
+        for (k, pair) in morph.pairs().iter().enumerate() {
+            let (Some(i), Some(j)) = (pair.source, pair.target) else {
+                continue;
+            };
+            if copy.image[sym.onto[i]] != j {
+                continue;
+            }
+            let Some(m) = morph.morph(k) else {
+                continue;
+            };
+            let per = copy.perimeters[j];
+            let fps = m.pairs();
+            let truths: Vec<Point> = fps
+                .iter()
+                .map(|fp| copy.sim * (sym.turn * fp.source.point))
+                .collect();
+            let partners: Vec<Point> = fps.iter().map(|fp| fp.target.point).collect();
+            let mut c = Pairing {
+                scored: 1,
+                ..Pairing::default()
+            };
+            // Fewer than 3 features say nothing about a turn.
+            if truths.len() >= 3 && turn_between(&truths, &partners).abs() > TURNED {
+                c.turned = 1;
+            }
+            for (truth, q) in truths.iter().zip(&partners) {
+                let e = truth.distance(*q) / per;
+                c.feature_pairs += 1;
+                c.err_sum += e;
+                c.within_1 += usize::from(e <= 0.01);
+                c.within_near += usize::from(e <= NEAR);
+            }
+            per_contour[i] = Some(c);
+        }
+        (right, per_contour)
+    };
+    let (right, per_contour) = score(&identity);
     let mut wrong = Vec::new();
     t.shapes += 1;
     t.contours += n;
-    for i in 0..n {
-        let got = morph.assignment().target_of(i);
-        if got == Some(copy.image[i]) {
+    for (i, &r) in right.iter().enumerate() {
+        if r {
             t.contours_right += 1;
         } else {
-            wrong.push((i, got));
+            wrong.push((i, morph.assignment().target_of(i)));
         }
     }
     if wrong.is_empty() {
         t.shapes_right += 1;
     }
-    for (k, pair) in morph.pairs().iter().enumerate() {
-        let (Some(i), Some(j)) = (pair.source, pair.target) else {
-            continue;
-        };
-        if copy.image[i] != j {
-            continue;
+    for (i, c) in per_contour.iter().enumerate() {
+        if let Some(c) = c {
+            t.add(c);
+            if let Some(b) = by_kind.as_deref_mut() {
+                b[kind[i]].add(c);
+            }
         }
-        let Some(m) = morph.morph(k) else {
-            continue;
-        };
-        let per = copy.perimeters[j];
-        let fps = m.pairs();
-        let truths: Vec<Point> = fps.iter().map(|fp| copy.sim * fp.source.point).collect();
-        let partners: Vec<Point> = fps.iter().map(|fp| fp.target.point).collect();
-        let mut c = Pairing {
-            scored: 1,
-            ..Pairing::default()
-        };
-        // Fewer than 3 features say nothing about a turn.
-        if truths.len() >= 3 && turn_between(&truths, &partners).abs() > TURNED {
-            c.turned = 1;
+    }
+    // Up to symmetry: the best of the identity and the shape's own turns.
+    let key = |r: &[bool], p: &[Option<Pairing>]| {
+        let err: f64 = p.iter().flatten().map(|c| c.err_sum).sum();
+        (r.iter().filter(|&&x| x).count(), -err)
+    };
+    let mut best = (right, per_contour);
+    for sym in syms {
+        let cand = score(sym);
+        let (a, b) = (key(&cand.0, &cand.1), key(&best.0, &best.1));
+        if a.0 > b.0 || (a.0 == b.0 && a.1 > b.1) {
+            best = cand;
         }
-        for (truth, q) in truths.iter().zip(&partners) {
-            let e = truth.distance(*q) / per;
-            c.feature_pairs += 1;
-            c.err_sum += e;
-            c.within_1 += usize::from(e <= 0.01);
-            c.within_near += usize::from(e <= NEAR);
-        }
-        t.add(&c);
-        if let Some(b) = by_kind.as_deref_mut() {
-            b[kind[i]].add(&c);
-        }
+    }
+    let right_sym = best.0.iter().filter(|&&x| x).count();
+    t.sym_contours_right += right_sym;
+    t.sym_shapes_right += usize::from(right_sym == n);
+    for c in best.1.iter().flatten() {
+        t.sym_feature_pairs += c.feature_pairs;
+        t.sym_within_near += c.within_near;
     }
     wrong
 }
@@ -792,6 +932,7 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let mut by_kind = vec![[Pairing::default(); 4]; CONDITIONS.len()];
     let mut rotation_default: Vec<String> = Vec::new();
     let mut wrong_count = vec![0usize; nm];
+    let mut symmetric: Vec<String> = Vec::new();
     let mut failures: Vec<String> = Vec::new();
     let mut touching: Vec<String> = Vec::new();
     let mut nesting_changed: Vec<String> = Vec::new();
@@ -799,6 +940,10 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
         let src = &input.shape;
         let si = usize::from(input.set == Set::Icons);
         let dense: Vec<Vec<Point>> = src.contours().iter().map(dense_outline).collect();
+        let syms = symmetries(src, &dense);
+        if !syms.is_empty() {
+            symmetric.push(format!("{} ({})", input.name, syms.len()));
+        }
         // --- pairing and point accuracy.
         let src_an = analyse(&methods, src);
         for (c, &(cname, noise)) in CONDITIONS.iter().enumerate() {
@@ -836,8 +981,14 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                         continue;
                     }
                 };
-                let wrong =
-                    score_pairing(src, &copy, &morph, t, (mi == 0).then_some(&mut by_kind[c]));
+                let wrong = score_pairing(
+                    src,
+                    &copy,
+                    &morph,
+                    &syms,
+                    t,
+                    (mi == 0).then_some(&mut by_kind[c]),
+                );
                 if !wrong.is_empty() {
                     wrong_count[mi] += 1;
                 }
@@ -1000,9 +1151,9 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let _ = writeln!(md, "## Contour pairing\n");
     let _ = writeln!(
         md,
-        "| method | condition | set | shapes | shapes all right % | contours | contours right % | failed |"
+        "| method | condition | set | shapes | shapes all right % | contours | contours right % | shapes right up to symmetry % | contours right up to symmetry % | failed |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
     let set_rows = |a: &[Pairing; 2]| -> Vec<(&'static str, Pairing)> {
         let mut all = a[0];
         all.add(&a[1]);
@@ -1013,11 +1164,13 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
             for (set, t) in set_rows(&pairing[mi][c]) {
                 let _ = writeln!(
                     md,
-                    "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} |",
+                    "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} | {} | {} |",
                     t.shapes,
                     pct(t.shapes_right, t.shapes),
                     t.contours,
                     pct(t.contours_right, t.contours),
+                    pct(t.sym_shapes_right, t.shapes),
+                    pct(t.sym_contours_right, t.contours),
                     t.failed
                 );
             }
@@ -1026,9 +1179,9 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let _ = writeln!(md, "\n## Point accuracy on the rightly paired contours\n");
     let _ = writeln!(
         md,
-        "| method | condition | set | contours | matched turned > {TURNED}° | feature pairs | within 1% | within 2.5% | mean error % |"
+        "| method | condition | set | contours | matched turned > {TURNED}° | feature pairs | within 1% | within 2.5% | mean error % | within 2.5% up to symmetry |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
     for (mi, (mname, _, _)) in methods.iter().enumerate() {
         for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
             for (set, t) in set_rows(&pairing[mi][c]) {
@@ -1039,12 +1192,13 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
                 };
                 let _ = writeln!(
                     md,
-                    "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} | {mean} |",
+                    "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} | {mean} | {} |",
                     t.scored,
                     t.turned,
                     t.feature_pairs,
                     pct(t.within_1, t.feature_pairs),
-                    pct(t.within_near, t.feature_pairs)
+                    pct(t.within_near, t.feature_pairs),
+                    pct(t.sym_within_near, t.sym_feature_pairs)
                 );
             }
         }
@@ -1055,7 +1209,19 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
          from the true images to the partners, are turned by more than {TURNED}°: the contour was \
          matched on its own with another rotation than the shape's (nearly symmetric parts: round \
          eyes and dots, the rectangle of an i's dot, an o).\n\n\
-         By contour kind, default pipeline:\n"
+         'Up to symmetry': a shape with a turn symmetry of its own (a rotation about its \
+         centroid by k/n of a turn, n = 2..8, that lays its outlines over themselves to within \
+         {:.1}% of the square root of its area on average, found on the source alone) has more \
+         than one true image; there the truth is composed with whichever of its symmetries (or \
+         none) pairs the most contours right, then gives the least total error. Shapes with a \
+         symmetry (and how many): {}.\n\n\
+         By contour kind, default pipeline (strict):\n",
+        100.0 * SYMMETRY,
+        if symmetric.is_empty() {
+            "none".to_string()
+        } else {
+            symmetric.join(", ")
+        }
     );
     let _ = writeln!(
         md,
@@ -1218,7 +1384,7 @@ mod tests {
         let m = p.morph_shapes(&s, &c.shape).unwrap();
         let mut t = Pairing::default();
         let mut kinds_t = [Pairing::default(); 4];
-        let wrong = score_pairing(&s, &c, &m, &mut t, Some(&mut kinds_t));
+        let wrong = score_pairing(&s, &c, &m, &[], &mut t, Some(&mut kinds_t));
         assert_eq!((kinds_t[0].scored, kinds_t[2].scored), (1, 2));
         assert!(wrong.is_empty(), "{wrong:?}");
         assert_eq!((t.shapes_right, t.contours_right), (1, s.len()));

@@ -13,6 +13,7 @@ pub mod fixtures;
 mod moments;
 mod morph;
 mod pipeline;
+mod registration;
 mod registry;
 mod sampling;
 mod shape;

@@ -413,6 +413,21 @@ impl Pipeline {
             )
         });
         let part_of_source = |i: usize| assignment.pairs.iter().position(|p| p.source == Some(i));
+        // The common frame refined on the outlines of every pair, when the two shapes lie
+        // over each other (see `registration`).
+        let prior = self.contours.position_prior;
+        let overlaid = if multi && prior > 0.0 {
+            let pairs: Vec<(&SampledContour, &SampledContour)> = order
+                .iter()
+                .filter_map(|&k| {
+                    let p = &assignment.pairs[k];
+                    Some((&a.contour(p.source?).sampled, &b.contour(p.target?).sampled))
+                })
+                .collect();
+            crate::registration::refine(&pairs, assignment.transform)
+        } else {
+            None
+        };
         let mut morphs: Vec<Option<Morph>> = (0..n).map(|_| None).collect();
         let mut fits: Vec<Option<Similarity>> = vec![None; n];
         let mut turns: Vec<Option<f64>> = vec![None; n];
@@ -427,13 +442,30 @@ impl Pipeline {
                 .and_then(part_of_source)
                 .filter(|&q| morphs[q].is_some())
                 .or(anchor.filter(|&q| q != k && morphs[q].is_some()));
-            let frame = reference
+            // A hole is placed in its parent's fitted frame; any other part in the refined
+            // common frame where the shapes lie over each other, else in the anchor's.
+            let frame = a
+                .shape()
+                .parent(i)
+                .and_then(part_of_source)
                 .and_then(|q| fits[q])
+                .or(overlaid)
+                .or(reference.and_then(|q| fits[q]))
                 .unwrap_or(assignment.transform);
-            let prior = self.contours.position_prior;
-            let m = if multi && Some(k) != anchor && prior > 0.0 {
-                self.match_with_prior(a.contour(i), b.contour(j), &frame, prior)?
-                    .0
+            let mut anchored = None;
+            let m = if multi && prior > 0.0 && (Some(k) != anchor || overlaid.is_some()) {
+                let local = local_frame(&frame, a.contour(i), b.contour(j));
+                let t = self.anchored_target(a.contour(i), b.contour(j), &local)?;
+                let m = self
+                    .match_with_prior(
+                        a.contour(i),
+                        t.as_ref().unwrap_or(b.contour(j)),
+                        &local,
+                        prior,
+                    )?
+                    .0;
+                anchored = t;
+                m
             } else {
                 match matchings.remove(&(i, j)) {
                     Some(m) => m,
@@ -445,7 +477,8 @@ impl Pipeline {
                 Some(t) if multi && follow => Some(t),
                 _ => None,
             };
-            let morph = self.morph_turning(a.contour(i).clone(), b.contour(j).clone(), m, turn)?;
+            let target = anchored.unwrap_or_else(|| b.contour(j).clone());
+            let morph = self.morph_turning(a.contour(i).clone(), target, m, turn)?;
             let c = morph.correspondence();
             fits[k] = Similarity::fit(&c.source, &c.target);
             turns[k] = match turn {
@@ -507,6 +540,85 @@ impl Pipeline {
         Ok((m, sum))
     }
 
+    /// The target's analysis with its virtual features moved to where the source's fall:
+    /// every virtual feature of `source` mapped by `frame` (source onto target) onto the
+    /// target's nearest sample, the target's corners and ends kept, and the target's own
+    /// virtual features kept only where no mapped one comes within [`ANCHOR_GAP`] of them;
+    /// the descriptors computed afresh. Virtual features carry no shape (they subdivide
+    /// smooth arcs, and on a round part they fall wherever the samples put the farthest
+    /// pair), so a round eye or dot is otherwise matched at an arbitrary turn; placed
+    /// through the common frame, its points go where the whole shape takes them. `None`
+    /// when no source virtual feature lands within [`ANCHOR_REACH`] of the target (the
+    /// frame does not lay the two contours over each other) or nothing would change.
+    fn anchored_target(
+        &self,
+        source: &Analysis,
+        target: &Analysis,
+        frame: &Similarity,
+    ) -> Result<Option<Analysis>, Error> {
+        let ts = &target.sampled;
+        let n = ts.len();
+        if n == 0 || !frame.is_finite() {
+            return Ok(None);
+        }
+        let pts: Vec<kurbo::Point> = (0..n).map(|k| ts.input_point(k)).collect();
+        let reach = ANCHOR_REACH * target.contour.perimeter();
+        let mut mapped: Vec<usize> = Vec::new();
+        for (k, f) in source.features.iter().enumerate() {
+            if f.kind != FeatureKind::Virtual {
+                continue;
+            }
+            let p = frame.apply(source.feature_point(k).point);
+            let nearest = pts
+                .iter()
+                .enumerate()
+                .map(|(q, t)| (q, (*t - p).hypot2()))
+                .min_by(|x, y| x.1.total_cmp(&y.1));
+            if let Some((q, d2)) = nearest {
+                if d2.sqrt() <= reach {
+                    mapped.push(q);
+                }
+            }
+        }
+        if mapped.is_empty() {
+            return Ok(None);
+        }
+        let far =
+            |q: usize, from: &[usize]| from.iter().all(|&m| ts.arc_distance(q, m) > ANCHOR_GAP);
+        let mut features: Vec<Feature> = target
+            .features
+            .iter()
+            .filter(|f| f.kind != FeatureKind::Virtual)
+            .copied()
+            .collect();
+        let fixed: Vec<usize> = features.iter().map(|f| f.index).collect();
+        for &q in &mapped {
+            if far(q, &fixed) || fixed.is_empty() {
+                features.push(Feature {
+                    index: q,
+                    kind: FeatureKind::Virtual,
+                    strength: 0.0,
+                });
+            }
+        }
+        features.sort_by_key(|f| f.index);
+        features.dedup_by_key(|f| f.index);
+        if features.len() < 2 || features == target.features {
+            return Ok(None);
+        }
+        check_features(&features, ts, &*self.detector)?;
+        let descriptors = self.descriptor.describe(ts, &features)?;
+        if descriptors.len() != features.len() {
+            return Ok(None);
+        }
+        Ok(Some(Analysis {
+            contour: target.contour.clone(),
+            sampled: target.sampled.clone(),
+            features,
+            descriptors,
+        }))
+    }
+
     /// The pipeline's matching of two contours of shapes: where another alignment that
     /// turns less (in the frame of the two contours' box centres and sizes, without
     /// rotation) costs at most [`TURN_TIE`] more by the descriptors alone, that one. An
@@ -544,6 +656,65 @@ impl Pipeline {
 /// and stops 0 -> 8 turning, 0.1 keeps 91.1% and stops keyhole -> ring turning too; rotation
 /// morphs keep every hole inside with either.
 const TURN_TIE: f64 = 0.1;
+
+/// The frame of one pair of parts: the rotation of `frame` (the common frame of their
+/// reference), the two parts' own size ratio, and the translation that lays the source's
+/// centroid (of its samples' polyline, by length) onto the target's. Small parts (dots,
+/// eyes) are placed by themselves: a fraction of a degree of error in the reference's fit
+/// moves a far dot by much of its own size, but not its own centroid.
+fn local_frame(frame: &Similarity, source: &Analysis, target: &Analysis) -> Similarity {
+    let (cs, ct) = (
+        length_centroid(&source.sampled),
+        length_centroid(&target.sampled),
+    );
+    let scale = target.contour.size() / source.contour.size();
+    let linear = Similarity {
+        scale,
+        rotation: frame.rotation,
+        translation: kurbo::Vec2::ZERO,
+    };
+    let local = Similarity {
+        translation: ct.to_vec2() - linear.apply(cs).to_vec2(),
+        ..linear
+    };
+    if local.is_finite() {
+        local
+    } else {
+        *frame
+    }
+}
+
+/// The centroid of the polyline through a contour's samples (input coordinates), by length.
+fn length_centroid(c: &SampledContour) -> kurbo::Point {
+    let n = c.len();
+    let m = if c.is_closed() {
+        n
+    } else {
+        n.saturating_sub(1)
+    };
+    let (mut sum, mut len) = (kurbo::Vec2::ZERO, 0.0);
+    for k in 0..m {
+        let (p, q) = (c.points()[k], c.points()[(k + 1) % n]);
+        let l = (q - p).hypot();
+        sum += l * p.midpoint(q).to_vec2();
+        len += l;
+    }
+    let mean = if len > 0.0 {
+        (sum / len).to_point()
+    } else {
+        c.points().first().copied().unwrap_or_default()
+    };
+    c.frame().to_input(mean)
+}
+
+/// A source virtual feature mapped by the common frame farther than this (fraction of the
+/// target's perimeter) from every target sample is not placed (see
+/// `Pipeline::anchored_target`).
+const ANCHOR_REACH: f64 = 0.1;
+
+/// A mapped virtual feature closer than this (polyline fraction) to a target corner is left
+/// out, and a target's own virtual feature this close to a placed feature is dropped.
+const ANCHOR_GAP: f64 = 0.02;
 
 /// The position prior of a contour pair's feature pairs (see `ContourParams::position_prior`).
 struct Prior {

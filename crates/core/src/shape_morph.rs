@@ -68,23 +68,33 @@ pub struct ContourParams {
     pub pairs: PairOverride,
     /// `"follow"` (default) or `"independent"`.
     pub placement: Placement,
-    /// Weight of the position prior with which every contour pair but the anchor is matched
-    /// in a shape of several contours: each feature pair's distance in the common frame (the
-    /// reference pair's fitted similarity), per target perimeter and capped at 1, over the
-    /// larger feature count, added to its similarity cost where one of the two is a virtual
-    /// feature (corner pairs keep their own cost) (default 3; 0 turns it off; measured by
-    /// `eval multi`: feature pairs within 2.5% of the perimeter over every rightly paired contour
-    /// of 120 glyphs and icons, clean / noisy: 0.5: 84.5 / 80.2, 3: 91.3 / 85.0, 10: 91.1 / 87.0 with fewer pairs).
-    /// Round parts (eyes, dots) then keep the turn of the whole instead of an arbitrary one.
+    /// Weight of the position prior with which the contour pairs of a shape of several
+    /// contours are matched (default 3; 0 turns it off, with what it brings below).
+    ///
+    /// - **The frame.** When the two shapes lie over each other under the assigner's
+    ///   similarity refined on every paired outline (iterated closest points, also from
+    ///   turned starts, so a nearly symmetric o or # is set right by its whole outline), that
+    ///   refined frame; otherwise the anchor keeps the pipeline's own matching and the others
+    ///   take the anchor's fitted frame. A hole takes its parent pair's fitted frame. Each pair
+    ///   then uses the frame's turn with its own size ratio and centroids, so a small far dot
+    ///   is not thrown off by a fraction of a degree of the whole.
+    /// - **Virtual features.** The target's virtual features (which subdivide smooth arcs and
+    ///   carry no shape) are replaced by the source's, mapped through that frame onto the
+    ///   target: a round eye or dot goes where the whole shape takes it.
+    /// - **The prior.** Each feature pair's distance in that frame, per target perimeter and
+    ///   capped at 1, over the larger feature count, times this weight, is added to its
+    ///   similarity cost (a quarter of it for two corners); reported costs leave it out.
+    ///
+    /// Measured by `eval multi` (120 glyphs and icons against rotated, reordered, resampled
+    /// copies): feature pairs within 2.5% of the perimeter 100% clean / 99.1% under 0.1%
+    /// noise, against 91.1% / 83.1% with the prior alone in the anchor's frame.
     pub position_prior: f64,
     /// Weight of the same prior for the anchor (the main outline) in the frame of no turn
-    /// (the two outlines' box centres and sizes), in a shape of several contours: an outline
-    /// that its descriptors cannot orient (an O, a ring, a rounded plate) then turns less.
-    /// Default 0: the anchor keeps the paper's rotation-free matching. Measured by `eval
-    /// multi` (rotated copies of 120 glyphs and icons): 0.05 takes the main outlines' feature
-    /// pairs within 2.5% from 96.4% to 91.2% and the 180° rotation morphs' frames with holes
-    /// inside from 100% to 97.3%; it stops the keyhole -> ring and 0 -> 8 examples turning
-    /// (`eval strips-multi`).
+    /// (the two outlines' box centres and sizes) when the two shapes do not lie over each
+    /// other: an outline that its descriptors cannot orient (an O, a ring, a rounded plate)
+    /// then turns less, where it costs at most a tenth more by the descriptors (default 0.5;
+    /// 0 keeps the paper's rotation-free matching). It stops the keyhole -> ring and 0 -> 8
+    /// examples turning (`eval strips-multi`).
     pub anchor_prior: f64,
 }
 
