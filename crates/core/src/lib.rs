@@ -8,6 +8,7 @@ mod analysis;
 mod assign;
 mod contour;
 mod correspondence;
+pub mod curves;
 mod error;
 pub mod fixtures;
 mod moments;

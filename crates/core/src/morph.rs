@@ -116,6 +116,15 @@ impl Morph {
     pub fn frame_path(&self, t: f64) -> BezPath {
         polygon_path(&self.frame(t), self.is_closed())
     }
+
+    /// The frame at `t` as cubic Béziers within `tolerance` (input units) of the smooth
+    /// curve through the frame's vertices, corners kept as corners (see
+    /// [`crate::curves::fit_polyline`], whose example shows the fit of a circle); it starts
+    /// at the frame's vertex 0. The `shapemorph` crate's docs show it on a morph.
+    #[must_use]
+    pub fn frame_bezpath(&self, t: f64, tolerance: f64) -> BezPath {
+        crate::curves::fit_polyline(&self.frame(t), self.is_closed(), tolerance)
+    }
 }
 
 /// A polygon or polyline as a kurbo path.

@@ -753,6 +753,18 @@ impl ShapeMorph {
         }
         path
     }
+
+    /// The frame at `t` as cubic Béziers within `tolerance` (input units), every contour a
+    /// subpath in frame order, corners kept as corners (see [`Morph::frame_bezpath`]). A
+    /// vanished contour is a degenerate subpath (`MoveTo`, `ClosePath`).
+    #[must_use]
+    pub fn frame_bezpath(&self, t: f64, tolerance: f64) -> BezPath {
+        let mut path = BezPath::new();
+        for (k, c) in self.frame(t).iter().enumerate() {
+            crate::curves::fit_into(c, self.parts[k].closed, tolerance, &mut path);
+        }
+        path
+    }
 }
 
 impl Part {

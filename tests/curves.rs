@@ -1,0 +1,99 @@
+//! Curve frames: `Morph::frame_bezpath` and `ShapeMorph::frame_bezpath` against closed forms.
+
+use shapemorph::fixtures;
+use shapemorph::kurbo::{Circle, ParamCurve, ParamCurveNearest, PathEl, Point, Shape as _};
+use shapemorph::{Contour, Shape};
+
+fn cubics(p: &shapemorph::kurbo::BezPath) -> usize {
+    p.elements()
+        .iter()
+        .filter(|e| matches!(e, PathEl::CurveTo(..)))
+        .count()
+}
+
+/// The closed form: a circle of radius 50 at t = 0 and tolerance 0.01 is a few
+/// cubics within 0.01 of the circle (the frame's 500-odd vertices lie on it).
+#[test]
+fn a_circle_frame_is_a_few_cubics_on_the_circle() {
+    let pipe = shapemorph::default_pipeline();
+    let c = Contour::from_bezpath(&Circle::new(Point::ORIGIN, 50.0).to_path(1e-9)).unwrap();
+    let morph = pipe.morph(&c, &c).unwrap();
+    assert!(morph.vertex_count() > 100);
+    let path = morph.frame_bezpath(0.0, 0.01);
+    assert!(cubics(&path) <= 8, "{} cubics", cubics(&path));
+    for seg in path.segments() {
+        for k in 0..=20 {
+            let r = seg.eval(f64::from(k) / 20.0).to_vec2().hypot();
+            assert!((r - 50.0).abs() <= 0.011, "radius {r}");
+        }
+    }
+    // It starts at the frame's vertex 0.
+    assert_eq!(path.elements()[0], PathEl::MoveTo(morph.frame(0.0)[0]));
+}
+
+/// A star keeps its corners as on-curve points and its sides straight, and every frame
+/// vertex is within the tolerance of the path, in between frames too.
+#[test]
+fn corners_stay_corners_and_frames_stay_within_the_tolerance() {
+    let pipe = shapemorph::default_pipeline();
+    let a = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    let b = Contour::from_bezpath(&fixtures::fish()).unwrap();
+    let morph = pipe.morph(&a, &b).unwrap();
+    let star = morph.frame_bezpath(0.0, 1e-3);
+    let ends: Vec<Point> = star.segments().map(|s| s.end()).collect();
+    for q in fixtures::star(5, 50.0, 20.0) {
+        assert!(
+            ends.iter().any(|e| e.distance(q) < 1e-6),
+            "corner {q:?} lost"
+        );
+    }
+    for t in [0.0, 0.3, 0.5, 1.0] {
+        let tol = 0.05;
+        let path = morph.frame_bezpath(t, tol);
+        let frame = morph.frame(t);
+        assert!(
+            path.segments().count() < frame.len() / 2,
+            "t = {t}: no fewer segments"
+        );
+        for q in &frame {
+            let d = path
+                .segments()
+                .map(|s| s.nearest(*q, 1e-9).distance_sq)
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            assert!(d <= 1.05 * tol, "t = {t}: vertex {q:?} off by {d}");
+        }
+    }
+}
+
+/// A shape's curve frame has one subpath per contour, in frame order, closed ones closed.
+#[test]
+fn shape_frames_have_a_subpath_per_contour() {
+    let pipe = shapemorph::default_pipeline();
+    let polys = fixtures::face();
+    let s =
+        Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap();
+    let b = Shape::from_bezpath(&fixtures::ring()).unwrap();
+    let morph = pipe.morph_shapes(&s, &b).unwrap();
+    for t in [0.0, 0.5, 1.0] {
+        let path = morph.frame_bezpath(t, 0.01);
+        let moves = path
+            .elements()
+            .iter()
+            .filter(|e| matches!(e, PathEl::MoveTo(_)))
+            .count();
+        let closes = path
+            .elements()
+            .iter()
+            .filter(|e| matches!(e, PathEl::ClosePath))
+            .count();
+        assert_eq!(moves, morph.contour_count(), "t = {t}");
+        assert_eq!(closes, morph.contour_count(), "t = {t}");
+        assert!(path.elements().iter().all(|e| match e {
+            PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
+            PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+            PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
+            PathEl::ClosePath => true,
+        }));
+    }
+}
