@@ -229,7 +229,7 @@ fn leg_errors(leg: usize, teeth: usize, amplitude: f64, max_skip: usize) -> Vec<
     let noisy = with_noise(&src, &edges, teeth, amplitude * source.perimeter());
     let target = Contour::polygon(&noisy.iter().map(|p| map * *p).collect::<Vec<_>>()).unwrap();
     let mut p = shapemorph::default_pipeline();
-    p.matcher = Box::new(SkipDp {
+    p.matcher = std::sync::Arc::new(SkipDp {
         max_skip,
         lambda: 1.0,
     });

@@ -196,7 +196,7 @@ mod tests {
     #[test]
     fn pairs_by_raw_centroids_and_is_fooled_by_a_turn() {
         let mut p = shapemorph::default_pipeline();
-        p.assigner = Box::new(Centroid::default());
+        p.assigner = std::sync::Arc::new(Centroid::default());
         let dot = |x: f64, y: f64| fixtures::circle_polygon(Point::new(x, y), 5.0, 24, true);
         let a = shape(&[dot(0.0, 0.0), dot(100.0, 0.0), dot(0.0, 60.0)]);
         // The same three dots, listed in another order and moved a little: found.

@@ -607,7 +607,7 @@ fn pct(a: usize, b: usize) -> String {
 
 /// A pipeline of the default stages with another assigner.
 fn with_assigner(mut p: Pipeline, a: impl shapemorph::ContourAssigner + 'static) -> Pipeline {
-    p.assigner = Box::new(a);
+    p.assigner = std::sync::Arc::new(a);
     p
 }
 

@@ -63,7 +63,7 @@ pub const CHECK_FRAMES: usize = 21;
 #[must_use]
 pub fn methods() -> Vec<(&'static str, Pipeline)> {
     let mut flubber = shapemorph::flubber_pipeline();
-    flubber.assigner = Box::new(Centroid::default());
+    flubber.assigner = std::sync::Arc::new(Centroid::default());
     vec![
         ("default", shapemorph::default_pipeline()),
         ("flubber-style", flubber),

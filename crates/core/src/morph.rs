@@ -19,14 +19,16 @@ pub struct MatchedPair {
     pub cost: f64,
 }
 
-/// A prepared morph between two contours: `frame(t)` is cheap.
-#[derive(Debug)]
+/// A prepared morph between two contours: `frame(t)` is cheap. Cloning is cheap too: the
+/// prepared interpolation is shared.
+#[derive(Clone, Debug)]
 pub struct Morph {
     source: Analysis,
     target: Analysis,
     matching: Matching,
     correspondence: Correspondence,
-    interpolation: Box<dyn Interpolation>,
+    /// Shared: a prepared interpolation is read-only, so clones of a morph share it.
+    interpolation: std::sync::Arc<dyn Interpolation>,
 }
 
 impl Morph {
@@ -42,7 +44,7 @@ impl Morph {
             target,
             matching,
             correspondence,
-            interpolation,
+            interpolation: interpolation.into(),
         }
     }
 

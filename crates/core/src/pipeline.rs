@@ -1,6 +1,8 @@
 //! The pipeline: sampling parameters, one stage of each kind, and the runs that analyse,
 //! match and morph contours and shapes.
 
+use std::sync::Arc;
+
 use serde::Serialize;
 
 use crate::analysis::{Analysis, ShapeAnalysis};
@@ -44,23 +46,25 @@ pub const SECTIONS: [&str; 8] = [
 
 /// A morphing pipeline: sampling, one stage of each kind, the correspondence parameters and
 /// the contour parameters of shapes. It serializes to the spec format (TOML or JSON), stages
-/// named by type tag.
-#[derive(Debug, Serialize)]
+/// named by type tag, and deserializes from it (a partial spec fills the defaults, as
+/// [`Pipeline::from_value`]). Stages are read-only once built and shared behind `Arc`, so a
+/// clone is cheap and a pipeline can be used from many threads at once.
+#[derive(Clone, Debug, Serialize)]
 pub struct Pipeline {
     /// Dense semi-uniform sampling.
     pub sampling: SamplingParams,
     /// Feature points among the samples.
-    pub detector: Box<dyn FeatureDetector>,
+    pub detector: Arc<dyn FeatureDetector>,
     /// Per-feature descriptors and the cost tables.
-    pub descriptor: Box<dyn Descriptor>,
+    pub descriptor: Arc<dyn Descriptor>,
     /// Feature correspondence.
-    pub matcher: Box<dyn Matcher>,
+    pub matcher: Arc<dyn Matcher>,
     /// Vertex correspondence from feature pairs.
     pub correspondence: CorrespondenceParams,
     /// In-between shapes.
-    pub interpolator: Box<dyn PathInterpolator>,
+    pub interpolator: Arc<dyn PathInterpolator>,
     /// Which contour of a shape becomes which contour of the other.
-    pub assigner: Box<dyn ContourAssigner>,
+    pub assigner: Arc<dyn ContourAssigner>,
     /// The user's fixed contour pairs and how contours are placed.
     pub contours: ContourParams,
 }
@@ -77,12 +81,12 @@ impl Pipeline {
     ) -> Pipeline {
         Pipeline {
             sampling: SamplingParams::default(),
-            detector: Box::new(detector),
-            descriptor: Box::new(descriptor),
-            matcher: Box::new(matcher),
+            detector: Arc::new(detector),
+            descriptor: Arc::new(descriptor),
+            matcher: Arc::new(matcher),
             correspondence: CorrespondenceParams::default(),
-            interpolator: Box::new(interpolator),
-            assigner: Box::new(assigner),
+            interpolator: Arc::new(interpolator),
+            assigner: Arc::new(assigner),
             contours: ContourParams::default(),
         }
     }

@@ -118,7 +118,7 @@ impl ContourParams {
 }
 
 /// What a frame contour is.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 enum PartKind {
     /// A source contour morphing into a target contour.
     Paired(Box<Morph>),
@@ -139,7 +139,7 @@ enum Reference {
     Whole,
 }
 
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 struct Part {
     kind: PartKind,
     closed: bool,
@@ -172,7 +172,7 @@ struct Part {
 /// is a subpath whose vertices all coincide, which draws nothing. Built by
 /// [`crate::Pipeline::morph_shapes`]; the `shapemorph` facade's crate docs show a ring
 /// morphing into a square.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct ShapeMorph {
     source: ShapeAnalysis,
     target: ShapeAnalysis,

@@ -82,16 +82,40 @@ impl Pipeline {
         let assigner: Box<dyn ContourAssigner> = stage_section(&mut map, StageKind::Assigner)?;
         let p = Pipeline {
             sampling,
-            detector,
-            descriptor,
-            matcher,
+            detector: detector.into(),
+            descriptor: descriptor.into(),
+            matcher: matcher.into(),
             correspondence,
-            interpolator,
-            assigner,
+            interpolator: interpolator.into(),
+            assigner: assigner.into(),
             contours,
         };
         p.validate()?;
         Ok(p)
+    }
+}
+
+/// A pipeline deserializes from the spec format, exactly as [`Pipeline::from_value`] reads
+/// it: a partial spec fills the defaults, and the errors name the field. So a struct of an
+/// embedder's own configuration can hold a `Pipeline` and derive `Deserialize`.
+///
+/// ```
+/// # use shapemorph_core::Pipeline;
+/// #[derive(Debug, serde::Deserialize)]
+/// struct Config {
+///     frames: usize,
+///     pipeline: Pipeline,
+/// }
+/// // An error names the field (with the `shapemorph` facade, which links the stage
+/// // plugins, a partial spec such as `{"sampling": {"samples": 300}}` reads).
+/// let err = serde_json::from_str::<Config>(r#"{"frames": 3, "pipeline": {"sampling": {"samples": "many"}}}"#)
+///     .unwrap_err();
+/// assert!(err.to_string().contains("sampling"), "{err}");
+/// ```
+impl<'de> Deserialize<'de> for Pipeline {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Pipeline, D::Error> {
+        let value = Value::deserialize(d)?;
+        Pipeline::from_value(value).map_err(serde::de::Error::custom)
     }
 }
 
