@@ -106,10 +106,23 @@ fn nan_and_infinity_are_errors_naming_the_point() {
     path.move_to((0.0, 0.0));
     path.curve_to((1.0, f64::NAN), (2.0, 0.0), (3.0, 3.0));
     path.close_path();
-    assert!(matches!(
-        Contour::from_bezpath(&path),
-        Err(ContourError::NonFinite { index: 1, .. })
-    ));
+    // A path names the path element, not a point.
+    let e = Contour::from_bezpath(&path).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ContourError::NonFiniteElement {
+                element: 1,
+                coordinate: "y",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "path element 1 has a non-finite y coordinate (NaN)"
+    );
 }
 
 /// Legal: a closed outline of positive length whose area is zero (collinear, or folded back
@@ -201,7 +214,16 @@ fn open_against_closed_is_an_error() {
     let closed = square();
     for (a, b) in [(&open, &closed), (&closed, &open)] {
         match morph(a, b) {
-            Err(Error::Incompatible(m)) => assert!(m.contains("both must be closed or both open")),
+            Err(Error::Incompatible(m)) => {
+                assert_eq!(
+                    m,
+                    shapemorph::Incompatibility::Kinds {
+                        source_closed: a.is_closed(),
+                        target_closed: b.is_closed()
+                    }
+                );
+                assert!(m.to_string().contains("both must be closed or both open"));
+            }
             other => panic!("{other:?}"),
         }
     }

@@ -116,7 +116,10 @@ fn closed_against_open_is_refused() {
     let a = Contour::polygon(&fixtures::cross()).unwrap();
     let b = Contour::polyline(&fixtures::l_shape()).unwrap();
     match p.morph(&a, &b) {
-        Err(Error::Incompatible(m)) => assert!(m.contains("closed") && m.contains("open"), "{m}"),
+        Err(Error::Incompatible(m)) => assert!(
+            matches!(m, shapemorph::Incompatibility::Kinds { .. }),
+            "{m}"
+        ),
         other => panic!("expected an incompatibility error, got {other:?}"),
     }
 }

@@ -512,13 +512,13 @@ fn match_cmd(
         );
         if ac != bc {
             let word = |c: bool| if c { "closed" } else { "open" };
-            return Err(failure(Error::Incompatible(format!(
-                "{} is {} and {} is {}; both must be closed or both open",
+            return Err(Failure::BadInput(format!(
+                "incompatible shapes: {} is {} and {} is {}; both must be closed or both open",
                 src.display(),
                 word(ac),
                 tgt.display(),
                 word(bc),
-            ))));
+            )));
         }
     }
     let morph = pipe.morph_shapes(&a_shape, &b_shape).map_err(failure)?;

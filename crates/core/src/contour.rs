@@ -106,7 +106,18 @@ impl Contour {
         let mut have_current = false;
         for (index, el) in els.iter().enumerate() {
             for p in el_points(el) {
-                check_point(index, p)?;
+                check_point(index, p).map_err(|e| match e {
+                    ContourError::NonFinite {
+                        index,
+                        coordinate,
+                        value,
+                    } => ContourError::NonFiniteElement {
+                        element: index,
+                        coordinate,
+                        value,
+                    },
+                    e => e,
+                })?;
             }
             match el {
                 PathEl::MoveTo(_) => {
@@ -608,15 +619,47 @@ fn quad_roots_x(d: &QuadBez) -> Vec<f64> {
 
 /// An error unless both contours are closed or both open.
 pub(crate) fn same_kind(source_closed: bool, target_closed: bool) -> Result<(), crate::Error> {
-    let word = |closed: bool| if closed { "closed" } else { "open" };
     if source_closed != target_closed {
-        return Err(crate::Error::Incompatible(format!(
-            "the source is {} and the target is {}; both must be closed or both open",
-            word(source_closed),
-            word(target_closed)
-        )));
+        return Err(crate::Error::Incompatible(crate::Incompatibility::Kinds {
+            source_closed,
+            target_closed,
+        }));
     }
     Ok(())
+}
+
+/// [`Contour::from_bezpath`]: a path of exactly one subpath.
+///
+/// ```
+/// use shapemorph_core::{Contour, ContourError, kurbo::{BezPath, Circle, Shape as _}};
+/// let c = Contour::try_from(&Circle::new((0.0, 0.0), 5.0).to_path(1e-6))?;
+/// assert!(c.is_closed());
+/// assert_eq!(Contour::try_from(&BezPath::new()), Err(ContourError::Empty));
+/// # Ok::<(), ContourError>(())
+/// ```
+impl TryFrom<&BezPath> for Contour {
+    type Error = ContourError;
+
+    fn try_from(path: &BezPath) -> Result<Contour, ContourError> {
+        Contour::from_bezpath(path)
+    }
+}
+
+/// [`Contour::polygon`]: a closed contour through the points.
+///
+/// ```
+/// use shapemorph_core::{Contour, kurbo::Point};
+/// let pts = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+/// let c = Contour::try_from(&pts[..])?;
+/// assert!(c.is_closed() && c.is_polygon());
+/// # Ok::<(), shapemorph_core::ContourError>(())
+/// ```
+impl TryFrom<&[Point]> for Contour {
+    type Error = ContourError;
+
+    fn try_from(points: &[Point]) -> Result<Contour, ContourError> {
+        Contour::polygon(points)
+    }
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ pub enum Error {
     /// A pipeline spec could not be read or holds a value no stage accepts.
     Spec(SpecError),
     /// The source and target cannot be matched (closed against open).
-    Incompatible(String),
+    Incompatible(Incompatibility),
     /// A stage failed on a valid input; `stage` is its type tag.
     Stage {
         /// The type tag of the stage that failed.
@@ -25,16 +25,86 @@ pub enum Error {
     Internal(String),
 }
 
+/// Why two valid inputs cannot be morphed into each other.
+///
+/// ```
+/// use shapemorph_core::{Error, Incompatibility};
+/// let e = Error::Incompatible(Incompatibility::Kinds { source_closed: true, target_closed: false });
+/// assert_eq!(
+///     e.to_string(),
+///     "incompatible shapes: the source is closed and the target is open; both must be closed or both open"
+/// );
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Incompatibility {
+    /// One input is closed and the other open: two contours, or every contour of one shape
+    /// against every contour of the other.
+    Kinds {
+        /// Whether the source is closed.
+        source_closed: bool,
+        /// Whether the target is closed.
+        target_closed: bool,
+    },
+    /// A fixed pair (`contours.pairs`, `--pair`) joins a closed contour to an open one.
+    FixedPair {
+        /// The source contour of the pair.
+        source: usize,
+        /// The target contour of the pair.
+        target: usize,
+        /// Whether the source contour is closed.
+        source_closed: bool,
+    },
+}
+
+impl fmt::Display for Incompatibility {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let word = |closed: bool| if closed { "closed" } else { "open" };
+        match *self {
+            Incompatibility::Kinds {
+                source_closed,
+                target_closed,
+            } => write!(
+                f,
+                "the source is {} and the target is {}; both must be closed or both open",
+                word(source_closed),
+                word(target_closed)
+            ),
+            Incompatibility::FixedPair {
+                source,
+                target,
+                source_closed,
+            } => write!(
+                f,
+                "the fixed pair {source}={target} joins {} source contour to {} target contour; both must be closed or both open",
+                if source_closed { "a closed" } else { "an open" },
+                if source_closed { "an open" } else { "a closed" },
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Incompatibility {}
+
 /// Why a contour was rejected (validation: non-finite, empty, degenerate, too large).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum ContourError {
     /// The path or point list holds nothing.
     Empty,
-    /// A coordinate is NaN or infinite.
+    /// A coordinate of a point list is NaN or infinite.
     NonFinite {
-        /// Which point (point lists) or path element (paths), from 0.
+        /// Which point, from 0.
         index: usize,
+        /// `"x"` or `"y"`.
+        coordinate: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A coordinate of a path element is NaN or infinite.
+    NonFiniteElement {
+        /// Which path element, from 0 (`MoveTo` included).
+        element: usize,
         /// `"x"` or `"y"`.
         coordinate: &'static str,
         /// The offending value.
@@ -171,6 +241,14 @@ impl fmt::Display for ContourError {
                 f,
                 "point {index} has a non-finite {coordinate} coordinate ({value})"
             ),
+            ContourError::NonFiniteElement {
+                element,
+                coordinate,
+                value,
+            } => write!(
+                f,
+                "path element {element} has a non-finite {coordinate} coordinate ({value})"
+            ),
             ContourError::TooFewPoints {
                 found,
                 needed,
@@ -231,6 +309,7 @@ impl std::error::Error for Error {
             Error::Contour(e) => Some(e),
             Error::Shape(e) => Some(e),
             Error::Spec(e) => Some(e),
+            Error::Incompatible(e) => Some(e),
             _ => None,
         }
     }
@@ -255,6 +334,12 @@ impl From<ContourError> for Error {
 impl From<ShapeError> for Error {
     fn from(e: ShapeError) -> Self {
         Error::Shape(e)
+    }
+}
+
+impl From<Incompatibility> for Error {
+    fn from(e: Incompatibility) -> Self {
+        Error::Incompatible(e)
     }
 }
 

@@ -33,7 +33,9 @@ pub use similarity::Similarity;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};
 pub use correspondence::{correspond, one_to_one, Correspondence, CorrespondenceParams};
-pub use error::{check_range, check_range_open_low, ContourError, Error, ShapeError, SpecError};
+pub use error::{
+    check_range, check_range_open_low, ContourError, Error, Incompatibility, ShapeError, SpecError,
+};
 pub use moments::{Covariance, Moments, PolylineMoments};
 pub use pipeline::{
     stage_tag, Pipeline, DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR,

@@ -332,12 +332,11 @@ impl Pipeline {
                     target.shape().contour(j).is_closed(),
                 );
                 if a != b {
-                    let word = |c: bool| if c { "a closed" } else { "an open" };
-                    return Err(Error::Incompatible(format!(
-                        "the fixed pair {i}={j} joins {} source contour to {} target contour; both must be closed or both open",
-                        word(a),
-                        word(b)
-                    )));
+                    return Err(Error::Incompatible(crate::Incompatibility::FixedPair {
+                        source: i,
+                        target: j,
+                        source_closed: a,
+                    }));
                 }
             }
         }

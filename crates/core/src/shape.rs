@@ -303,15 +303,15 @@ pub(crate) fn split_subpaths(path: &BezPath) -> Result<Vec<BezPath>, ShapeError>
     for (element, el) in path.elements().iter().enumerate() {
         for p in el_points(el) {
             if !p.x.is_finite() {
-                return Err(bad(ContourError::NonFinite {
-                    index: element,
+                return Err(bad(ContourError::NonFiniteElement {
+                    element,
                     coordinate: "x",
                     value: p.x,
                 }));
             }
             if !p.y.is_finite() {
-                return Err(bad(ContourError::NonFinite {
-                    index: element,
+                return Err(bad(ContourError::NonFiniteElement {
+                    element,
                     coordinate: "y",
                     value: p.y,
                 }));
