@@ -73,3 +73,13 @@ fn what_an_embedder_shares_is_send_and_sync() {
     shared::<Analysis>();
     shared::<ShapeAnalysis>();
 }
+
+#[test]
+fn every_bundled_stage_is_described() {
+    assert!(
+        shapemorph::unlisted_stages().is_empty(),
+        "{:?}",
+        shapemorph::unlisted_stages()
+    );
+    assert!(shapemorph::stages().len() >= 10);
+}

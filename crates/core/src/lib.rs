@@ -10,6 +10,9 @@ mod contour;
 mod correspondence;
 pub mod curves;
 mod error;
+/// Test support (hand-drawn shapes, a seeded generator) shared by the workspace's tests and
+/// benchmarks; not part of the API.
+#[doc(hidden)]
 pub mod fixtures;
 mod moments;
 mod morph;
@@ -20,7 +23,7 @@ mod sampling;
 mod shape;
 mod shape_morph;
 mod similarity;
-mod smoothing;
+pub mod smoothing;
 mod spec;
 mod stage;
 
@@ -41,8 +44,9 @@ pub use pipeline::{
     stage_tag, Pipeline, DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR,
     DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
 };
-pub use registry::{stages, StageInfo, StageKind};
+pub use registry::{stages, unlisted_stages, StageInfo, StageKind, UNLISTED};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};
+#[doc(hidden)]
 pub use smoothing::{next_sample, smooth_dense, smooth_points};
 pub use stage::{
     Alignment, CostMatrix, CostTables, Descriptor, Descriptors, Feature, FeatureDetector,

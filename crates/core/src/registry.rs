@@ -98,11 +98,120 @@ macro_rules! register_stage {
     };
 }
 
-/// Every listed stage type, sorted by kind then tag (registration order is unspecified).
+/// Every stage type linked into the program, sorted by kind then tag: the ones described
+/// with [`register_stage!`](crate::register_stage), and every other type typetag can build
+/// from a spec (a `#[typetag::serde]` impl not passed to `register_stage!`), whose summary is
+/// then [`UNLISTED`]. So a spec's "known types" and `shapemorph stages` always name every
+/// stage that a spec can use.
+///
+/// ```
+/// // The core alone links no stage (the `shapemorph` facade links the bundled ones).
+/// assert!(shapemorph_core::stages().iter().all(|s| !s.tag.is_empty()));
+/// ```
 #[must_use]
 pub fn stages() -> Vec<StageInfo> {
     let mut v: Vec<StageInfo> = inventory::iter::<StageInfo>.into_iter().copied().collect();
+    for kind in StageKind::ALL {
+        for tag in linked_tags(kind) {
+            if !v.iter().any(|s| s.kind == kind && s.tag == *tag) {
+                v.push(StageInfo {
+                    kind,
+                    tag,
+                    summary: UNLISTED,
+                });
+            }
+        }
+    }
     v.sort_by(|a, b| (a.kind, a.tag).cmp(&(b.kind, b.tag)));
     v.dedup_by(|a, b| a.kind == b.kind && a.tag == b.tag);
     v
+}
+
+/// The summary [`stages`] gives a linked stage type that was not passed to
+/// [`register_stage!`](crate::register_stage).
+pub const UNLISTED: &str = "(no summary: not passed to register_stage!)";
+
+/// The linked stage types that were not passed to [`register_stage!`](crate::register_stage):
+/// call it in a test of a crate that adds stages, so that forgetting the summary is caught.
+///
+/// ```
+/// assert!(shapemorph_core::unlisted_stages().is_empty());
+/// ```
+#[must_use]
+pub fn unlisted_stages() -> Vec<StageInfo> {
+    stages()
+        .into_iter()
+        .filter(|s| s.summary == UNLISTED)
+        .collect()
+}
+
+/// The tags typetag can deserialize for `kind`, found by asking it for a tag no stage has:
+/// serde's "unknown variant" error lists the registered ones. Computed once per kind.
+fn linked_tags(kind: StageKind) -> &'static [&'static str] {
+    use crate::assign::ContourAssigner;
+    use crate::stage::{Descriptor, FeatureDetector, Matcher, PathInterpolator};
+    use std::sync::OnceLock;
+    static TAGS: [OnceLock<Vec<&'static str>>; 5] = [const { OnceLock::new() }; 5];
+    let k = StageKind::ALL.iter().position(|&x| x == kind).unwrap_or(0);
+    TAGS[k].get_or_init(|| {
+        let probe = serde_json::json!({ "type": "\u{1}no stage has this tag" });
+        let message = match kind {
+            StageKind::Detector => serde_json::from_value::<Box<dyn FeatureDetector>>(probe)
+                .err()
+                .map(|e| e.to_string()),
+            StageKind::Descriptor => serde_json::from_value::<Box<dyn Descriptor>>(probe)
+                .err()
+                .map(|e| e.to_string()),
+            StageKind::Matcher => serde_json::from_value::<Box<dyn Matcher>>(probe)
+                .err()
+                .map(|e| e.to_string()),
+            StageKind::Interpolator => serde_json::from_value::<Box<dyn PathInterpolator>>(probe)
+                .err()
+                .map(|e| e.to_string()),
+            StageKind::Assigner => serde_json::from_value::<Box<dyn ContourAssigner>>(probe)
+                .err()
+                .map(|e| e.to_string()),
+        }
+        .unwrap_or_default();
+        expected_variants(&message)
+            .into_iter()
+            .map(|t| &*Box::leak(t.into_boxed_str()))
+            .collect()
+    })
+}
+
+/// The backquoted names after "expected" in serde's unknown-variant message (`expected `a``,
+/// `expected `a` or `b``, `expected one of `a`, `b`, `c``; none for "there are no variants").
+fn expected_variants(message: &str) -> Vec<String> {
+    let Some(at) = message.find(", expected ") else {
+        return Vec::new();
+    };
+    message[at..]
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_owned)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_variant_lists_are_read() {
+        assert_eq!(
+            expected_variants("unknown variant `x`, expected `a` or `b`"),
+            ["a", "b"]
+        );
+        assert_eq!(
+            expected_variants("unknown variant `x`, expected one of `a`, `b/c`, `d`"),
+            ["a", "b/c", "d"]
+        );
+        assert_eq!(
+            expected_variants("unknown variant `x`, expected `a`"),
+            ["a"]
+        );
+        assert!(expected_variants("unknown variant `x`, there are no variants").is_empty());
+    }
 }

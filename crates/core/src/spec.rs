@@ -185,6 +185,15 @@ where
                     quoted(&known)
                 ),
             )
+        } else if msg.starts_with("non-unique tag") {
+            SpecError::new(
+                format!("{name}.type"),
+                format!(
+                    "two linked {name} types share the tag `{tag}`, so neither can be named; \
+                     a stage from another crate must take a tag of its own, by convention \
+                     `crate-name/stage-name`"
+                ),
+            )
         } else {
             let field = failing_field::<Box<T>>(&v, Some(&tag))
                 .map_or(name.to_owned(), |f| format!("{name}.{f}"));

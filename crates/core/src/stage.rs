@@ -222,6 +222,69 @@ impl Matching {
 }
 
 /// Chooses feature points among the samples of a contour.
+///
+/// # Writing a stage
+///
+/// Every stage trait works the same way; this is a complete detector of a crate of one's
+/// own. Its `Cargo.toml` needs the stage's serde and the type registry:
+///
+/// ```toml
+/// [dependencies]
+/// shapemorph = "0.1"
+/// serde = { version = "1", features = ["derive"] }
+/// typetag = "0.2"
+/// ```
+///
+/// The parameters are the struct's fields (they are the spec section's fields), the type
+/// tag is `#[typetag::serde(name = ..)]`, and [`register_stage!`](crate::register_stage)
+/// gives `shapemorph stages` and spec errors a summary of it. Name third-party stages
+/// `crate-name/stage-name`: two linked types with one tag make that tag unusable (the spec
+/// error says so). In a test of the crate, `assert!(shapemorph::unlisted_stages().is_empty())`
+/// catches a stage whose `register_stage!` was forgotten (it is still listed, without a
+/// summary).
+///
+/// ```
+/// use serde::{Deserialize, Serialize};
+/// use shapemorph_core::{Error, Feature, FeatureDetector, FeatureKind, SampledContour, SpecError};
+///
+/// /// Every `step`-th sample is a feature (and an open contour's two ends).
+/// #[derive(Debug, Serialize, Deserialize)]
+/// #[serde(deny_unknown_fields)]
+/// struct EveryNth {
+///     step: usize,
+/// }
+///
+/// shapemorph_core::register_stage!(Detector, "mycrate/every-nth", "every step-th sample");
+///
+/// #[typetag::serde(name = "mycrate/every-nth")]
+/// impl FeatureDetector for EveryNth {
+///     fn validate(&self) -> Result<(), SpecError> {
+///         if self.step == 0 {
+///             return Err(SpecError::new("step", "must be at least 1"));
+///         }
+///         Ok(())
+///     }
+///
+///     fn detect(&self, c: &SampledContour) -> Result<Vec<Feature>, Error> {
+///         let n = c.len();
+///         let mut idx: Vec<usize> = (0..n).step_by(self.step).collect();
+///         if !c.is_closed() && idx.last() != Some(&(n - 1)) {
+///             idx.push(n - 1);
+///         }
+///         let virt = |index| Feature { index, kind: FeatureKind::Virtual, strength: 0.0 };
+///         Ok(idx.into_iter().map(virt).collect())
+///     }
+/// }
+///
+/// // A spec names it by its tag: with the `shapemorph` facade (which links the bundled
+/// // stages), `Pipeline::from_toml("[detector]\ntype = \"mycrate/every-nth\"\nstep = 16")`.
+/// let d: Box<dyn FeatureDetector> =
+///     serde_json::from_str(r#"{"type": "mycrate/every-nth", "step": 16}"#)?;
+/// assert!(d.validate().is_ok());
+/// assert!(shapemorph_core::stages().iter().any(|s| s.tag == "mycrate/every-nth"));
+/// assert!(shapemorph_core::unlisted_stages().is_empty());
+/// # Ok::<(), serde_json::Error>(())
+/// ```
 #[typetag::serde(tag = "type")]
 pub trait FeatureDetector: Debug + Send + Sync {
     /// Checks the parameters; the error names the field (without the section).
