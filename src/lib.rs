@@ -52,18 +52,25 @@ pub use shapemorph_core::*;
 pub use shapemorph_core as core;
 
 /// Contour assigners for shapes of several contours: `procrustes` (default) and `index`.
+#[doc(inline)]
 pub use shapemorph_assign as assign;
 /// Baseline stages: what today's tools do (flubber's method).
+#[doc(inline)]
 pub use shapemorph_baseline as baseline;
 /// The covariance descriptor and its costs (paper §2.1-§3.2).
+#[doc(inline)]
 pub use shapemorph_covariance as covariance;
 /// Sederberg's intrinsic interpolation (paper §4).
+#[doc(inline)]
 pub use shapemorph_intrinsic as intrinsic;
 /// The IPAN99 feature detector (paper §2).
+#[doc(inline)]
 pub use shapemorph_ipan as ipan;
 /// Per-vertex linear interpolation.
+#[doc(inline)]
 pub use shapemorph_linear as linear;
 /// The skip dynamic program (paper §3.3-§3.5).
+#[doc(inline)]
 pub use shapemorph_skip_dp as skip_dp;
 
 /// The paper's pipeline with its default parameters: `"ipan"`, `"covariance"`, `"skip-dp"`,
