@@ -97,3 +97,30 @@ fn shape_frames_have_a_subpath_per_contour() {
         }));
     }
 }
+
+/// `correspondence.curve_tolerance` sets the vertex density on curves in input units: the
+/// frame's chords keep within it of a circle, and a tenth of the tolerance takes about
+/// √10 times the vertices.
+#[test]
+fn curve_tolerance_sets_the_vertex_density_in_input_units() {
+    let c = Contour::from_bezpath(&Circle::new(Point::ORIGIN, 50.0).to_path(1e-9)).unwrap();
+    let mut counts = Vec::new();
+    for tol in [0.01, 0.001] {
+        let mut pipe = shapemorph::default_pipeline();
+        pipe.correspondence.curve_tolerance = tol;
+        let morph = pipe.morph(&c, &c).unwrap();
+        let f = morph.frame(0.0);
+        for k in 0..f.len() {
+            let mid = f[k].midpoint(f[(k + 1) % f.len()]);
+            let sag = 50.0 - mid.to_vec2().hypot();
+            assert!(sag <= tol * 1.0001, "{tol}: sagitta {sag}");
+        }
+        counts.push(f.len() as f64);
+    }
+    let ratio = counts[1] / counts[0];
+    assert!((2.8..3.6).contains(&ratio), "{counts:?}");
+    // Out of range is a spec error naming the field.
+    let e =
+        shapemorph::Pipeline::from_toml("[correspondence]\ncurve_tolerance = -1.0\n").unwrap_err();
+    assert_eq!(e.field, "correspondence.curve_tolerance");
+}

@@ -83,3 +83,33 @@ fn every_bundled_stage_is_described() {
     );
     assert!(shapemorph::stages().len() >= 10);
 }
+
+/// Every frame starts where the source does: vertex 0 of a closed frame is at the source's
+/// own start point, whatever feature the matching began with (and an open one's at its end).
+#[test]
+fn frame_vertex_zero_is_the_source_start() {
+    let p = shapemorph::default_pipeline();
+    let star = fixtures::star(5, 50.0, 20.0);
+    let fish = fixtures::fish();
+    let a = Contour::polygon(&star).unwrap();
+    let b = Contour::from_bezpath(&fish).unwrap();
+    for k in 0..star.len() {
+        let turned = Contour::polygon(&fixtures::rotate_start(&star, k)).unwrap();
+        let m = p.morph(&turned, &b).unwrap();
+        assert_eq!(m.frame(0.0)[0], star[k], "start {k}");
+        assert_eq!(m.correspondence().source[0], star[k]);
+    }
+    let m = p.morph(&b, &a).unwrap();
+    let start = match fish.elements()[0] {
+        shapemorph::kurbo::PathEl::MoveTo(q) => q,
+        _ => unreachable!(),
+    };
+    assert!(m.frame(0.0)[0].distance(start) < 1e-9);
+    let s = Shape::from_bezpath(&fixtures::ring()).unwrap();
+    let sm = p.morph_shapes(&s, &s).unwrap();
+    let f = sm.frame(0.0);
+    for (k, pair) in sm.pairs().iter().enumerate() {
+        let c = s.contour(pair.source.unwrap());
+        assert!(f[k][0].distance(c.point_at(0.0)) < 1e-9, "contour {k}");
+    }
+}

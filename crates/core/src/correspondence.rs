@@ -16,12 +16,19 @@ pub struct CorrespondenceParams {
     /// perimeter (default 1/256). Polygon edges are never subdivided: their vertices are
     /// reproduced exactly.
     pub curve_resolution: f64,
+    /// When above 0, the vertex density on curves is set by this tolerance in input units
+    /// instead: each curve segment is cut into equal arc-length pieces whose chords keep
+    /// within it of the curve (from the segment's largest curvature `κ`, pieces no longer
+    /// than `√(8 · tolerance / κ)`), and never shorter than 1e-6 of the perimeter (default
+    /// 0: `curve_resolution` decides).
+    pub curve_tolerance: f64,
 }
 
 impl Default for CorrespondenceParams {
     fn default() -> Self {
         CorrespondenceParams {
             curve_resolution: 1.0 / 256.0,
+            curve_tolerance: 0.0,
         }
     }
 }
@@ -29,7 +36,8 @@ impl Default for CorrespondenceParams {
 impl CorrespondenceParams {
     /// Checks the parameters; the error names the field.
     pub fn validate(&self) -> Result<(), SpecError> {
-        check_range_open_low("curve_resolution", self.curve_resolution, 1e-6, 0.5)
+        check_range_open_low("curve_resolution", self.curve_resolution, 1e-6, 0.5)?;
+        crate::error::check_range("curve_tolerance", self.curve_tolerance, 0.0, f64::MAX)
     }
 }
 
@@ -48,6 +56,30 @@ pub struct Correspondence {
     pub closed: bool,
     /// The one-to-one feature pairs the correspondence was built from, in path order.
     pub pairs: Vec<FeaturePair>,
+}
+
+impl Correspondence {
+    /// The same closed correspondence with its vertices turned so that vertex 0 is the one
+    /// at the source's own start point (the least `source_s`), so that every frame starts
+    /// where the source does; an open one unchanged (its vertex 0 is an end).
+    #[must_use]
+    pub fn starting_at_source_start(mut self) -> Correspondence {
+        if !self.closed || self.source.is_empty() {
+            return self;
+        }
+        let k = (0..self.source_s.len())
+            .min_by(|&a, &b| self.source_s[a].total_cmp(&self.source_s[b]))
+            .unwrap_or(0);
+        if k > 0 && self.source_s.len() == self.source.len() {
+            self.source.rotate_left(k);
+            self.target.rotate_left(k);
+            self.source_s.rotate_left(k);
+            if self.target_s.len() == self.source.len() {
+                self.target_s.rotate_left(k);
+            }
+        }
+        self
+    }
 }
 
 /// Resolves one-to-many pairs (paper §4): where a feature is paired several times, the pair
@@ -85,9 +117,10 @@ struct Break {
 
 /// Segment joins (exact) and, on curves, evenly spaced points no farther apart than
 /// `resolution * perimeter`.
-fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
+fn breaks(c: &Contour, params: &CorrespondenceParams) -> Vec<Break> {
     let total = c.perimeter();
-    let step = resolution * total;
+    let step = params.curve_resolution * total;
+    let finest = 1e-6 * total;
     let mut out = Vec::new();
     for (i, seg) in c.segments().iter().enumerate() {
         let a0 = c.segment_start(i);
@@ -97,7 +130,17 @@ fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
             point: seg.start(),
         });
         if !matches!(seg, PathSeg::Line(_)) {
-            let pieces = ((a1 - a0) / step).ceil().max(1.0) as usize;
+            let len = if params.curve_tolerance > 0.0 {
+                let k = max_curvature(seg);
+                if k > 0.0 {
+                    (8.0 * params.curve_tolerance / k).sqrt().max(finest)
+                } else {
+                    a1 - a0
+                }
+            } else {
+                step
+            };
+            let pieces = ((a1 - a0) / len).ceil().clamp(1.0, 1e9) as usize;
             for k in 1..pieces {
                 let arc = a0 + (a1 - a0) * k as f64 / pieces as f64;
                 let (j, t) = c.locate(arc);
@@ -118,11 +161,28 @@ fn breaks(c: &Contour, resolution: f64) -> Vec<Break> {
     out
 }
 
+/// The largest curvature of a curve segment, over 65 evenly spaced parameters (0 for a line;
+/// infinite at a cusp).
+fn max_curvature(seg: &PathSeg) -> f64 {
+    use kurbo::ParamCurveCurvature;
+    (0..=64)
+        .map(|k| {
+            let t = f64::from(k) / 64.0;
+            match seg {
+                PathSeg::Line(_) => 0.0,
+                PathSeg::Quad(q) => q.curvature(t).abs(),
+                PathSeg::Cubic(c) => c.curvature(t).abs(),
+            }
+        })
+        .filter(|k| !k.is_nan())
+        .fold(0.0, f64::max)
+}
+
 /// The contour as a polygon in the input's direction, vertex 0 at the input's start: every
-/// segment join exactly and, on curves, points no farther apart than `resolution` of the
-/// perimeter (the vertices a correspondence of the contour with itself would have).
-pub(crate) fn outline_vertices(c: &Contour, resolution: f64) -> Vec<Point> {
-    let mut v: Vec<Point> = breaks(c, resolution).iter().map(|b| b.point).collect();
+/// segment join exactly and, on curves, the points a correspondence of the contour with
+/// itself would have under `params`.
+pub(crate) fn outline_vertices(c: &Contour, params: &CorrespondenceParams) -> Vec<Point> {
+    let mut v: Vec<Point> = breaks(c, params).iter().map(|b| b.point).collect();
     if c.is_closed() && c.is_reversed() {
         v[1..].reverse();
     } else if c.is_reversed() {
@@ -213,8 +273,8 @@ pub fn correspond(
     }
     let sp = source.perimeter();
     let tp = target.perimeter();
-    let sb = breaks(source, params.curve_resolution);
-    let tb = breaks(target, params.curve_resolution);
+    let sb = breaks(source, params);
+    let tb = breaks(target, params);
 
     let mut out_s: Vec<Point> = Vec::new();
     let mut out_t: Vec<Point> = Vec::new();

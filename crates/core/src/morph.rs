@@ -98,7 +98,8 @@ impl Morph {
         self.interpolation.vertex_count()
     }
 
-    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0).
+    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0). Vertex 0 of a closed frame
+    /// is at the source's own start point (of an open one, at one of the source's ends).
     #[must_use]
     pub fn frame(&self, t: f64) -> Vec<Point> {
         let mut out = Vec::with_capacity(self.vertex_count());

@@ -276,6 +276,7 @@ impl Pipeline {
             reversed,
             &self.correspondence,
         )?;
+        let correspondence = correspondence.starting_at_source_start();
         let interpolation = match turn {
             Some(t) => self.interpolator.prepare_turning(
                 &correspondence.source,

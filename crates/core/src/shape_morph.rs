@@ -281,7 +281,16 @@ fn interior_point(shape: &Shape, j: usize, near: Point) -> Point {
             }
         }
     }
-    best.map_or_else(|| mean(&outline_vertices(c, 0.01)), |(_, p)| p)
+    best.map_or_else(
+        || {
+            let coarse = CorrespondenceParams {
+                curve_resolution: 0.01,
+                curve_tolerance: 0.0,
+            };
+            mean(&outline_vertices(c, &coarse))
+        },
+        |(_, p)| p,
+    )
 }
 
 /// The anchor among the paired entries: the paired outermost contour of largest size (any
@@ -334,10 +343,10 @@ impl ShapeMorph {
             kinds.push(match (p.source, p.target, m) {
                 (Some(_), Some(_), Some(m)) => PartKind::Paired(Box::new(m)),
                 (Some(i), None, _) => PartKind::Vanishing {
-                    rest: outline_vertices(ss.contour(i), correspondence.curve_resolution),
+                    rest: outline_vertices(ss.contour(i), correspondence),
                 },
                 (None, Some(j), _) => PartKind::Appearing {
-                    rest: outline_vertices(ts.contour(j), correspondence.curve_resolution),
+                    rest: outline_vertices(ts.contour(j), correspondence),
                 },
                 _ => {
                     return Err(Error::Internal(
