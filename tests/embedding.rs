@@ -113,3 +113,25 @@ fn frame_vertex_zero_is_the_source_start() {
         assert!(f[k][0].distance(c.point_at(0.0)) < 1e-9, "contour {k}");
     }
 }
+
+/// Every public error type is a standard error that crosses threads, and the wrapping ones
+/// give their cause as `source()`.
+#[test]
+fn errors_are_std_errors_with_sources() {
+    fn std_error<E: std::error::Error + Send + Sync + 'static>() {}
+    std_error::<shapemorph::Error>();
+    std_error::<shapemorph::ContourError>();
+    std_error::<shapemorph::ShapeError>();
+    std_error::<shapemorph::SpecError>();
+    std_error::<shapemorph::Incompatibility>();
+    use std::error::Error as _;
+    let e = shapemorph::Error::from(shapemorph::Incompatibility::Kinds {
+        source_closed: false,
+        target_closed: true,
+    });
+    assert!(e.source().is_some());
+    let e = shapemorph::Error::from(shapemorph::ContourError::Empty);
+    assert_eq!(e.source().unwrap().to_string(), "the shape is empty");
+    let e = Pipeline::from_json("{").map_err(shapemorph::Error::from).unwrap_err();
+    assert!(e.source().is_some());
+}

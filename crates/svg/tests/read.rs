@@ -388,3 +388,12 @@ fn fuzz_svg_far_arc_end_is_refused() {
     let near = r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 l 50 0 a 1 1 0 1 0 -30 0 z"/></svg>"#;
     assert!(shapemorph_svg::read_svg(near.as_bytes()).is_ok());
 }
+
+#[test]
+fn input_errors_are_std_errors_with_sources() {
+    fn std_error<E: std::error::Error + Send + Sync + 'static>() {}
+    std_error::<shapemorph_svg::InputError>();
+    use std::error::Error as _;
+    let e = shapemorph_svg::InputError::from(shapemorph::ContourError::Empty);
+    assert!(e.source().is_some());
+}
