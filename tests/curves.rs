@@ -124,3 +124,52 @@ fn curve_tolerance_sets_the_vertex_density_in_input_units() {
         shapemorph::Pipeline::from_toml("[correspondence]\ncurve_tolerance = -1.0\n").unwrap_err();
     assert_eq!(e.field, "correspondence.curve_tolerance");
 }
+
+fn structure(p: &shapemorph::kurbo::BezPath) -> Vec<std::mem::Discriminant<PathEl>> {
+    p.elements().iter().map(std::mem::discriminant).collect()
+}
+
+/// Frames fitted together share one command structure (an animated SVG interpolates
+/// between them instead of stepping), each within the tolerance of its frame's vertices,
+/// corners kept; a shape's frames too, contour by contour.
+#[test]
+fn compatible_frames_share_one_structure_within_the_tolerance() {
+    let pipe = shapemorph::default_pipeline();
+    let a = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    let b = Contour::from_bezpath(&fixtures::fish()).unwrap();
+    let morph = pipe.morph(&a, &b).unwrap();
+    let ts: Vec<f64> = (0..=10).map(|k| f64::from(k) / 10.0).collect();
+    let tol = 0.05;
+    let paths = morph.frames_bezpath(&ts, tol);
+    assert_eq!(paths.len(), ts.len());
+    for (p, &t) in paths.iter().zip(&ts) {
+        assert_eq!(structure(p), structure(&paths[0]), "t = {t}");
+        let frame = morph.frame(t);
+        assert_eq!(p.elements()[0], PathEl::MoveTo(frame[0]));
+        for q in &frame {
+            let d = p
+                .segments()
+                .map(|s| s.nearest(*q, 1e-9).distance_sq)
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            assert!(d <= 1.01 * tol, "t = {t}: {q:?} off by {d}");
+        }
+        assert!(p.segments().count() < frame.len() / 2);
+    }
+    let ends: Vec<Point> = paths[0].segments().map(|s| s.end()).collect();
+    for q in fixtures::star(5, 50.0, 20.0) {
+        assert!(
+            ends.iter().any(|e| e.distance(q) < 1e-9),
+            "corner {q:?} lost"
+        );
+    }
+    let s = Shape::from_bezpath(&fixtures::ring()).unwrap();
+    let polys = fixtures::face();
+    let face =
+        Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap();
+    let sm = pipe.morph_shapes(&face, &s).unwrap();
+    let paths = sm.frames_bezpath(&ts, 0.01);
+    for p in &paths {
+        assert_eq!(structure(p), structure(&paths[0]));
+    }
+}

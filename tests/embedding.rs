@@ -132,6 +132,8 @@ fn errors_are_std_errors_with_sources() {
     assert!(e.source().is_some());
     let e = shapemorph::Error::from(shapemorph::ContourError::Empty);
     assert_eq!(e.source().unwrap().to_string(), "the shape is empty");
-    let e = Pipeline::from_json("{").map_err(shapemorph::Error::from).unwrap_err();
+    let e = Pipeline::from_json("{")
+        .map_err(shapemorph::Error::from)
+        .unwrap_err();
     assert!(e.source().is_some());
 }

@@ -35,6 +35,7 @@ pub fn spiky_polygon(n: usize, tips: usize) -> Vec<Point> {
 }
 
 pub mod centroid;
+pub mod curves;
 pub mod geometry;
 pub mod multi;
 pub mod multi_strips;

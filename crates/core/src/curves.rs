@@ -9,7 +9,10 @@
 
 use std::ops::Range;
 
-use kurbo::{fit_to_bezpath_opt, BezPath, CurveFitSample, ParamCurveFit, PathEl, Point, Vec2};
+use kurbo::{
+    fit_to_bezpath_opt, BezPath, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
+    PathEl, Point, Vec2,
+};
 
 /// A frame vertex whose edges turn by more than this (radians, 25°) is a corner: the fit
 /// starts and ends a curve there. Frames of smooth outlines turn by a few degrees a vertex
@@ -127,7 +130,27 @@ fn fit_run(run: &[Point], periodic: bool, tol: f64, path: &mut BezPath) {
         path.line_to(run[run.len() - 1]);
         return;
     }
-    let fitted = fit_to_bezpath_opt(&spline, tol);
+    // kurbo's fitter estimates its error from samples of the spline; the vertices are the
+    // measure here, so a fit that strays from one is redone with half the accuracy.
+    let mut accuracy = tol;
+    let mut fitted = fit_to_bezpath_opt(&spline, accuracy);
+    for _ in 0..4 {
+        let segs: Vec<kurbo::PathSeg> = fitted.segments().collect();
+        let worst = run
+            .iter()
+            .map(|q| {
+                segs.iter()
+                    .map(|s| kurbo::ParamCurveNearest::nearest(s, *q, 1e-9 * tol).distance_sq)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+            .sqrt();
+        if worst <= tol {
+            break;
+        }
+        accuracy *= 0.5;
+        fitted = fit_to_bezpath_opt(&spline, accuracy);
+    }
     let start = path.elements().len();
     for el in fitted.elements() {
         match el {
@@ -263,6 +286,296 @@ impl ParamCurveFit for Spline {
     fn break_cusp(&self, _: Range<f64>) -> Option<f64> {
         None
     }
+}
+
+/// Frames of one morph (every frame the same number of vertices, vertex `k` corresponding
+/// across frames) as paths of **one command structure**: the same break vertices, and the
+/// same commands in the same order in every frame, only the points differing. A browser
+/// interpolates an SVG `d` attribute (SMIL, CSS) only between paths of identical structure;
+/// fitted one by one, frames would step instead.
+///
+/// The breaks are vertex 0 (and an open frame's last vertex) and every vertex that is a
+/// corner (see [`CORNER_TURN`]) in any frame; between two breaks, a run of vertices is one
+/// cubic in every frame (fitted by least squares with its end tangents fixed, Schneider's
+/// method), split at its middle vertex until every frame's cubic keeps within `tolerance`
+/// (input units) of that frame's vertices; a run of one edge is a line. Frames whose vertex
+/// counts differ are fitted one by one ([`fit_polyline`]).
+///
+/// ```
+/// use shapemorph_core::curves::fit_compatible;
+/// use kurbo::{PathEl, Point};
+///
+/// // A circle turning into an ellipse: every frame has the same commands.
+/// let frames: Vec<Vec<Point>> = [1.0, 1.5, 2.0]
+///     .iter()
+///     .map(|&w| {
+///         (0..200)
+///             .map(|k| {
+///                 let a = std::f64::consts::TAU * k as f64 / 200.0;
+///                 Point::new(50.0 * w * a.cos(), 50.0 * a.sin())
+///             })
+///             .collect()
+///     })
+///     .collect();
+/// let paths = fit_compatible(&frames, true, 0.01);
+/// let kinds = |p: &kurbo::BezPath| -> Vec<std::mem::Discriminant<PathEl>> {
+///     p.elements().iter().map(std::mem::discriminant).collect()
+/// };
+/// assert!(paths.iter().all(|p| kinds(p) == kinds(&paths[0])));
+/// assert!(paths[0].elements().len() < 40);
+/// ```
+#[must_use]
+pub fn fit_compatible(frames: &[Vec<Point>], closed: bool, tolerance: f64) -> Vec<BezPath> {
+    let Some(first) = frames.first() else {
+        return Vec::new();
+    };
+    let n = first.len();
+    if frames.iter().any(|f| f.len() != n) || n < 3 {
+        return frames
+            .iter()
+            .map(|f| fit_polyline(f, closed, tolerance))
+            .collect();
+    }
+    let tol = frames
+        .iter()
+        .map(|f| {
+            if tolerance.is_finite() && tolerance > 0.0 {
+                tolerance
+            } else {
+                let extent = f
+                    .iter()
+                    .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+                (1e-9 * extent).max(f64::MIN_POSITIVE)
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    // Corners of any frame.
+    let turn = |f: &[Point], k: usize| -> f64 {
+        let (a, b, c) = (f[(k + n - 1) % n], f[k], f[(k + 1) % n]);
+        let (u, v) = (b - a, c - b);
+        if u.hypot2() == 0.0 || v.hypot2() == 0.0 {
+            return 0.0;
+        }
+        u.cross(v).atan2(u.dot(v)).abs()
+    };
+    let inner = if closed { 0..n } else { 1..n - 1 };
+    let corner: Vec<bool> = (0..n)
+        .map(|k| inner.contains(&k) && frames.iter().any(|f| turn(f, k) > CORNER_TURN))
+        .collect();
+    let mut breaks: Vec<usize> = (0..n).filter(|&k| k == 0 || corner[k]).collect();
+    breaks.push(if closed { n } else { n - 1 });
+    // Runs of vertex indices (the last one of a closed frame ends at n, which is vertex 0).
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for w in breaks.windows(2) {
+        split_run(frames, closed, &corner, w[0], w[1], tol, &mut runs);
+    }
+    frames
+        .iter()
+        .map(|f| {
+            let mut path = BezPath::new();
+            path.move_to(f[0]);
+            for &(a, b) in &runs {
+                let end = f[b % n];
+                if b - a == 1 {
+                    path.line_to(end);
+                } else {
+                    let (p1, p2) = fit_cubic(f, closed, &corner, a, b);
+                    path.curve_to(p1, p2, end);
+                }
+            }
+            if closed {
+                path.close_path();
+            }
+            path
+        })
+        .collect()
+}
+
+/// Splits the run `a..=b` (vertex indices, `b` up to `n`) at its middle vertex until every
+/// frame's cubic fits within `tol`, pushing the runs in order.
+fn split_run(
+    frames: &[Vec<Point>],
+    closed: bool,
+    corner: &[bool],
+    a: usize,
+    b: usize,
+    tol: f64,
+    out: &mut Vec<(usize, usize)>,
+) {
+    if b - a <= 1
+        || frames.iter().all(|f| {
+            let (p1, p2) = fit_cubic(f, closed, corner, a, b);
+            cubic_error(f, a, b, p1, p2) <= tol
+        })
+    {
+        out.push((a, b));
+        return;
+    }
+    let m = a + (b - a) / 2;
+    split_run(frames, closed, corner, a, m, tol, out);
+    split_run(frames, closed, corner, m, b, tol, out);
+}
+
+/// The unit tangent of frame `f` at vertex `k` going forward: one-sided at a corner or an
+/// open frame's end (`side` -1 takes the incoming edge, +1 the outgoing), else the mean of
+/// the two edges' directions.
+fn tangent_at(f: &[Point], closed: bool, corner: &[bool], k: usize, side: i32) -> Vec2 {
+    let n = f.len();
+    let dir = |a: Point, b: Point| {
+        let d = b - a;
+        let l = d.hypot();
+        if l > 0.0 {
+            d / l
+        } else {
+            Vec2::ZERO
+        }
+    };
+    let k = k % n;
+    let has_prev = closed || k > 0;
+    let has_next = closed || k + 1 < n;
+    let incoming = has_prev.then(|| dir(f[(k + n - 1) % n], f[k]));
+    let outgoing = has_next.then(|| dir(f[k], f[(k + 1) % n]));
+    let one_sided = corner[k] || incoming.is_none() || outgoing.is_none();
+    match (incoming, outgoing) {
+        (Some(i), Some(o)) if !one_sided => {
+            let m = i + o;
+            let l = m.hypot();
+            if l > 0.0 {
+                m / l
+            } else {
+                o
+            }
+        }
+        (Some(i), Some(o)) => {
+            if side < 0 {
+                i
+            } else {
+                o
+            }
+        }
+        (Some(i), None) => i,
+        (None, Some(o)) => o,
+        (None, None) => Vec2::ZERO,
+    }
+}
+
+/// Chord-length parameters of the vertices `a..=b` of `f` (indices mod its length).
+fn chord_params(f: &[Point], a: usize, b: usize) -> Vec<f64> {
+    let n = f.len();
+    let mut u = Vec::with_capacity(b - a + 1);
+    let mut s = 0.0;
+    u.push(0.0);
+    for k in a..b {
+        s += (f[(k + 1) % n] - f[k % n]).hypot();
+        u.push(s);
+    }
+    if s > 0.0 {
+        for x in &mut u {
+            *x /= s;
+        }
+    } else {
+        let m = (b - a) as f64;
+        for (i, x) in u.iter_mut().enumerate() {
+            *x = i as f64 / m;
+        }
+    }
+    u
+}
+
+/// The inner control points of the cubic from vertex `a` to vertex `b` of `f` with the end
+/// tangents fixed, fitted by least squares to the vertices between (two rounds of Newton
+/// reparametrisation); the chord's thirds where the system is singular or turns back.
+fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> (Point, Point) {
+    let n = f.len();
+    let (p0, p3) = (f[a % n], f[b % n]);
+    let t0 = tangent_at(f, closed, corner, a, 1);
+    let t3 = tangent_at(f, closed, corner, b, -1);
+    let chord = (p3 - p0).hypot();
+    let fallback = (p0 + t0 * (chord / 3.0), p3 - t3 * (chord / 3.0));
+    let mut u = chord_params(f, a, b);
+    let mut best = fallback;
+    for round in 0..3 {
+        let (mut c11, mut c12, mut c22, mut x1, mut x2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (i, &t) in u.iter().enumerate() {
+            let s = 1.0 - t;
+            let (b0, b1, b2, b3) = (s * s * s, 3.0 * s * s * t, 3.0 * s * t * t, t * t * t);
+            let a1 = t0 * b1;
+            let a2 = -t3 * b2;
+            let r =
+                f[(a + i) % n].to_vec2() - (p0.to_vec2() * (b0 + b1) + p3.to_vec2() * (b2 + b3));
+            c11 += a1.dot(a1);
+            c12 += a1.dot(a2);
+            c22 += a2.dot(a2);
+            x1 += r.dot(a1);
+            x2 += r.dot(a2);
+        }
+        let det = c11 * c22 - c12 * c12;
+        let (al1, al2) = if det.abs() > 1e-12 * (c11 * c22).abs().max(f64::MIN_POSITIVE) {
+            ((x1 * c22 - x2 * c12) / det, (c11 * x2 - c12 * x1) / det)
+        } else {
+            (chord / 3.0, chord / 3.0)
+        };
+        let eps = 1e-6 * chord;
+        let (al1, al2) = if al1 > eps && al2 > eps && al1.is_finite() && al2.is_finite() {
+            (al1, al2)
+        } else {
+            (chord / 3.0, chord / 3.0)
+        };
+        best = (p0 + t0 * al1, p3 - t3 * al2);
+        if round == 2 {
+            break;
+        }
+        // Newton step on every interior parameter.
+        let c = kurbo::CubicBez::new(p0, best.0, best.1, p3);
+        let d1 = c.deriv();
+        let d2 = d1.deriv();
+        for (i, t) in u.iter_mut().enumerate().skip(1) {
+            if i + 1 == b - a + 1 {
+                break;
+            }
+            let q = f[(a + i) % n];
+            let e = c.eval(*t) - q;
+            let v = d1.eval(*t).to_vec2();
+            let w = d2.eval(*t).to_vec2();
+            let den = v.dot(v) + e.dot(w);
+            if den.abs() > 0.0 && den.is_finite() {
+                *t = (*t - e.dot(v) / den).clamp(0.0, 1.0);
+            }
+        }
+    }
+    if best.0.is_finite() && best.1.is_finite() {
+        best
+    } else {
+        fallback
+    }
+}
+
+/// The largest distance from the vertices `a..=b` of `f` to the cubic `f[a], p1, p2, f[b]`
+/// (each vertex against a fine sampling of the cubic).
+fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
+    let n = f.len();
+    let c = kurbo::CubicBez::new(f[a % n], p1, p2, f[b % n]);
+    let samples = (4 * (b - a)).clamp(16, 256);
+    let pts: Vec<Point> = (0..=samples)
+        .map(|k| c.eval(k as f64 / samples as f64))
+        .collect();
+    (a..=b)
+        .map(|k| {
+            let q = f[k % n];
+            pts.windows(2)
+                .map(|w| {
+                    let ab = w[1] - w[0];
+                    let l2 = ab.hypot2();
+                    let t = if l2 > 0.0 {
+                        ((q - w[0]).dot(ab) / l2).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    (q - (w[0] + t * ab)).hypot()
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]

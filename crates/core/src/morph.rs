@@ -128,6 +128,16 @@ impl Morph {
     pub fn frame_bezpath(&self, t: f64, tolerance: f64) -> BezPath {
         crate::curves::fit_polyline(&self.frame(t), self.is_closed(), tolerance)
     }
+
+    /// The frames at `ts` as cubic Béziers of one command structure (the same commands in
+    /// every frame, only the points differ; see [`crate::curves::fit_compatible`]), each
+    /// within `tolerance` (input units) of its frame's vertices: what an animated SVG needs
+    /// for the browser to interpolate between keyframes rather than step.
+    #[must_use]
+    pub fn frames_bezpath(&self, ts: &[f64], tolerance: f64) -> Vec<BezPath> {
+        let frames: Vec<Vec<Point>> = ts.iter().map(|&t| self.frame(t)).collect();
+        crate::curves::fit_compatible(&frames, self.is_closed(), tolerance)
+    }
 }
 
 /// A polygon or polyline as a kurbo path.

@@ -37,7 +37,7 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
          DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
          --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
@@ -84,6 +84,7 @@ fn main() {
         "strips-multi" => strips_multi(&args),
         "limits" => limits(&args),
         "multi" => multi(&args),
+        "curves" => curves(&args),
         "all" => accuracy(&args)
             .and_then(|_| timing(&args))
             .and_then(|_| throughput(&args))
@@ -91,7 +92,8 @@ fn main() {
             .and_then(|_| strips(&args))
             .and_then(|_| strips_multi(&args))
             .and_then(|_| limits(&args))
-            .and_then(|_| multi(&args)),
+            .and_then(|_| multi(&args))
+            .and_then(|_| curves(&args)),
         _ => usage(),
     };
     if let Err(e) = r {
@@ -963,6 +965,18 @@ fn multi(args: &Args) -> Res<()> {
 
 // ---------------------------------------------------------------------------------------
 // 8. Frame strips of shapes of several contours (module `shapemorph_bench::multi_strips`).
+
+fn curves(args: &Args) -> Res<()> {
+    let dir = args
+        .examples
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/shapes"));
+    let (md, log) = shapemorph_bench::curves::run(&dir)?;
+    for line in log {
+        eprintln!("curves: {line}");
+    }
+    write(args, "curves.md", &md)
+}
 
 fn strips_multi(args: &Args) -> Res<()> {
     let dir = args
