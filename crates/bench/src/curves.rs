@@ -30,45 +30,9 @@ pub const FRAMES: usize = 30;
 /// The tolerance, relative to the diagonal of the two shapes' joint bounding box.
 pub const RELATIVE_TOLERANCE: f64 = 1e-3;
 
-/// SVG path data of `p` at 3 decimals (the CLI's default precision).
+/// SVG path data of `p` at 3 decimals (the CLI's default precision), as the CLI writes it.
 fn path_data(p: &BezPath) -> String {
-    let mut s = String::new();
-    let f = |v: f64| {
-        let t = format!("{v:.3}");
-        let t = t.trim_end_matches('0').trim_end_matches('.').to_string();
-        if t == "-0" {
-            "0".to_string()
-        } else {
-            t
-        }
-    };
-    for el in p.elements() {
-        match el {
-            PathEl::MoveTo(a) => {
-                let _ = write!(s, "M{} {}", f(a.x), f(a.y));
-            }
-            PathEl::LineTo(a) => {
-                let _ = write!(s, "L{} {}", f(a.x), f(a.y));
-            }
-            PathEl::QuadTo(a, b) => {
-                let _ = write!(s, "Q{} {} {} {}", f(a.x), f(a.y), f(b.x), f(b.y));
-            }
-            PathEl::CurveTo(a, b, c) => {
-                let _ = write!(
-                    s,
-                    "C{} {} {} {} {} {}",
-                    f(a.x),
-                    f(a.y),
-                    f(b.x),
-                    f(b.y),
-                    f(c.x),
-                    f(c.y)
-                );
-            }
-            PathEl::ClosePath => s.push('Z'),
-        }
-    }
-    s
+    shapemorph_svg::bezpath_d(p, 3)
 }
 
 /// The largest distance of a frame vertex from its own contour's subpath (subpath `k` of

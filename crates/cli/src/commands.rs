@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 use shapemorph::{
-    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMorph,
+    kurbo::PathEl, Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape,
+    ShapeMorph,
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
@@ -59,6 +60,10 @@ Formats:
   json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...], ...]}, ...]}: every
           contour of every frame, the same count and vertex counts in every frame
 
+svg, frames and html draw each frame as cubic Béziers of one command structure within
+--tolerance of the exact frame (corners kept); --polyline draws the exact polygons; json
+always gives the exact polygons.
+
 Examples:
   shapemorph morph cat.svg dog.svg -o cat-dog.svg
   shapemorph morph cat.svg horse.svg -o frames --format frames --frames 12
@@ -81,6 +86,14 @@ Examples:
         /// Seconds from source to target in the animation and the preview's playback.
         #[arg(long, default_value_t = 2.0, value_parser = parse_duration)]
         duration: f64,
+        /// Largest distance (input units) of the drawn curves from the exact frames' vertices
+        /// (default 1e-3 of the frames' bounding-box diagonal). SVG, frames and HTML draw
+        /// every frame as cubic Béziers of one command structure, corners kept.
+        #[arg(long, value_parser = parse_tolerance, conflicts_with = "polyline")]
+        tolerance: Option<f64>,
+        /// Draw the frames as the exact polygons instead of curves (larger files).
+        #[arg(long)]
+        polyline: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -193,6 +206,17 @@ enum Format {
     Json,
 }
 
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number (a distance in input units)"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite distance above 0, got {s}"))
+    }
+}
+
 fn parse_duration(s: &str) -> Result<f64, String> {
     let v: f64 = s
         .parse()
@@ -214,8 +238,22 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             frames,
             format,
             duration,
+            tolerance,
+            polyline,
             common,
-        } => morph(&src, &tgt, &out, frames as usize, format, duration, &common),
+        } => morph(
+            &src,
+            &tgt,
+            &out,
+            frames as usize,
+            format,
+            Drawing {
+                duration,
+                tolerance,
+                polyline,
+            },
+            &common,
+        ),
         Command::Match {
             src,
             tgt,
@@ -322,13 +360,23 @@ fn display_name(path: &Path) -> String {
     )
 }
 
+/// How a morph's frames are drawn.
+struct Drawing {
+    duration: f64,
+    tolerance: Option<f64>,
+    polyline: bool,
+}
+
+/// The tolerance of curve frames relative to the frames' bounding-box diagonal.
+const RELATIVE_TOLERANCE: f64 = 1e-3;
+
 fn morph(
     src: &Path,
     tgt: &Path,
     out: &Path,
     count: usize,
     format: Format,
-    duration: f64,
+    drawing: Drawing,
     common: &Common,
 ) -> Result<(), Failure> {
     let mut inputs = vec![src, tgt];
@@ -356,15 +404,34 @@ fn morph(
     let closed: Vec<bool> = (0..morph.contour_count())
         .map(|k| morph.is_closed(k))
         .collect();
-    let frames = Frames::uniform(count, closed, morph.fill_rule(), |t| morph.frame(t));
+    let mut frames = Frames::uniform(count, closed, morph.fill_rule(), |t| morph.frame(t));
     if !frames.is_finite() {
         return Err(Failure::Other(
             "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
         ));
     }
+    if format != Format::Json && !drawing.polyline {
+        let tol = drawing.tolerance.unwrap_or_else(|| {
+            let b = frames.bounds().unwrap_or_default();
+            RELATIVE_TOLERANCE * b.width().hypot(b.height())
+        });
+        let ts: Vec<f64> = frames.frames.iter().map(|f| f.t).collect();
+        let curves = morph.frames_bezpath(&ts, tol);
+        let finite = curves.iter().all(|c| {
+            c.elements().iter().all(|e| match e {
+                PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
+                PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
+                PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+                PathEl::ClosePath => true,
+            })
+        });
+        if finite {
+            frames = frames.with_curves(curves);
+        }
+    }
     let opts = WriteOptions {
         precision: common.precision,
-        duration,
+        duration: drawing.duration,
     };
     match format {
         Format::Svg => write_atomic(out, animated_svg(&frames, &opts).as_bytes()),

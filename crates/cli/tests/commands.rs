@@ -16,7 +16,7 @@ fn xy(v: &Value) -> (f64, f64) {
 /// The numbers of SVG path data `M x y L x y ... Z`, as points.
 fn d_points(d: &str) -> Vec<(f64, f64)> {
     let nums: Vec<f64> = d
-        .split(|c: char| c == 'M' || c == 'L' || c == 'Z' || c.is_whitespace())
+        .split(|c: char| matches!(c, 'M' | 'L' | 'C' | 'Z') || c.is_whitespace())
         .filter(|s| !s.is_empty())
         .map(|s| s.parse().unwrap())
         .collect();
@@ -399,6 +399,66 @@ fn morph_animated_svg() {
     }
     // The usvg reader reads the animated SVG back as the first frame's shape.
     assert_eq!(dir.files(), vec!["m.svg"]);
+    // Curves, one command structure in every keyframe (the browser interpolates between
+    // identical structures only; otherwise it steps).
+    let letters = |d: &str| -> String { d.chars().filter(|c| c.is_ascii_alphabetic()).collect() };
+    assert!(values[0].contains('C'), "{}", values[0]);
+    for v in &values {
+        assert_eq!(letters(v), letters(values[0]));
+    }
+}
+
+#[test]
+fn morph_curves_against_polylines() {
+    let dir = TempDir::new("morph-curves");
+    let (curves, poly, fine) = (dir.path("c.svg"), dir.path("p.svg"), dir.path("f.svg"));
+    ok(&run(morph_args(
+        "hand-open.svg",
+        "hand-spread.svg",
+        &curves,
+        &[],
+    )));
+    ok(&run(morph_args(
+        "hand-open.svg",
+        "hand-spread.svg",
+        &poly,
+        &["--polyline"],
+    )));
+    ok(&run(morph_args(
+        "hand-open.svg",
+        "hand-spread.svg",
+        &fine,
+        &["--tolerance", "0.001"],
+    )));
+    let size = |p: &std::path::Path| std::fs::metadata(p).unwrap().len();
+    assert!(
+        size(&curves) * 3 < size(&poly) * 2,
+        "{} vs {}",
+        size(&curves),
+        size(&poly)
+    );
+    assert!(size(&curves) < size(&fine));
+    let p = std::fs::read_to_string(&poly).unwrap();
+    assert!(!attr(&p, "values").contains('C'));
+    // A tolerance that is no distance is refused, before anything is written.
+    for bad in ["0", "-1", "nan", "inf", "x"] {
+        let out = dir.path("bad.svg");
+        let r = run(morph_args(
+            "hand-open.svg",
+            "hand-spread.svg",
+            &out,
+            &["--tolerance", bad],
+        ));
+        assert_eq!(r.status.code(), Some(2), "{bad}");
+        assert!(!out.exists());
+    }
+    let r = run(morph_args(
+        "hand-open.svg",
+        "hand-spread.svg",
+        &dir.path("both.svg"),
+        &["--tolerance", "1", "--polyline"],
+    ));
+    assert_eq!(r.status.code(), Some(2));
 }
 
 #[test]
@@ -409,7 +469,7 @@ fn morph_frames_directory_matches_json() {
         "letter-L.svg",
         "letter-T.svg",
         &frames_dir,
-        &["--format", "frames", "--frames", "4"],
+        &["--format", "frames", "--frames", "4", "--polyline"],
     )));
     let mut names: Vec<String> = std::fs::read_dir(&frames_dir)
         .unwrap()
@@ -453,7 +513,7 @@ fn morph_frames_directory_matches_json() {
         "letter-L.svg",
         "letter-V.svg",
         &frames_dir,
-        &["--format", "frames", "--frames", "4"],
+        &["--format", "frames", "--frames", "4", "--polyline"],
     )));
     let again: Vec<String> = std::fs::read_dir(&frames_dir)
         .unwrap()

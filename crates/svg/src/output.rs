@@ -1,10 +1,10 @@
 //! Morph outputs: animated SVG, one SVG per frame, the HTML preview and JSON frames. Pure
 //! functions of their inputs: the same frames give the same bytes.
 
-use shapemorph::kurbo::{Point, Rect};
+use shapemorph::kurbo::{BezPath, Point, Rect};
 use shapemorph::FillRule;
 
-use crate::number::{fmt_num, polygon_d, push_num, xml_escape};
+use crate::number::{bezpath_d, fmt_num, polygon_d, push_num, xml_escape};
 
 /// Formatting options shared by every writer.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +43,10 @@ pub struct Frames {
     pub fill_rule: FillRule,
     /// The frames, by increasing `t`.
     pub frames: Vec<Frame>,
+    /// The frames as curves (one path per frame, every contour a subpath), which the SVG and
+    /// HTML writers draw instead of the polygons when present; see [`Frames::with_curves`].
+    /// JSON always writes the polygons, as computed.
+    pub curves: Option<Vec<BezPath>>,
 }
 
 impl Frames {
@@ -72,7 +76,32 @@ impl Frames {
             closed,
             fill_rule,
             frames,
+            curves: None,
         }
+    }
+
+    /// The same frames drawn as `curves` (one path per frame, in frame order; for an
+    /// animated SVG all of one command structure, such as `ShapeMorph::frames_bezpath`
+    /// gives). Ignored (the polygons are drawn) when the count differs from the frames'.
+    ///
+    /// ```
+    /// use shapemorph_svg::{animated_svg, Frames, WriteOptions};
+    /// use shapemorph::kurbo::{BezPath, Point};
+    /// let square = vec![Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(1.0, 1.0), Point::new(0.0, 1.0)];
+    /// let frames = Frames::uniform_single(2, true, |_| square.clone());
+    /// let mut curve = BezPath::new();
+    /// curve.move_to((0.0, 0.0));
+    /// curve.curve_to((1.0, 0.0), (1.0, 1.0), (0.0, 1.0));
+    /// curve.close_path();
+    /// let svg = animated_svg(&frames.with_curves(vec![curve.clone(), curve]), &WriteOptions::default());
+    /// assert!(svg.contains("C1 0 1 1 0 1"), "{svg}");
+    /// ```
+    #[must_use]
+    pub fn with_curves(mut self, curves: Vec<BezPath>) -> Frames {
+        if curves.len() == self.frames.len() {
+            self.curves = Some(curves);
+        }
+        self
     }
 
     /// Frames of one contour each (a morph of two contours).
@@ -108,8 +137,11 @@ impl Frames {
         )
     }
 
-    /// The path data of frame `k`: one subpath per contour.
+    /// The path data of frame `k`: one subpath per contour (its curves when there are).
     fn d(&self, k: usize, precision: u8) -> String {
+        if let Some(c) = self.curves.as_ref().and_then(|c| c.get(k)) {
+            return bezpath_d(c, precision);
+        }
         let mut out = String::new();
         for (i, c) in self.frames[k].contours.iter().enumerate() {
             if i > 0 {
