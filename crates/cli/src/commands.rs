@@ -69,11 +69,12 @@ Examples:
   shapemorph morph cat.svg horse.svg -o frames --format frames --frames 12
   shapemorph morph cat.svg horse.svg -o preview.html --format html")]
     Morph {
-        /// The source shape (SVG or JSON point list).
+        /// The source shape (SVG or JSON point list; `-` reads standard input).
         src: PathBuf,
-        /// The target shape (SVG or JSON point list).
+        /// The target shape (SVG or JSON point list; `-` reads standard input).
         tgt: PathBuf,
-        /// Output file (a directory for --format frames).
+        /// Output file (a directory for --format frames; `-` writes standard output, except for
+        /// frames).
         #[arg(short, long)]
         out: PathBuf,
         /// Number of frames, both ends included (at most 20,000,000 points in all: frames
@@ -110,9 +111,9 @@ Examples:
   shapemorph match cat.svg horse.svg
   shapemorph match cat.svg horse.svg --json --plot match.svg")]
     Match {
-        /// The source shape (SVG or JSON point list).
+        /// The source shape (SVG or JSON point list; `-` reads standard input).
         src: PathBuf,
-        /// The target shape (SVG or JSON point list).
+        /// The target shape (SVG or JSON point list; `-` reads standard input).
         tgt: PathBuf,
         /// Print JSON instead of text.
         #[arg(long)]
@@ -132,7 +133,7 @@ Examples:
   shapemorph features cat.svg
   shapemorph features cat.svg --json --plot cat-features.svg")]
     Features {
-        /// The shape (SVG or JSON point list).
+        /// The shape (SVG or JSON point list; `-` reads standard input).
         shape: PathBuf,
         /// Print JSON instead of text.
         #[arg(long)]
@@ -283,14 +284,23 @@ fn pipeline(spec: Option<&Path>) -> Result<Pipeline, Failure> {
     };
     let bytes = read_bytes(path)?;
     let text = std::str::from_utf8(&bytes).map_err(|_| {
-        Failure::BadInput(format!("{}: the spec is not UTF-8 text", path.display()))
+        Failure::BadInput(format!(
+            "{}: the spec is not UTF-8 text",
+            crate::files::shown(path)
+        ))
     })?;
-    let p = if ext(path).as_deref() == Some("json") {
+    let json = match ext(path).as_deref() {
+        Some("json") => true,
+        Some(_) => false,
+        // Standard input, or a file without an extension: JSON when it opens with `{`.
+        None => text.trim_start().starts_with('{'),
+    };
+    let p = if json {
         Pipeline::from_json(text)
     } else {
         Pipeline::from_toml(text)
     };
-    p.map_err(|e| Failure::BadInput(format!("{}: invalid spec: {e}", path.display())))
+    p.map_err(|e| Failure::BadInput(format!("{}: invalid spec: {e}", crate::files::shown(path))))
 }
 
 /// Sorts a pipeline error into bad input (exit 2) or another failure (exit 1).
@@ -308,7 +318,9 @@ fn failure(e: Error) -> Failure {
 /// would be written as zeros): its largest contour's perimeter must span at least 1000 units
 /// of the last decimal.
 fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> {
-    let bad = |e: shapemorph_svg::InputError| Failure::BadInput(format!("{}: {e}", path.display()));
+    let bad = |e: shapemorph_svg::InputError| {
+        Failure::BadInput(format!("{}: {e}", crate::files::shown(path)))
+    };
     let s = if common.largest {
         Shape::from(input.contour().map_err(bad)?)
     } else {
@@ -329,7 +341,7 @@ fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> 
         };
         return Err(Failure::BadInput(format!(
             "{}: the shape is too small for --precision {precision} (perimeter {per:e}): its coordinates would be rounded away; {hint}",
-            path.display()
+            crate::files::shown(path)
         )));
     }
     Ok(s)
@@ -354,6 +366,9 @@ fn outline(input: &Input, common: &Common) -> shapemorph::kurbo::BezPath {
 }
 
 fn display_name(path: &Path) -> String {
+    if crate::files::is_stdio(path) {
+        return "standard input".into();
+    }
     path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
@@ -385,6 +400,11 @@ fn morph(
     }
     if format != Format::Frames {
         refuse_overwrite(out, &inputs)?;
+    } else if crate::files::is_stdio(out) {
+        return Err(Failure::BadInput(
+            "--format frames writes a directory of files; it cannot go to standard output (`-o -`)"
+                .into(),
+        ));
     }
     let pipe = pipeline_for(common)?;
     let a_input = read_input(src, common.open, common.largest)?;
@@ -581,9 +601,9 @@ fn match_cmd(
             let word = |c: bool| if c { "closed" } else { "open" };
             return Err(Failure::BadInput(format!(
                 "incompatible shapes: {} is {} and {} is {}; both must be closed or both open",
-                src.display(),
+                crate::files::shown(src),
                 word(ac),
-                tgt.display(),
+                crate::files::shown(tgt),
                 word(bc),
             )));
         }

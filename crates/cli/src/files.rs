@@ -4,14 +4,15 @@
 use std::fs;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use shapemorph_svg::{read_shape, Input, InputKind};
 
 use crate::Failure;
 
-/// Reads a shape file: SVG or JSON point list by extension (`.svg`, `.json`), otherwise by
-/// its first character. With `largest`, says on stderr which subpaths are left out.
+/// Reads a shape file (or standard input for `-`): SVG or JSON point list by extension
+/// (`.svg`, `.json`), otherwise by its first character. With `largest`, says on stderr which
+/// subpaths are left out.
 pub fn read_input(path: &Path, open: bool, largest: bool) -> Result<Input, Failure> {
     let data = read_bytes(path)?;
     let kind = match ext(path).as_deref() {
@@ -20,20 +21,41 @@ pub fn read_input(path: &Path, open: bool, largest: bool) -> Result<Input, Failu
         _ => None,
     };
     let shape = read_shape(&data, kind, open)
-        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", shown(path))))?;
     let note = if largest {
         shape.left_out_note()
     } else {
         shape.dropped_note()
     };
     if let Some(note) = note {
-        eprintln!("shapemorph: note: {}: {note}", path.display());
+        eprintln!("shapemorph: note: {}: {note}", shown(path));
     }
     Ok(shape)
 }
 
-/// Reads a file; a missing or unreadable file is bad input.
+/// Whether `path` is `-`: standard input as an input, standard output as an output.
+pub fn is_stdio(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Set once standard input has been read (it can be read once).
+static STDIN_TAKEN: AtomicBool = AtomicBool::new(false);
+
+/// Reads a file, or standard input for `-` (once: a second `-` is bad input); a missing or
+/// unreadable file is bad input.
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Failure> {
+    if is_stdio(path) {
+        if STDIN_TAKEN.swap(true, Ordering::SeqCst) {
+            return Err(Failure::BadInput(
+                "standard input can be read once: give `-` for at most one input".into(),
+            ));
+        }
+        let mut data = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut data).map_err(|e| {
+            Failure::BadInput(format!("cannot read standard input: {}", io_reason(&e)))
+        })?;
+        return Ok(data);
+    }
     if path.is_dir() {
         return Err(Failure::BadInput(format!(
             "{}: is a directory, not a file",
@@ -43,6 +65,15 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Failure> {
     fs::read(path).map_err(|e| {
         Failure::BadInput(format!("cannot read {}: {}", path.display(), io_reason(&e)))
     })
+}
+
+/// A path as messages name it (`standard input` for `-`).
+pub fn shown(path: &Path) -> String {
+    if is_stdio(path) {
+        "standard input".into()
+    } else {
+        path.display().to_string()
+    }
 }
 
 /// The lower-case extension of a path.
@@ -61,6 +92,9 @@ fn io_reason(e: &std::io::Error) -> String {
 
 /// Refuses an output path that is one of the inputs (compared as canonical paths).
 pub fn refuse_overwrite(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
+    if is_stdio(out) {
+        return Ok(());
+    }
     let Ok(o) = fs::canonicalize(out) else {
         // An output that does not exist yet cannot be an input.
         return Ok(());
@@ -108,8 +142,21 @@ fn write_temp(tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
     f.sync_all()
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename; to
+/// standard output for `-`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    if is_stdio(path) {
+        let mut out = std::io::stdout().lock();
+        return match out.write_all(bytes).and_then(|()| out.flush()) {
+            // The reader went away (`| head`): nothing more to say.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            Err(e) => Err(Failure::Other(format!(
+                "cannot write standard output: {}",
+                io_reason(&e)
+            ))),
+            Ok(()) => Ok(()),
+        };
+    }
     if path.is_dir() {
         return Err(Failure::BadInput(format!(
             "the output {} is a directory",
