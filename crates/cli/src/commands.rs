@@ -9,8 +9,8 @@ use shapemorph::{
     ShapeMorph,
 };
 use shapemorph_svg::{
-    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
-    Input, PlotShape, WriteOptions,
+    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Easing,
+    Frames, Input, PlotShape, WriteOptions,
 };
 
 use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
@@ -95,6 +95,11 @@ Examples:
         /// Draw the frames as the exact polygons instead of curves (larger files).
         #[arg(long)]
         polyline: bool,
+        /// Timing of each pass, as CSS: linear, ease, ease-in, ease-out, ease-in-out or
+        /// cubic-bezier(x1, y1, x2, y2). Frames are evenly spaced in time with t eased (in
+        /// every format: the animation, the preview's playback, the frames' and JSON's t).
+        #[arg(long, default_value = "linear", value_parser = parse_ease)]
+        ease: Easing,
         #[command(flatten)]
         common: Common,
     },
@@ -177,7 +182,8 @@ struct Common {
     /// ended with Z).
     #[arg(long)]
     open: bool,
-    /// Decimals kept in output coordinates.
+    /// Decimals kept in SVG and HTML coordinates (JSON writes every number exactly: the
+    /// shortest form that reads back to the same double).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=12))]
     precision: u8,
     /// Keep only each input's largest outline (the closed subpath of largest area), as one
@@ -205,6 +211,11 @@ enum Format {
     Html,
     /// JSON frames.
     Json,
+}
+
+fn parse_ease(s: &str) -> Result<Easing, String> {
+    s.parse()
+        .map_err(|e: shapemorph_svg::EasingError| e.to_string())
 }
 
 fn parse_tolerance(s: &str) -> Result<f64, String> {
@@ -241,6 +252,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             duration,
             tolerance,
             polyline,
+            ease,
             common,
         } => morph(
             &src,
@@ -252,6 +264,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 duration,
                 tolerance,
                 polyline,
+                ease,
             },
             &common,
         ),
@@ -380,6 +393,7 @@ struct Drawing {
     duration: f64,
     tolerance: Option<f64>,
     polyline: bool,
+    ease: Easing,
 }
 
 /// The tolerance of curve frames relative to the frames' bounding-box diagonal.
@@ -424,7 +438,9 @@ fn morph(
     let closed: Vec<bool> = (0..morph.contour_count())
         .map(|k| morph.is_closed(k))
         .collect();
-    let mut frames = Frames::uniform(count, closed, morph.fill_rule(), |t| morph.frame(t));
+    let mut frames = Frames::uniform_eased(count, closed, morph.fill_rule(), drawing.ease, |t| {
+        morph.frame(t)
+    });
     if !frames.is_finite() {
         return Err(Failure::Other(
             "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
@@ -473,14 +489,13 @@ fn morph(
     }
 }
 
-/// A coordinate rounded to `precision` decimals (never `-0`).
-fn round(x: f64, precision: u8) -> f64 {
-    let scale = 10f64.powi(i32::from(precision));
-    let r = (x * scale).round() / scale;
-    if r == 0.0 || !r.is_finite() {
+/// A number for JSON output: exactly as computed (serde_json writes the shortest form that
+/// reads back to the same f64), `-0` as `0`.
+fn exact(x: f64) -> f64 {
+    if x == 0.0 {
         0.0
     } else {
-        r
+        x
     }
 }
 
@@ -498,11 +513,11 @@ struct JsonFeature {
 }
 
 impl JsonFeature {
-    fn new(f: &FeaturePoint, contour: usize, precision: u8) -> Self {
+    fn new(f: &FeaturePoint, contour: usize) -> Self {
         JsonFeature {
-            x: round(f.point.x, precision),
-            y: round(f.point.y, precision),
-            s: round(f.s, precision.max(6)),
+            x: exact(f.point.x),
+            y: exact(f.point.y),
+            s: exact(f.s),
             kind: f.kind,
             feature: f.feature,
             contour,
@@ -620,8 +635,8 @@ fn match_cmd(
         used_b[v] = true;
     }
     let prec = common.precision;
-    let ja = |u: usize| JsonFeature::new(&a_points[u], contour_of(&so, u), prec);
-    let jb = |v: usize| JsonFeature::new(&b_points[v], contour_of(&to, v), prec);
+    let ja = |u: usize| JsonFeature::new(&a_points[u], contour_of(&so, u));
+    let jb = |v: usize| JsonFeature::new(&b_points[v], contour_of(&to, v));
     let match_cost: f64 = (0..morph.contour_count())
         .filter_map(|k| morph.morph(k).map(|m| m.matching().cost))
         .sum();
@@ -800,8 +815,8 @@ fn features_cmd(
                 .enumerate()
                 .flat_map(|(k, c)| {
                     c.feature_points().into_iter().map(move |f| FeatureEntry {
-                        point: JsonFeature::new(&f, k, prec),
-                        strength: round(c.features[f.feature].strength, prec.max(6)),
+                        point: JsonFeature::new(&f, k),
+                        strength: exact(c.features[f.feature].strength),
                     })
                 })
                 .collect(),

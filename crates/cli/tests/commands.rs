@@ -503,7 +503,14 @@ fn morph_frames_directory_matches_json() {
             .iter()
             .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
             .collect();
-        assert_eq!(pts, want, "frame {k}");
+        // The SVG keeps 3 decimals, the JSON every digit.
+        assert_eq!(pts.len(), want.len(), "frame {k}");
+        for (p, q) in pts.iter().zip(&want) {
+            assert!(
+                (p.0 - q.0).abs() <= 5e-4 + 1e-12 && (p.1 - q.1).abs() <= 5e-4 + 1e-12,
+                "frame {k}: {p:?} {q:?}"
+            );
+        }
         boxes.push(attr(&svg, "viewBox").to_owned());
     }
     // One view box for all, so the frames line up.
@@ -752,23 +759,38 @@ fn outputs_are_deterministic() {
 
 #[test]
 fn precision_is_configurable() {
+    // --precision sets the SVG's decimals; JSON is exact whatever it says.
     let dir = TempDir::new("precision");
-    let a = dir.path("p0.json");
-    ok(&run(morph_args(
-        "cat.svg",
-        "horse.svg",
-        &a,
-        &["--format", "json", "--frames", "3", "--precision", "0"],
-    )));
-    let text = std::fs::read_to_string(&a).unwrap();
-    let j = json(&text);
-    for p in j["frames"][1]["contours"][0].as_array().unwrap() {
-        for c in p.as_array().unwrap() {
-            let v = c.as_f64().unwrap();
-            assert_eq!(v, v.round());
-        }
+    let (a, b, svg) = (dir.path("p0.json"), dir.path("p3.json"), dir.path("p0.svg"));
+    for (out, extra) in [
+        (&a, ["--format", "json", "--precision", "0"]),
+        (&b, ["--format", "json", "--precision", "3"]),
+        (&svg, ["--format", "svg", "--precision", "0"]),
+    ] {
+        let mut args = vec!["--frames", "3"];
+        args.extend(extra);
+        ok(&run(morph_args("cat.svg", "horse.svg", out, &args)));
     }
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert_eq!(text, std::fs::read_to_string(&b).unwrap());
+    let j = json(&text);
+    let fractional = j["frames"][1]["contours"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|p| p.as_array().unwrap().iter().map(|c| c.as_f64().unwrap()))
+        .filter(|v| v.fract() != 0.0)
+        .count();
+    assert!(fractional > 0);
     assert!(!text.contains("-0,") && !text.contains("-0]"));
+    let s = std::fs::read_to_string(&svg).unwrap();
+    let d = attr(&s, "d");
+    assert!(
+        d_points(d)
+            .iter()
+            .all(|(x, y)| x.fract() == 0.0 && y.fract() == 0.0),
+        "{d}"
+    );
 }
 
 /// Which part of a four-legged animal of the examples a point is on.
@@ -803,4 +825,49 @@ fn cat_and_dog_correspond_part_by_part() {
     assert_eq!(count.get("paw"), Some(&4), "{count:?}");
     assert!(count.get("tail").is_some_and(|n| *n >= 1), "{count:?}");
     assert!(count.get("head").is_some_and(|n| *n >= 2), "{count:?}");
+}
+
+#[test]
+fn ease_sets_the_frames_t_and_bad_eases_are_refused() {
+    let dir = TempDir::new("ease");
+    let out = dir.path("e.json");
+    ok(&run(morph_args(
+        "hand-open.svg",
+        "hand-spread.svg",
+        &out,
+        &["--format", "json", "--frames", "5", "--ease", "ease-in"],
+    )));
+    let j = json(&std::fs::read_to_string(&out).unwrap());
+    let ts: Vec<f64> = j["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["t"].as_f64().unwrap())
+        .collect();
+    let want: Vec<f64> = (0..5)
+        .map(|k| {
+            "ease-in"
+                .parse::<shapemorph_svg::Easing>()
+                .unwrap()
+                .apply(f64::from(k) / 4.0)
+        })
+        .collect();
+    assert_eq!(ts, want);
+    assert!(ts[1] < 0.25 && ts[2] < 0.5);
+    for bad in ["fast", "cubic-bezier(2, 0, 1, 1)", "cubic-bezier(0, 0, 1)"] {
+        let o = dir.path("bad.json");
+        let r = run(morph_args(
+            "hand-open.svg",
+            "hand-spread.svg",
+            &o,
+            &["--ease", bad],
+        ));
+        assert_eq!(r.status.code(), Some(2), "{bad}");
+        assert!(
+            stderr(&r).contains("accepted: linear, ease"),
+            "{}",
+            stderr(&r)
+        );
+        assert!(!o.exists());
+    }
 }

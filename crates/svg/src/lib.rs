@@ -7,14 +7,16 @@
 //! pure function: the same input gives the same bytes, coordinates rounded to a chosen
 //! number of decimals.
 
+mod ease;
 mod error;
 mod number;
 mod output;
 mod plot;
 mod read;
 
+pub use ease::{Easing, EasingError};
 pub use error::InputError;
-pub use number::{bezpath_d, fmt_num, polygon_d, push_num, xml_escape};
+pub use number::{bezpath_d, fmt_exact, fmt_num, polygon_d, push_exact, push_num, xml_escape};
 pub use output::{
     animated_svg, frame_svgs, frames_json, html_preview, Frame, Frames, WriteOptions,
 };

@@ -39,6 +39,43 @@ pub fn push_num(out: &mut String, x: f64, precision: u8) {
     }
 }
 
+/// `x` exactly, in the shortest form that reads back to the same f64 (plain digits from
+/// 1e-5 to 1e16 in magnitude, an exponent outside), `-0` written as `0`; the JSON writers' number.
+/// Non-finite values (which no writer should be given) are written as `0`.
+///
+/// ```
+/// use shapemorph_svg::fmt_exact;
+/// assert_eq!(fmt_exact(352.9772), "352.9772");
+/// assert_eq!(fmt_exact(0.1 + 0.2), "0.30000000000000004");
+/// assert_eq!(fmt_exact(1e-300), "1e-300");
+/// assert_eq!(fmt_exact(-2.5e300), "-2.5e300");
+/// assert_eq!(fmt_exact(-0.0), "0");
+/// for x in [1.0 / 3.0, 6.02214076e23, 5e-324, f64::MAX, 123456.789e-10] {
+///     assert_eq!(fmt_exact(x).parse::<f64>().unwrap(), x);
+/// }
+/// ```
+#[must_use]
+pub fn fmt_exact(x: f64) -> String {
+    let mut s = String::new();
+    push_exact(&mut s, x);
+    s
+}
+
+/// Appends [`fmt_exact`] of `x` to `out`.
+pub fn push_exact(out: &mut String, x: f64) {
+    if !x.is_finite() || x == 0.0 {
+        out.push('0');
+        return;
+    }
+    let a = x.abs();
+    // Rust's `{}` and `{:e}` write the shortest digits that read back to the same f64.
+    if (1e-5..1e16).contains(&a) {
+        let _ = write!(out, "{x}");
+    } else {
+        let _ = write!(out, "{x:e}");
+    }
+}
+
 fn push_pt(out: &mut String, p: Point, precision: u8) {
     push_num(out, p.x, precision);
     out.push(' ');

@@ -4,7 +4,7 @@
 use shapemorph::kurbo::{BezPath, Point, Rect};
 use shapemorph::FillRule;
 
-use crate::number::{bezpath_d, fmt_num, polygon_d, push_num, xml_escape};
+use crate::number::{bezpath_d, fmt_num, polygon_d, push_exact, push_num, xml_escape};
 
 /// Formatting options shared by every writer.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +102,34 @@ impl Frames {
             self.curves = Some(curves);
         }
         self
+    }
+
+    /// `count` frames evenly spaced in time whose `t` is `easing` of the time fraction (CSS
+    /// timing functions): the animated SVG and the preview play them at even intervals, so
+    /// the morph speeds up and slows down as the easing says.
+    ///
+    /// ```
+    /// use shapemorph_svg::{Easing, Frames};
+    /// use shapemorph::{kurbo::Point, FillRule};
+    /// let f = Frames::uniform_eased(5, vec![true], FillRule::NonZero, "ease-in".parse()?, |_| vec![vec![Point::ORIGIN; 3]]);
+    /// let ts: Vec<f64> = f.frames.iter().map(|f| f.t).collect();
+    /// assert_eq!((ts[0], ts[4]), (0.0, 1.0));
+    /// assert!(ts[1] < 0.25 && ts[3] < 0.75); // slow start
+    /// # Ok::<(), shapemorph_svg::EasingError>(())
+    /// ```
+    pub fn uniform_eased(
+        count: usize,
+        closed: Vec<bool>,
+        fill_rule: FillRule,
+        easing: crate::Easing,
+        mut frame: impl FnMut(f64) -> Vec<Vec<Point>>,
+    ) -> Frames {
+        let mut f = Frames::uniform(count, closed, fill_rule, |_| Vec::new());
+        for fr in &mut f.frames {
+            fr.t = easing.apply(fr.t);
+            fr.contours = frame(fr.t);
+        }
+        f
     }
 
     /// Frames of one contour each (a morph of two contours).
@@ -292,14 +320,15 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
 }
 
 /// The JSON frames: `{"frames": [{"t": f64, "contours": [[[x, y], ...], ...]}, ...]}`, every
-/// contour of every frame, one frame a line.
+/// contour of every frame, one frame a line. Numbers are exact: the shortest form that reads
+/// back to the same f64 ([`crate::fmt_exact`]); `opts.precision` does not apply.
 #[must_use]
 pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
-    let p = opts.precision;
+    let _ = opts;
     let mut out = String::from("{\"frames\": [\n");
     for (k, f) in frames.frames.iter().enumerate() {
         out.push_str("{\"t\": ");
-        push_num(&mut out, f.t, p.max(6));
+        push_exact(&mut out, f.t);
         out.push_str(", \"contours\": [");
         for (c, points) in f.contours.iter().enumerate() {
             if c > 0 {
@@ -311,9 +340,9 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
                     out.push_str(", ");
                 }
                 out.push('[');
-                push_num(&mut out, q.x, p);
+                push_exact(&mut out, q.x);
                 out.push_str(", ");
-                push_num(&mut out, q.y, p);
+                push_exact(&mut out, q.y);
                 out.push(']');
             }
             out.push(']');
