@@ -182,8 +182,10 @@ struct Common {
     /// ended with Z).
     #[arg(long)]
     open: bool,
-    /// Decimals kept in SVG and HTML coordinates (JSON writes every number exactly: the
-    /// shortest form that reads back to the same double).
+    /// Decimals kept in SVG and HTML coordinates for a drawing up to a few hundred units
+    /// across; a smaller one keeps as many more as it needs for the same significant digits
+    /// (so a shape 1e-300 across writes). JSON writes every number exactly (the shortest
+    /// form that reads back to the same double).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=12))]
     precision: u8,
     /// Keep only each input's largest outline (the closed subpath of largest area), as one
@@ -326,10 +328,8 @@ fn failure(e: Error) -> Failure {
     }
 }
 
-/// The input as a shape (every contour, or the largest one alone with `--largest`), refused
-/// when the output's `precision` decimals could not show it (a shape a few 1e-300 across
-/// would be written as zeros): its largest contour's perimeter must span at least 1000 units
-/// of the last decimal.
+/// The input as a shape (every contour, or the largest one alone with `--largest`). Any size
+/// is written: JSON exactly, SVG with the decimals the shape's size needs.
 fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> {
     let bad = |e: shapemorph_svg::InputError| {
         Failure::BadInput(format!("{}: {e}", crate::files::shown(path)))
@@ -339,24 +339,6 @@ fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> 
     } else {
         input.shape().map_err(bad)?
     };
-    let per = s
-        .contours()
-        .iter()
-        .map(shapemorph::Contour::perimeter)
-        .fold(0.0, f64::max);
-    let precision = common.precision;
-    if per * 10f64.powi(i32::from(precision)) < 1000.0 {
-        let need = (3.0 - per.log10()).ceil();
-        let hint = if need <= 12.0 {
-            format!("use --precision {need} or more")
-        } else {
-            "scale the shape up first".to_owned()
-        };
-        return Err(Failure::BadInput(format!(
-            "{}: the shape is too small for --precision {precision} (perimeter {per:e}): its coordinates would be rounded away; {hint}",
-            crate::files::shown(path)
-        )));
-    }
     Ok(s)
 }
 

@@ -316,36 +316,56 @@ fn too_many_output_points_is_a_clear_error() {
     assert!(out.exists());
 }
 
-/// A legal shape too small for the output precision (1e-300 across, 3 decimals) would be
-/// written as zeros: the command refuses it and says which --precision would do.
+/// Shapes of any size write: JSON exactly, SVG with the decimals the shape's own size needs
+/// (a shape 1e-300 across is not rounded to zeros, one 1e300 across is not 300 digits a
+/// number), and the SVG reads back as the same shape to 5 significant digits.
 #[test]
-fn shapes_below_the_output_precision_are_refused() {
+fn shapes_of_any_size_are_written_with_their_digits() {
     let dir = TempDir::new("hard-tiny");
-    let good = dir.write("good.json", "[[0, 0], [100, 0], [100, 100], [0, 100]]");
-    let tiny = dir.write(
-        "tiny.json",
-        "[[0, 0], [1e-300, 0], [1e-300, 1e-300], [0, 1e-300]]",
-    );
-    let small = dir.write("small.json", "[[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01]]");
-    let out = dir.path("out.json");
-    let inputs = [good.clone(), tiny.clone(), small.clone()];
-    fails_cleanly(
-        &morph_args(&tiny, &good, &out, &["--format", "json"]),
-        "scale the shape up",
-        &dir,
-        &inputs,
-    );
-    fails_cleanly(
-        &morph_args(&good, &small, &out, &["--format", "json"]),
-        "use --precision 5 or more",
-        &dir,
-        &inputs,
-    );
-    // With the precision it asks for, the small one morphs.
-    ok(&run(morph_args(
-        &good,
-        &small,
-        &out,
-        &["--format", "json", "--precision", "5"],
-    )));
+    for scale in [1e-300, 1e-9, 0.01, 1e12, 1e300] {
+        let sq = |k: f64| {
+            format!(
+                "[[0, 0], [{a:e}, 0], [{a:e}, {a:e}], [0, {a:e}]]",
+                a = 100.0 * scale * k
+            )
+        };
+        let a = dir.write("a.json", &sq(1.0));
+        let b = dir.write("b.json", &sq(0.5));
+        let (json_out, svg_out) = (dir.path("o.json"), dir.path("o.svg"));
+        ok(&run(morph_args(
+            &a,
+            &b,
+            &json_out,
+            &["--format", "json", "--frames", "3"],
+        )));
+        ok(&run(morph_args(
+            &a,
+            &b,
+            &svg_out,
+            &["--frames", "3", "--polyline"],
+        )));
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json_out).unwrap()).unwrap();
+        let first = j["frames"][0]["contours"][0].as_array().unwrap().clone();
+        let xs: Vec<f64> = first.iter().map(|p| p[0].as_f64().unwrap()).collect();
+        assert!(xs.contains(&(100.0 * scale)), "{scale}: {xs:?}");
+        let svg = std::fs::read_to_string(&svg_out).unwrap();
+        let d = svg
+            .split(" d=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        let nums: Vec<f64> = d
+            .split(|c: char| matches!(c, 'M' | 'L' | 'Z') || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let max = nums.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((max / (100.0 * scale) - 1.0).abs() < 1e-4, "{scale}: {d}");
+        assert!(d.len() < 400, "{scale}: {} bytes of path data", d.len());
+        std::fs::remove_file(&json_out).unwrap();
+        std::fs::remove_file(&svg_out).unwrap();
+    }
 }

@@ -20,23 +20,68 @@ pub fn fmt_num(x: f64, precision: u8) -> String {
 
 /// Appends [`fmt_num`] of `x` to `out`.
 pub fn push_num(out: &mut String, x: f64, precision: u8) {
-    if !x.is_finite() {
+    push_scaled(out, x, i32::from(precision));
+}
+
+/// Appends `x` rounded to `decimals` decimals (which may be negative or far above 20):
+/// plain digits, trailing zeros dropped, while `decimals` is in `0..=20` and `|x|` below
+/// 1e21; otherwise in exponent form with the significant digits those decimals keep (at
+/// most 17), so a shape 1e-300 or 1e300 across keeps its digits without hundreds of zeros.
+/// `-0` and values that round away are written as `0`; non-finite ones (which no writer
+/// should be given) too.
+pub(crate) fn push_scaled(out: &mut String, x: f64, decimals: i32) {
+    if !x.is_finite() || x == 0.0 {
         out.push('0');
         return;
     }
-    let start = out.len();
-    let _ = write!(out, "{:.*}", usize::from(precision), x);
-    if out[start..].contains('.') {
-        let trimmed = out[start..]
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .len();
-        out.truncate(start + trimmed);
+    if (0..=20).contains(&decimals) && x.abs() < 1e21 {
+        let start = out.len();
+        let _ = write!(out, "{:.*}", decimals as usize, x);
+        if out[start..].contains('.') {
+            let trimmed = out[start..]
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .len();
+            out.truncate(start + trimmed);
+        }
+        if &out[start..] == "-0" {
+            out.truncate(start);
+            out.push('0');
+        }
+        return;
     }
-    if &out[start..] == "-0" {
-        out.truncate(start);
+    let mag = x.abs().log10().floor() as i32;
+    let sig = mag.saturating_add(decimals).saturating_add(1).clamp(0, 17);
+    if sig == 0 {
         out.push('0');
+        return;
     }
+    let text = format!("{:.*e}", (sig - 1) as usize, x);
+    let (mant, exp) = text.split_once('e').unwrap_or((text.as_str(), "0"));
+    let mant = if mant.contains('.') {
+        mant.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        mant
+    };
+    if exp == "0" {
+        out.push_str(mant);
+    } else {
+        out.push_str(mant);
+        out.push('e');
+        out.push_str(exp);
+    }
+}
+
+/// The decimals written for a drawing whose larger side is `size`: `precision` as asked for a
+/// drawing up to a few hundred units across (the usual SVG sizes), and as many more as a
+/// smaller drawing needs to keep the same significant digits (`precision + 2 - ⌊log10
+/// size⌋`), so a shape 1e-300 across keeps its digits; never fewer than `precision`.
+pub(crate) fn decimals_for(precision: u8, size: f64) -> i32 {
+    let p = i32::from(precision);
+    if !(size.is_finite() && size > 0.0) {
+        return p;
+    }
+    p.max(p + 2 - size.log10().floor() as i32)
 }
 
 /// `x` exactly, in the shortest form that reads back to the same f64 (plain digits from
@@ -76,10 +121,10 @@ pub fn push_exact(out: &mut String, x: f64) {
     }
 }
 
-fn push_pt(out: &mut String, p: Point, precision: u8) {
-    push_num(out, p.x, precision);
+fn push_pt(out: &mut String, p: Point, decimals: i32) {
+    push_scaled(out, p.x, decimals);
     out.push(' ');
-    push_num(out, p.y, precision);
+    push_scaled(out, p.y, decimals);
 }
 
 /// SVG path data of a polygon (`closed`) or polyline: `M x y L x y ... Z`.
@@ -91,6 +136,11 @@ fn push_pt(out: &mut String, p: Point, precision: u8) {
 /// ```
 #[must_use]
 pub fn polygon_d(points: &[Point], closed: bool, precision: u8) -> String {
+    polygon_d_scaled(points, closed, i32::from(precision))
+}
+
+/// [`polygon_d`] at `decimals` decimals (see `push_scaled`).
+pub(crate) fn polygon_d_scaled(points: &[Point], closed: bool, precision: i32) -> String {
     let mut out = String::with_capacity(points.len() * 16);
     for (i, p) in points.iter().enumerate() {
         out.push_str(if i == 0 { "M" } else { " L" });
@@ -105,6 +155,11 @@ pub fn polygon_d(points: &[Point], closed: bool, precision: u8) -> String {
 /// SVG path data of a kurbo path (lines, quadratics, cubics kept as such).
 #[must_use]
 pub fn bezpath_d(path: &BezPath, precision: u8) -> String {
+    bezpath_d_scaled(path, i32::from(precision))
+}
+
+/// [`bezpath_d`] at `decimals` decimals (see `push_scaled`).
+pub(crate) fn bezpath_d_scaled(path: &BezPath, precision: i32) -> String {
     let mut out = String::new();
     for el in path.elements() {
         if !out.is_empty() {

@@ -4,12 +4,17 @@
 use shapemorph::kurbo::{BezPath, Point, Rect};
 use shapemorph::FillRule;
 
-use crate::number::{bezpath_d, fmt_num, polygon_d, push_exact, push_num, xml_escape};
+use crate::number::{
+    bezpath_d_scaled, decimals_for, fmt_num, polygon_d_scaled, push_exact, push_num, push_scaled,
+    xml_escape,
+};
 
 /// Formatting options shared by every writer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WriteOptions {
-    /// Decimals kept in coordinates (default 3).
+    /// Decimals kept in SVG and HTML coordinates for a drawing up to a few hundred units
+    /// across (default 3); a smaller drawing keeps more, as many as keep the same
+    /// significant digits. JSON is exact and ignores it.
     pub precision: u8,
     /// Seconds for one pass from the source to the target in the animated SVG and the preview's
     /// play button (default 2; the animation then plays back, so a loop takes twice as long).
@@ -166,16 +171,16 @@ impl Frames {
     }
 
     /// The path data of frame `k`: one subpath per contour (its curves when there are).
-    fn d(&self, k: usize, precision: u8) -> String {
+    fn d(&self, k: usize, precision: i32) -> String {
         if let Some(c) = self.curves.as_ref().and_then(|c| c.get(k)) {
-            return bezpath_d(c, precision);
+            return bezpath_d_scaled(c, precision);
         }
         let mut out = String::new();
         for (i, c) in self.frames[k].contours.iter().enumerate() {
             if i > 0 {
                 out.push(' ');
             }
-            out.push_str(&polygon_d(
+            out.push_str(&polygon_d_scaled(
                 c,
                 self.closed.get(i).copied().unwrap_or(true),
                 precision,
@@ -184,7 +189,7 @@ impl Frames {
         out
     }
 
-    fn style(&self, stroke: f64, precision: u8) -> String {
+    fn style(&self, stroke: f64, precision: i32) -> String {
         let mut s = path_style(self.all_closed(), stroke, precision);
         if self.fill_rule == FillRule::EvenOdd {
             s.push_str(" fill-rule=\"evenodd\"");
@@ -229,19 +234,31 @@ impl View {
         }
     }
 
-    fn attrs(&self, precision: u8) -> String {
-        // Round the box outwards so that it still covers every frame after rounding.
-        let scale = 10f64.powi(i32::from(precision));
-        let x = (self.x * scale).floor() / scale;
-        let y = (self.y * scale).floor() / scale;
-        let w = ((self.x + self.w) * scale).ceil() / scale - x;
-        let h = ((self.y + self.h) * scale).ceil() / scale - y;
+    /// The decimals written for this view (see `decimals_for`): `precision`, and more for a
+    /// drawing too small to keep its digits with that many.
+    pub(crate) fn decimals(&self, precision: u8) -> i32 {
+        decimals_for(precision, self.w.max(self.h))
+    }
+
+    fn attrs(&self, precision: i32) -> String {
         let mut s = String::from("viewBox=\"");
+        let (x, y, w, h) = if precision <= 15 {
+            // Round the box outwards so that it still covers every frame after rounding.
+            let scale = 10f64.powi(precision);
+            let x = (self.x * scale).floor() / scale;
+            let y = (self.y * scale).floor() / scale;
+            let w = ((self.x + self.w) * scale).ceil() / scale - x;
+            let h = ((self.y + self.h) * scale).ceil() / scale - y;
+            (x, y, w, h)
+        } else {
+            // The margin is far wider than a unit of the last decimal.
+            (self.x, self.y, self.w, self.h)
+        };
         for (i, v) in [x, y, w, h].into_iter().enumerate() {
             if i > 0 {
                 s.push(' ');
             }
-            push_num(&mut s, v, precision);
+            push_scaled(&mut s, v, precision);
         }
         // Displayed with the larger side DISPLAY pixels, whatever the input's units.
         let k = DISPLAY / w.max(h);
@@ -257,7 +274,7 @@ impl View {
 /// Display size of the larger side of a morph's SVG, in pixels.
 const DISPLAY: f64 = 400.0;
 
-fn path_style(closed: bool, stroke: f64, precision: u8) -> String {
+fn path_style(closed: bool, stroke: f64, precision: i32) -> String {
     let fill = if closed {
         "fill=\"#4f7cc9\" fill-opacity=\"0.85\""
     } else {
@@ -265,7 +282,11 @@ fn path_style(closed: bool, stroke: f64, precision: u8) -> String {
     };
     format!(
         "{fill} stroke=\"#1d3557\" stroke-width=\"{}\" stroke-linejoin=\"round\"",
-        fmt_num(stroke, precision.max(2))
+        {
+            let mut w = String::new();
+            push_scaled(&mut w, stroke, precision.max(2));
+            w
+        }
     )
 }
 
@@ -276,7 +297,7 @@ const SVG_HEAD: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
 #[must_use]
 pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
     let view = View::around(frames.bounds());
-    let p = opts.precision;
+    let p = view.decimals(opts.precision);
     let n = frames.frames.len();
     let mut values = String::new();
     let order = (0..n).chain((0..n.saturating_sub(1)).rev());
@@ -304,7 +325,7 @@ pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
 #[must_use]
 pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
     let view = View::around(frames.bounds());
-    let p = opts.precision;
+    let p = view.decimals(opts.precision);
     let attrs = view.attrs(p);
     let style = frames.style(view.stroke, p);
     (0..frames.frames.len())
@@ -312,7 +333,7 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
             format!(
                 "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {attrs}>\n<title>shapemorph: frame {k} of {n}, t = {t}</title>\n<path {style} d=\"{d}\"/>\n</svg>\n",
                 n = frames.frames.len(),
-                t = fmt_num(frames.frames[k].t, p.max(6)),
+                t = fmt_num(frames.frames[k].t, 6),
                 d = frames.d(k, p),
             )
         })
@@ -364,12 +385,12 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
 #[must_use]
 pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String {
     let view = View::around(frames.bounds());
-    let p = opts.precision;
+    let p = view.decimals(opts.precision);
     let n = frames.frames.len();
     let mut data = String::from("{\"frames\": [\n");
     for k in 0..n {
         data.push_str("{\"t\": ");
-        push_num(&mut data, frames.frames[k].t, p.max(6));
+        push_num(&mut data, frames.frames[k].t, 6);
         data.push_str(", \"d\": \"");
         data.push_str(&frames.d(k, p));
         data.push_str("\"}");

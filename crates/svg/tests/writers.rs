@@ -37,15 +37,25 @@ fn morph_writers() {
         insta::assert_snapshot!("frames-json", frames_json(&f, &o));
         insta::assert_snapshot!("html", html_preview(&f, "square to rectangle", &o));
     });
-    // Two decimals: the same structure, shorter numbers.
-    let two = animated_svg(
-        &f,
-        &WriteOptions {
-            precision: 2,
-            ..o.clone()
-        },
-    );
-    assert!(two.contains("L1.5 0 L1.5 0.33 L0 1 Z"), "{two}");
+    // Two decimals: the same structure, shorter numbers. Decimals count for a drawing a few
+    // hundred units across; this one is about 2 across, so it keeps two more.
+    let two = WriteOptions {
+        precision: 2,
+        ..o.clone()
+    };
+    let small = animated_svg(&f, &two);
+    assert!(small.contains("L1.5 0 L1.5 0.3333 L0 1 Z"), "{small}");
+    let big = Frames::uniform_single(3, true, |t| {
+        let w = 100.0 * (1.0 + t);
+        vec![
+            Point::new(0.0, 0.0),
+            Point::new(w, 0.0),
+            Point::new(w, 100.0 / 3.0),
+            Point::new(0.0, 100.0),
+        ]
+    });
+    let big = animated_svg(&big, &two);
+    assert!(big.contains("L150 0 L150 33.33 L0 100 Z"), "{big}");
     // An open polyline is not filled.
     let open = Frames {
         closed: vec![false],
