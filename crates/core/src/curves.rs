@@ -330,10 +330,29 @@ pub fn fit_compatible(frames: &[Vec<Point>], closed: bool, tolerance: f64) -> Ve
         return Vec::new();
     };
     let n = first.len();
-    if frames.iter().any(|f| f.len() != n) || n < 3 {
+    if frames.iter().any(|f| f.len() != n) {
         return frames
             .iter()
             .map(|f| fit_polyline(f, closed, tolerance))
+            .collect();
+    }
+    if n < 3 {
+        // A point or one segment, in every frame alike (even where a frame's points meet).
+        return frames
+            .iter()
+            .map(|f| {
+                let mut path = BezPath::new();
+                if let Some((&p, rest)) = f.split_first() {
+                    path.move_to(p);
+                    for &q in rest {
+                        path.line_to(q);
+                    }
+                    if closed {
+                        path.close_path();
+                    }
+                }
+                path
+            })
             .collect();
     }
     let tol = frames
@@ -647,6 +666,33 @@ mod tests {
         assert!(fit_polyline(&[], true, 0.1).elements().is_empty());
         let line = fit_polyline(&[p, Point::new(3.0, 2.0)], false, f64::NAN);
         assert_eq!(line.elements().len(), 2);
+    }
+
+    #[test]
+    fn compatible_fits_of_tiny_and_collapsing_contours_keep_one_structure() {
+        let kinds = |p: &BezPath| -> Vec<std::mem::Discriminant<PathEl>> {
+            p.elements().iter().map(std::mem::discriminant).collect()
+        };
+        let (a, b) = (Point::new(0.0, 0.0), Point::new(3.0, 1.0));
+        for closed in [false, true] {
+            for frames in [
+                vec![vec![a, b], vec![a, a]],
+                vec![vec![a], vec![b]],
+                vec![vec![a, b, Point::new(1.0, 5.0)], vec![b, b, b]],
+                vec![circle(40, 2.0), vec![a; 40]],
+            ] {
+                let paths = fit_compatible(&frames, closed, 1e-3);
+                assert_eq!(paths.len(), frames.len());
+                for p in &paths {
+                    assert_eq!(kinds(p), kinds(&paths[0]), "{frames:?}");
+                    assert!(p.elements().iter().all(|e| match e {
+                        PathEl::MoveTo(q) | PathEl::LineTo(q) => q.is_finite(),
+                        PathEl::CurveTo(x, y, z) => x.is_finite() && y.is_finite() && z.is_finite(),
+                        _ => true,
+                    }));
+                }
+            }
+        }
     }
 
     #[test]

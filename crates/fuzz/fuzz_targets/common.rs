@@ -7,7 +7,7 @@
 
 #![allow(dead_code)]
 
-use shapemorph::kurbo::Point;
+use shapemorph::kurbo::{BezPath, PathEl, Point, Shape as _};
 use shapemorph::{fixtures, Contour, Pipeline, Shape};
 
 pub const MAX_INPUT: usize = 64 * 1024;
@@ -83,7 +83,11 @@ pub fn partner_shape() -> Shape {
 /// inputs' at `t = 0` and `t = 1` where paired, and the same morph twice gives the same frame.
 pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
     if s.len() > MAX_CONTOURS
-        || s.contours().iter().map(|c| c.segments().len()).sum::<usize>() > MAX_SEGMENTS
+        || s.contours()
+            .iter()
+            .map(|c| c.segments().len())
+            .sum::<usize>()
+            > MAX_SEGMENTS
     {
         return;
     }
@@ -105,7 +109,9 @@ pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
             let got: Vec<usize> = f.iter().map(Vec::len).collect();
             assert_eq!(got, counts, "vertex counts change at t = {t}");
             assert!(
-                f.iter().flatten().all(|p| p.x.is_finite() && p.y.is_finite()),
+                f.iter()
+                    .flatten()
+                    .all(|p| p.x.is_finite() && p.y.is_finite()),
                 "frame({t}) has a non-finite point"
             );
         }
@@ -116,7 +122,38 @@ pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
                 assert_eq!(f1[k], pm.correspondence().target, "frame(1) contour {k}");
             }
         }
-        let again = pipeline.morph_shapes(x, y).expect("the same morph succeeded once");
+        let again = pipeline
+            .morph_shapes(x, y)
+            .expect("the same morph succeeded once");
         assert_eq!(again.frame(0.5), m.frame(0.5), "not deterministic");
+        // Curve frames: finite, one command structure across frames, a subpath a contour.
+        let b = m.frame_path(0.5).bounding_box();
+        let tol = 1e-3 * b.width().hypot(b.height());
+        let curves = m.frames_bezpath(&[0.0, 0.5, 1.0], tol);
+        let kinds = |p: &BezPath| -> Vec<std::mem::Discriminant<PathEl>> {
+            p.elements().iter().map(std::mem::discriminant).collect()
+        };
+        for (c, p) in curves.iter().zip([0.0, 0.5, 1.0]) {
+            assert_eq!(
+                kinds(c),
+                kinds(&curves[0]),
+                "curve structure changes at t = {p}"
+            );
+            assert!(finite_path(c), "curve frame {p} is not finite");
+        }
+        assert!(
+            finite_path(&m.frame_bezpath(0.5, tol)),
+            "frame_bezpath(0.5) is not finite"
+        );
     }
+}
+
+/// Whether every point of a path is finite.
+fn finite_path(p: &BezPath) -> bool {
+    p.elements().iter().all(|e| match e {
+        PathEl::MoveTo(a) | PathEl::LineTo(a) => a.is_finite(),
+        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
+        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+        PathEl::ClosePath => true,
+    })
 }

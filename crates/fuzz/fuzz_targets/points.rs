@@ -39,8 +39,10 @@ fuzz_target!(|data: &[u8]| {
             .map(<[Point]>::to_vec)
             .collect();
         if parts.len() > 1 {
-            let contours: Result<Vec<Contour>, _> =
-                parts.iter().map(|p| Contour::from_points(p, closed)).collect();
+            let contours: Result<Vec<Contour>, _> = parts
+                .iter()
+                .map(|p| Contour::from_points(p, closed))
+                .collect();
             if let Ok(cs) = contours {
                 if let Ok(s) = shapemorph::Shape::from_contours(cs) {
                     common::shape_morph_checked(&pipeline, &s);
