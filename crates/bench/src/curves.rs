@@ -1,15 +1,19 @@
 //! Curve frames (`eval curves`): for the bundled example pairs, 30 frames written as
-//! polylines, as cubic Béziers fitted frame by frame ([`Morph::frame_bezpath`]'s fitter), and
-//! as cubic Béziers of one command structure for all frames ([`ShapeMorph::frames_bezpath`],
-//! what an animated SVG needs): segments, the size of the path data at 3 decimals, and the
-//! largest distance of any frame vertex from its path.
-//!
-//! [`Morph::frame_bezpath`]: shapemorph::Morph::frame_bezpath
+//! polylines, as cubic Béziers fitted frame by frame by kurbo's optimising fitter (on the
+//! Hermite spline through the vertices), and as cubic Béziers of one command structure for
+//! all frames ([`ShapeMorph::frames_bezpath`], what the library and an animated SVG use):
+//! segments, the size of the path data at 3 decimals, and the largest distance of any frame
+//! vertex from its path.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use kurbo::{BezPath, ParamCurveNearest, PathEl, Point};
+use std::ops::Range;
+
+use kurbo::{
+    fit_to_bezpath_opt, BezPath, CurveFitSample, ParamCurveFit, ParamCurveNearest, PathEl, Point,
+    Vec2,
+};
 use shapemorph::ShapeMorph;
 
 use crate::multi_strips::load;
@@ -72,6 +76,231 @@ fn deviation(frame: &[Vec<Point>], p: &BezPath) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// kurbo's optimising fitter on the Hermite spline through a frame's vertices, corners
+/// (turns over [`shapemorph::curves::CORNER_TURN`]) kept: the per-frame alternative measured
+/// beside the library's own fit (it gives fewer bytes, but its cost is not bounded: the
+/// shape fuzz target found a frame that took it over 20 s).
+fn kurbo_fit(points: &[Point], closed: bool, tol: f64, path: &mut BezPath) {
+    let mut pts: Vec<Point> = Vec::with_capacity(points.len());
+    for &p in points {
+        if pts.last() != Some(&p) {
+            pts.push(p);
+        }
+    }
+    if closed && pts.len() > 1 && pts.first() == pts.last() {
+        pts.pop();
+    }
+    let Some(&first) = pts.first() else {
+        return;
+    };
+    let n = pts.len();
+    path.move_to(first);
+    if n == 1 {
+        if closed {
+            path.close_path();
+        }
+        return;
+    }
+    let turn = |k: usize| -> f64 {
+        let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+        let (u, v) = (b - a, c - b);
+        u.cross(v).atan2(u.dot(v)).abs()
+    };
+    let corner = shapemorph::curves::CORNER_TURN;
+    let corners: Vec<usize> = if closed {
+        (0..n).filter(|&k| n > 2 && turn(k) > corner).collect()
+    } else {
+        (1..n - 1).filter(|&k| turn(k) > corner).collect()
+    };
+    if closed && corners.is_empty() {
+        let mut ring = pts.clone();
+        ring.push(first);
+        fit_run(&ring, true, tol, path);
+        path.close_path();
+        return;
+    }
+    let mut breaks: Vec<usize> = vec![0];
+    breaks.extend(corners.iter().copied().filter(|&k| k != 0));
+    let last = if closed { n } else { n - 1 };
+    let ends: Vec<usize> = breaks.iter().skip(1).copied().chain([last]).collect();
+    for (&a, &b) in breaks.iter().zip(&ends) {
+        let run: Vec<Point> = (a..=b).map(|k| pts[k % n]).collect();
+        fit_run(&run, false, tol, path);
+    }
+    if closed {
+        path.close_path();
+    }
+}
+
+/// One run of points (the first already the path's current point) appended as cubics.
+fn fit_run(run: &[Point], periodic: bool, tol: f64, path: &mut BezPath) {
+    if run.len() == 2 {
+        path.line_to(run[1]);
+        return;
+    }
+    let spline = Spline::new(run, periodic);
+    if spline.length.is_nan() || spline.length <= 0.0 {
+        path.line_to(run[run.len() - 1]);
+        return;
+    }
+    // kurbo's fitter estimates its error from samples of the spline; the vertices are the
+    // measure here, so a fit that strays from one is redone with half the accuracy.
+    let mut accuracy = tol;
+    let mut fitted = fit_to_bezpath_opt(&spline, accuracy);
+    for _ in 0..4 {
+        let segs: Vec<kurbo::PathSeg> = fitted.segments().collect();
+        let worst = run
+            .iter()
+            .map(|q| {
+                segs.iter()
+                    .map(|s| kurbo::ParamCurveNearest::nearest(s, *q, 1e-9 * tol).distance_sq)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+            .sqrt();
+        if worst <= tol {
+            break;
+        }
+        accuracy *= 0.5;
+        fitted = fit_to_bezpath_opt(&spline, accuracy);
+    }
+    let start = path.elements().len();
+    for el in fitted.elements() {
+        match el {
+            PathEl::MoveTo(_) => {}
+            PathEl::ClosePath => {}
+            el => path.push(*el),
+        }
+    }
+    // The fit's ends are the run's ends up to rounding: pin them exactly.
+    let end = run[run.len() - 1];
+    if path.elements().len() == start {
+        path.line_to(end);
+    } else if let Some(PathEl::CurveTo(_, _, p) | PathEl::QuadTo(_, p) | PathEl::LineTo(p)) =
+        path.elements_mut().last_mut()
+    {
+        *p = end;
+    }
+    let ok = path.elements()[start..].iter().all(|e| match e {
+        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
+        PathEl::LineTo(a) => a.is_finite(),
+        _ => true,
+    });
+    if !ok {
+        path.truncate(start);
+        for p in &run[1..] {
+            path.line_to(*p);
+        }
+    }
+}
+
+/// The cubic Hermite spline through some points, parametrised by chord length over
+/// `[0, 1]`; tangents are the chord-length-weighted means of the two neighbouring chords'
+/// directions (one-sided at the ends of an open run; wrapped when `periodic`, the last
+/// point then equal to the first).
+struct Spline {
+    pts: Vec<Point>,
+    tangents: Vec<Vec2>,
+    /// Cumulative chord length at every point.
+    cum: Vec<f64>,
+    length: f64,
+}
+
+impl Spline {
+    fn new(run: &[Point], periodic: bool) -> Spline {
+        let n = run.len();
+        let mut cum = Vec::with_capacity(n);
+        let mut s = 0.0;
+        cum.push(0.0);
+        for w in run.windows(2) {
+            s += (w[1] - w[0]).hypot();
+            cum.push(s);
+        }
+        let dir = |a: Point, b: Point| {
+            let d = b - a;
+            let l = d.hypot();
+            if l > 0.0 {
+                d / l
+            } else {
+                Vec2::ZERO
+            }
+        };
+        let mean = |a: Vec2, b: Vec2| {
+            let m = a + b;
+            let l = m.hypot();
+            if l > 0.0 {
+                m / l
+            } else {
+                b
+            }
+        };
+        let mut tangents = vec![Vec2::ZERO; n];
+        for k in 0..n {
+            tangents[k] = if k == 0 || k == n - 1 {
+                if periodic {
+                    mean(dir(run[n - 2], run[n - 1]), dir(run[0], run[1]))
+                } else if k == 0 {
+                    dir(run[0], run[1])
+                } else {
+                    dir(run[n - 2], run[n - 1])
+                }
+            } else {
+                mean(dir(run[k - 1], run[k]), dir(run[k], run[k + 1]))
+            };
+        }
+        Spline {
+            pts: run.to_vec(),
+            tangents,
+            cum,
+            length: s,
+        }
+    }
+
+    /// The point and its derivative with respect to the parameter at `t`.
+    fn eval(&self, t: f64) -> (Point, Vec2) {
+        let n = self.pts.len();
+        let s = t.clamp(0.0, 1.0) * self.length;
+        let k = match self.cum.binary_search_by(|c| c.total_cmp(&s)) {
+            Ok(k) => k.min(n - 2),
+            Err(k) => k.saturating_sub(1).min(n - 2),
+        };
+        let h = self.cum[k + 1] - self.cum[k];
+        if h.is_nan() || h <= 0.0 {
+            return (self.pts[k], self.tangents[k] * self.length);
+        }
+        let u = ((s - self.cum[k]) / h).clamp(0.0, 1.0);
+        let (p0, p1) = (self.pts[k].to_vec2(), self.pts[k + 1].to_vec2());
+        let (m0, m1) = (self.tangents[k] * h, self.tangents[k + 1] * h);
+        let (u2, u3) = (u * u, u * u * u);
+        let p = p0 * (2.0 * u3 - 3.0 * u2 + 1.0)
+            + m0 * (u3 - 2.0 * u2 + u)
+            + p1 * (-2.0 * u3 + 3.0 * u2)
+            + m1 * (u3 - u2);
+        let d = p0 * (6.0 * u2 - 6.0 * u)
+            + m0 * (3.0 * u2 - 4.0 * u + 1.0)
+            + p1 * (-6.0 * u2 + 6.0 * u)
+            + m1 * (3.0 * u2 - 2.0 * u);
+        // d/dt = d/du * du/ds * ds/dt.
+        (p.to_point(), d * (self.length / h))
+    }
+}
+
+impl ParamCurveFit for Spline {
+    fn sample_pt_tangent(&self, t: f64, _sign: f64) -> CurveFitSample {
+        let (p, tangent) = self.eval(t);
+        CurveFitSample { p, tangent }
+    }
+
+    fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
+        self.eval(t)
+    }
+
+    fn break_cusp(&self, _: Range<f64>) -> Option<f64> {
+        None
+    }
+}
+
 /// One row: totals over the frames of one morph and one way of writing them.
 #[derive(Clone, Copy, Debug, Default)]
 struct Row {
@@ -91,7 +320,16 @@ fn rows(morph: &ShapeMorph, tol: f64) -> [Row; 3] {
         .collect();
     let frames: Vec<Vec<Vec<Point>>> = ts.iter().map(|&t| morph.frame(t)).collect();
     let poly: Vec<BezPath> = ts.iter().map(|&t| morph.frame_path(t)).collect();
-    let each: Vec<BezPath> = ts.iter().map(|&t| morph.frame_bezpath(t, tol)).collect();
+    let each: Vec<BezPath> = frames
+        .iter()
+        .map(|f| {
+            let mut p = BezPath::new();
+            for (k, c) in f.iter().enumerate() {
+                kurbo_fit(c, morph.is_closed(k), tol, &mut p);
+            }
+            p
+        })
+        .collect();
     let compatible = morph.frames_bezpath(&ts, tol);
     let row = |paths: &[BezPath]| Row {
         segments: paths.iter().map(|p| p.segments().count()).sum(),
@@ -119,8 +357,9 @@ pub fn run(examples: &Path) -> Result<(String, Vec<String>), String> {
         md,
         "Each pair of bundled example shapes (`examples/shapes`) morphs with the default pipeline; \
          {FRAMES} frames (t = 0, 1/{}, ..., 1) are written three ways: as polylines (`frame_path`), \
-         as cubic Béziers fitted frame by frame (`frame_bezpath`: kurbo's optimising fitter on the \
-         Hermite spline through the vertices, corners kept), and as cubic Béziers of one command \
+         as cubic Béziers fitted frame by frame by kurbo's optimising fitter (`fit_to_bezpath_opt` \
+         on the Hermite spline through the vertices, corners kept, each fit redone at half the \
+         accuracy while a vertex strays), and as cubic Béziers of one command \
          structure for all frames (`frames_bezpath`: shared breaks, a least-squares cubic per run, \
          split until every frame fits), the structure an animated SVG needs for the browser to \
          interpolate between keyframes. The tolerance is {RELATIVE_TOLERANCE} of the diagonal of \

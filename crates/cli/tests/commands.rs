@@ -23,6 +23,40 @@ fn d_points(d: &str) -> Vec<(f64, f64)> {
     nums.chunks(2).map(|c| (c[0], c[1])).collect()
 }
 
+/// The on-curve points of SVG path data of `M`, `L`, `C` and `Z` commands (a cubic's end
+/// point, not its control points).
+fn on_curve_points(d: &str) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut letter = 'M';
+    let mut nums: Vec<f64> = Vec::new();
+    let flush = |letter: char, nums: &mut Vec<f64>, out: &mut Vec<(f64, f64)>| {
+        let per = if letter == 'C' { 6 } else { 2 };
+        for c in nums.chunks(per) {
+            if c.len() == per {
+                out.push((c[per - 2], c[per - 1]));
+            }
+        }
+        nums.clear();
+    };
+    let mut token = String::new();
+    for ch in d.chars().chain([' ']) {
+        if matches!(ch, 'M' | 'L' | 'C' | 'Z') || ch.is_whitespace() {
+            if !token.is_empty() {
+                nums.push(token.parse().unwrap());
+                token.clear();
+            }
+            if matches!(ch, 'M' | 'L' | 'C' | 'Z') {
+                flush(letter, &mut nums, &mut out);
+                letter = ch;
+            }
+        } else {
+            token.push(ch);
+        }
+    }
+    flush(letter, &mut nums, &mut out);
+    out
+}
+
 fn attr<'a>(text: &'a str, name: &str) -> &'a str {
     let start = text
         .find(&format!(" {name}=\""))
@@ -384,13 +418,14 @@ fn morph_animated_svg() {
         assert_eq!(values[k], values[8 - k], "not back and forth at {k}");
     }
     assert_ne!(values[0], values[4]);
-    // The view box covers every frame.
+    // The view box covers every frame (its on-curve points; a cubic's control points may
+    // lie outside).
     let vb: Vec<f64> = attr(&svg, "viewBox")
         .split(' ')
         .map(|s| s.parse().unwrap())
         .collect();
     for v in &values {
-        for p in d_points(v) {
+        for p in on_curve_points(v) {
             assert!(
                 p.0 >= vb[0] && p.0 <= vb[0] + vb[2] && p.1 >= vb[1] && p.1 <= vb[1] + vb[3],
                 "{p:?} outside {vb:?}"
