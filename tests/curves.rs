@@ -89,12 +89,7 @@ fn shape_frames_have_a_subpath_per_contour() {
             .count();
         assert_eq!(moves, morph.contour_count(), "t = {t}");
         assert_eq!(closes, morph.contour_count(), "t = {t}");
-        assert!(path.elements().iter().all(|e| match e {
-            PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
-            PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
-            PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
-            PathEl::ClosePath => true,
-        }));
+        assert!(path.is_finite());
     }
 }
 

@@ -181,13 +181,7 @@ fn fit_run(run: &[Point], periodic: bool, tol: f64, path: &mut BezPath) {
     {
         *p = end;
     }
-    let ok = path.elements()[start..].iter().all(|e| match e {
-        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
-        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
-        PathEl::LineTo(a) => a.is_finite(),
-        _ => true,
-    });
-    if !ok {
+    if !path.elements()[start..].iter().all(PathEl::is_finite) {
         path.truncate(start);
         for p in &run[1..] {
             path.line_to(*p);

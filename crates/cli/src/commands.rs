@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 use shapemorph::{
-    kurbo::PathEl, Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape,
+    kurbo::BezPath, Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape,
     ShapeMorph,
 };
 use shapemorph_svg::{
@@ -435,14 +435,7 @@ fn morph(
         });
         let ts: Vec<f64> = frames.frames.iter().map(|f| f.t).collect();
         let curves = morph.frames_bezpath(&ts, tol);
-        let finite = curves.iter().all(|c| {
-            c.elements().iter().all(|e| match e {
-                PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
-                PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
-                PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
-                PathEl::ClosePath => true,
-            })
-        });
+        let finite = curves.iter().all(BezPath::is_finite);
         if finite {
             frames = frames.with_curves(curves);
         }

@@ -555,11 +555,7 @@ mod tests {
                 assert_eq!(paths.len(), frames.len());
                 for p in &paths {
                     assert_eq!(kinds(p), kinds(&paths[0]), "{frames:?}");
-                    assert!(p.elements().iter().all(|e| match e {
-                        PathEl::MoveTo(q) | PathEl::LineTo(q) => q.is_finite(),
-                        PathEl::CurveTo(x, y, z) => x.is_finite() && y.is_finite() && z.is_finite(),
-                        _ => true,
-                    }));
+                    assert!(p.is_finite());
                 }
             }
         }

@@ -597,7 +597,7 @@ impl Pipeline {
             .collect();
         let fixed: Vec<usize> = features.iter().map(|f| f.index).collect();
         for &q in &mapped {
-            if far(q, &fixed) || fixed.is_empty() {
+            if far(q, &fixed) {
                 features.push(Feature {
                     index: q,
                     kind: FeatureKind::Virtual,
@@ -690,25 +690,8 @@ fn local_frame(frame: &Similarity, source: &Analysis, target: &Analysis) -> Simi
 
 /// The centroid of the polyline through a contour's samples (input coordinates), by length.
 fn length_centroid(c: &SampledContour) -> kurbo::Point {
-    let n = c.len();
-    let m = if c.is_closed() {
-        n
-    } else {
-        n.saturating_sub(1)
-    };
-    let (mut sum, mut len) = (kurbo::Vec2::ZERO, 0.0);
-    for k in 0..m {
-        let (p, q) = (c.points()[k], c.points()[(k + 1) % n]);
-        let l = (q - p).hypot();
-        sum += l * p.midpoint(q).to_vec2();
-        len += l;
-    }
-    let mean = if len > 0.0 {
-        (sum / len).to_point()
-    } else {
-        c.points().first().copied().unwrap_or_default()
-    };
-    c.frame().to_input(mean)
+    let m = c.moments();
+    c.frame().to_input(m.range(0.0, m.total_len()).mean())
 }
 
 /// A source virtual feature mapped by the common frame farther than this (fraction of the

@@ -139,21 +139,11 @@ pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
                 kinds(&curves[0]),
                 "curve structure changes at t = {p}"
             );
-            assert!(finite_path(c), "curve frame {p} is not finite");
+            assert!(c.is_finite(), "curve frame {p} is not finite");
         }
         assert!(
-            finite_path(&m.frame_bezpath(0.5, tol)),
+            m.frame_bezpath(0.5, tol).is_finite(),
             "frame_bezpath(0.5) is not finite"
         );
     }
-}
-
-/// Whether every point of a path is finite.
-fn finite_path(p: &BezPath) -> bool {
-    p.elements().iter().all(|e| match e {
-        PathEl::MoveTo(a) | PathEl::LineTo(a) => a.is_finite(),
-        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
-        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
-        PathEl::ClosePath => true,
-    })
 }
