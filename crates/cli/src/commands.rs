@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 use shapemorph::{
-    kurbo::BezPath, Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape,
-    ShapeMorph,
+    kurbo::{BezPath, Point},
+    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMorph,
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Easing,
@@ -433,8 +433,13 @@ fn morph(
             let b = frames.bounds().unwrap_or_default();
             RELATIVE_TOLERANCE * b.width().hypot(b.height())
         });
-        let ts: Vec<f64> = frames.frames.iter().map(|f| f.t).collect();
-        let curves = morph.frames_bezpath(&ts, tol);
+        // Fitted from the frames already computed, not computed again.
+        let polygons: Vec<&[Vec<Point>]> = frames
+            .frames
+            .iter()
+            .map(|f| f.contours.as_slice())
+            .collect();
+        let curves = shapemorph::curves::fit_compatible_contours(&polygons, &frames.closed, tol);
         let finite = curves.iter().all(BezPath::is_finite);
         if finite {
             frames = frames.with_curves(curves);

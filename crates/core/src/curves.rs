@@ -117,7 +117,13 @@ pub fn fit_into(points: &[Point], closed: bool, tolerance: f64, path: &mut BezPa
 /// assert!(paths[0].elements().len() < 40);
 /// ```
 #[must_use]
-pub fn fit_compatible(frames: &[Vec<Point>], closed: bool, tolerance: f64) -> Vec<BezPath> {
+pub fn fit_compatible<F: AsRef<[Point]>>(
+    frames: &[F],
+    closed: bool,
+    tolerance: f64,
+) -> Vec<BezPath> {
+    let frames: Vec<&[Point]> = frames.iter().map(AsRef::as_ref).collect();
+    let frames = frames.as_slice();
     let Some(first) = frames.first() else {
         return Vec::new();
     };
@@ -202,11 +208,34 @@ pub fn fit_compatible(frames: &[Vec<Point>], closed: bool, tolerance: f64) -> Ve
         .collect()
 }
 
+/// [`fit_compatible`] for frames of several contours (`frames[i][k]` is contour `k` of frame
+/// `i`, every frame the same contours, `closed[k]` whether contour `k` is closed): each frame
+/// one path, contour `k` its subpath `k`, every contour fitted with one structure across
+/// the frames.
+#[must_use]
+pub fn fit_compatible_contours<F: AsRef<[Vec<Point>]>>(
+    frames: &[F],
+    closed: &[bool],
+    tolerance: f64,
+) -> Vec<BezPath> {
+    let mut out: Vec<BezPath> = frames.iter().map(|_| BezPath::new()).collect();
+    for (k, &c) in closed.iter().enumerate() {
+        let part: Vec<&[Point]> = frames
+            .iter()
+            .map(|f| f.as_ref().get(k).map_or(&[][..], Vec::as_slice))
+            .collect();
+        for (path, sub) in out.iter_mut().zip(fit_compatible(&part, c, tolerance)) {
+            path.extend(sub);
+        }
+    }
+    out
+}
+
 /// Cuts the run `a..=b` (vertex indices, `b` up to `n`) into runs that every frame's cubic
 /// fits within `tol`, greedily: from each start, the farthest end that fits (found by
 /// bisection; one edge always fits, as a line), pushing the runs in order.
 fn split_run(
-    frames: &[Vec<Point>],
+    frames: &[&[Point]],
     closed: bool,
     corner: &[bool],
     a: usize,

@@ -780,15 +780,8 @@ impl ShapeMorph {
     #[must_use]
     pub fn frames_bezpath(&self, ts: &[f64], tolerance: f64) -> Vec<BezPath> {
         let frames: Vec<Vec<Vec<Point>>> = ts.iter().map(|&t| self.frame(t)).collect();
-        let mut out: Vec<BezPath> = ts.iter().map(|_| BezPath::new()).collect();
-        for k in 0..self.parts.len() {
-            let part: Vec<Vec<Point>> = frames.iter().map(|f| f[k].clone()).collect();
-            let fitted = crate::curves::fit_compatible(&part, self.parts[k].closed, tolerance);
-            for (path, sub) in out.iter_mut().zip(fitted) {
-                path.extend(sub);
-            }
-        }
-        out
+        let closed: Vec<bool> = self.parts.iter().map(|p| p.closed).collect();
+        crate::curves::fit_compatible_contours(&frames, &closed, tolerance)
     }
 }
 
