@@ -81,15 +81,7 @@ fn deviation(frame: &[Vec<Point>], p: &BezPath) -> f64 {
 /// beside the library's own fit (it gives fewer bytes, but its cost is not bounded: the
 /// shape fuzz target found a frame that took it over 20 s).
 fn kurbo_fit(points: &[Point], closed: bool, tol: f64, path: &mut BezPath) {
-    let mut pts: Vec<Point> = Vec::with_capacity(points.len());
-    for &p in points {
-        if pts.last() != Some(&p) {
-            pts.push(p);
-        }
-    }
-    if closed && pts.len() > 1 && pts.first() == pts.last() {
-        pts.pop();
-    }
+    let pts = shapemorph::curves::distinct_vertices(points, closed);
     let Some(&first) = pts.first() else {
         return;
     };

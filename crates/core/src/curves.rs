@@ -52,8 +52,18 @@ pub fn fit_polyline(points: &[Point], closed: bool, tolerance: f64) -> BezPath {
     path
 }
 
-/// [`fit_polyline`] appended to `path` as one more subpath.
-pub fn fit_into(points: &[Point], closed: bool, tolerance: f64, path: &mut BezPath) {
+/// The points with repeats dropped (and, when `closed`, a last point equal to the first):
+/// the vertices [`fit_polyline`] fits.
+///
+/// ```
+/// use shapemorph_core::curves::distinct_vertices;
+/// use kurbo::Point;
+/// let (a, b) = (Point::new(0.0, 0.0), Point::new(1.0, 0.0));
+/// assert_eq!(distinct_vertices(&[a, a, b, b, a], true), vec![a, b]);
+/// assert_eq!(distinct_vertices(&[a, b, a], false), vec![a, b, a]);
+/// ```
+#[must_use]
+pub fn distinct_vertices(points: &[Point], closed: bool) -> Vec<Point> {
     let mut pts: Vec<Point> = Vec::with_capacity(points.len());
     for &p in points {
         if pts.last() != Some(&p) {
@@ -63,6 +73,12 @@ pub fn fit_into(points: &[Point], closed: bool, tolerance: f64, path: &mut BezPa
     if closed && pts.len() > 1 && pts.first() == pts.last() {
         pts.pop();
     }
+    pts
+}
+
+/// [`fit_polyline`] appended to `path` as one more subpath.
+pub fn fit_into(points: &[Point], closed: bool, tolerance: f64, path: &mut BezPath) {
+    let pts = distinct_vertices(points, closed);
     let Some(&first) = pts.first() else {
         return;
     };
@@ -412,13 +428,8 @@ fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> 
             if i + 1 == b - a + 1 {
                 break;
             }
-            let q = f[(a + i) % n];
-            let e = c.eval(*t) - q;
-            let v = d1.eval(*t).to_vec2();
-            let w = d2.eval(*t).to_vec2();
-            let den = v.dot(v) + e.dot(w);
-            if den.abs() > 0.0 && den.is_finite() {
-                *t = (*t - e.dot(v) / den).clamp(0.0, 1.0);
+            if let Some(next) = newton_step(&c, &d1, &d2, f[(a + i) % n], *t) {
+                *t = next;
             }
         }
     }
@@ -474,14 +485,10 @@ fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
         let q = f[(a + i) % n];
         let mut t = u0;
         for _ in 0..4 {
-            let e = c.eval(t) - q;
-            let v = d1.eval(t).to_vec2();
-            let w = d2.eval(t).to_vec2();
-            let den = v.dot(v) + e.dot(w);
-            if !(den.abs() > 0.0 && den.is_finite()) {
+            let Some(next) = newton_step(&c, &d1, &d2, q, t) else {
                 break;
-            }
-            t = (t - e.dot(v) / den).clamp(0.0, 1.0);
+            };
+            t = next;
         }
         let d = (c.eval(t) - q)
             .hypot()
@@ -490,6 +497,22 @@ fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
         worst = worst.max(d);
     }
     worst
+}
+
+/// One Newton step from parameter `t` toward the point of the cubic `c` nearest `q` (`d1`,
+/// `d2` its derivatives), clamped to `[0, 1]`; `None` where the step is undefined.
+fn newton_step(
+    c: &kurbo::CubicBez,
+    d1: &kurbo::QuadBez,
+    d2: &kurbo::Line,
+    q: Point,
+    t: f64,
+) -> Option<f64> {
+    let e = c.eval(t) - q;
+    let v = d1.eval(t).to_vec2();
+    let w = d2.eval(t).to_vec2();
+    let den = v.dot(v) + e.dot(w);
+    (den.abs() > 0.0 && den.is_finite()).then(|| (t - e.dot(v) / den).clamp(0.0, 1.0))
 }
 
 #[cfg(test)]

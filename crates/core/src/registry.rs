@@ -155,24 +155,23 @@ fn linked_tags(kind: StageKind) -> &'static [&'static str] {
     let k = StageKind::ALL.iter().position(|&x| x == kind).unwrap_or(0);
     TAGS[k].get_or_init(|| {
         let probe = serde_json::json!({ "type": "\u{1}no stage has this tag" });
-        let message = match kind {
-            StageKind::Detector => serde_json::from_value::<Box<dyn FeatureDetector>>(probe)
+        // The error of deserializing that tag as a boxed stage of kind `T`.
+        fn refusal<T: ?Sized>(probe: serde_json::Value) -> String
+        where
+            Box<T>: serde::de::DeserializeOwned,
+        {
+            serde_json::from_value::<Box<T>>(probe)
                 .err()
-                .map(|e| e.to_string()),
-            StageKind::Descriptor => serde_json::from_value::<Box<dyn Descriptor>>(probe)
-                .err()
-                .map(|e| e.to_string()),
-            StageKind::Matcher => serde_json::from_value::<Box<dyn Matcher>>(probe)
-                .err()
-                .map(|e| e.to_string()),
-            StageKind::Interpolator => serde_json::from_value::<Box<dyn PathInterpolator>>(probe)
-                .err()
-                .map(|e| e.to_string()),
-            StageKind::Assigner => serde_json::from_value::<Box<dyn ContourAssigner>>(probe)
-                .err()
-                .map(|e| e.to_string()),
+                .map(|e| e.to_string())
+                .unwrap_or_default()
         }
-        .unwrap_or_default();
+        let message = match kind {
+            StageKind::Detector => refusal::<dyn FeatureDetector>(probe),
+            StageKind::Descriptor => refusal::<dyn Descriptor>(probe),
+            StageKind::Matcher => refusal::<dyn Matcher>(probe),
+            StageKind::Interpolator => refusal::<dyn PathInterpolator>(probe),
+            StageKind::Assigner => refusal::<dyn ContourAssigner>(probe),
+        };
         expected_variants(&message)
             .into_iter()
             .map(|t| &*Box::leak(t.into_boxed_str()))
