@@ -34,14 +34,23 @@ pub const FRAMES: usize = 30;
 /// The tolerance, relative to the diagonal of the two shapes' joint bounding box.
 pub const RELATIVE_TOLERANCE: f64 = 1e-3;
 
-/// SVG path data of `p` at 3 decimals (the CLI's default precision), as the CLI writes it.
-fn path_data(p: &BezPath) -> String {
-    shapemorph_svg::bezpath_d(p, 3)
+/// SVG path data of `p` as the CLI writes it: the compact relative form, at 3 decimals (the
+/// CLI's default precision) for polylines and, for curves, at the fewest decimals that keep
+/// the rounding within a tenth of the tolerance (at most 3).
+fn path_data(p: &BezPath, curves: bool, tol: f64) -> String {
+    let d = if curves {
+        ((5.0 / tol).log10().ceil() as i64).clamp(0, 3) as u32
+    } else {
+        3
+    };
+    shapemorph_svg::compact_d(p.elements(), d).unwrap_or_else(|| shapemorph_svg::bezpath_d(p, 3))
 }
 
-/// The largest distance of a frame vertex from its own contour's subpath (subpath `k` of
-/// the path is contour `k` of the frame; a subpath without segments is its move-to point).
-fn deviation(frame: &[Vec<Point>], p: &BezPath) -> f64 {
+/// The largest distance between a frame and its path, both ways: of a frame vertex from its
+/// own contour's subpath (subpath `k` of the path is contour `k` of the frame; a subpath
+/// without segments is its move-to point), and of a point of a subpath (flattened to a
+/// thousandth of `tol`) from its contour's polygon, where a curve bows off a straight edge.
+fn deviation(frame: &[Vec<Point>], closed: &[bool], p: &BezPath, tol: f64) -> f64 {
     let mut subpaths: Vec<BezPath> = Vec::new();
     for el in p.elements() {
         if matches!(el, PathEl::MoveTo(_)) {
@@ -72,6 +81,27 @@ fn deviation(frame: &[Vec<Point>], p: &BezPath) -> f64 {
                     }
                 })
                 .fold(0.0, f64::max)
+        })
+        .zip(frame.iter().zip(closed).zip(&subpaths))
+        .map(|(to_path, ((c, &closed), sub))| {
+            let n = c.len();
+            let edges: Vec<kurbo::Line> = (0..n)
+                .filter(|&k| closed || k + 1 < n)
+                .map(|k| kurbo::Line::new(c[k], c[(k + 1) % n]))
+                .collect();
+            let mut off = 0.0f64;
+            kurbo::flatten(sub.elements().iter().copied(), 1e-3 * tol, |el| {
+                if let PathEl::MoveTo(q) | PathEl::LineTo(q) = el {
+                    let d = edges
+                        .iter()
+                        .map(|e| e.nearest(q, 1e-12).distance_sq)
+                        .fold(f64::INFINITY, f64::min);
+                    if d.is_finite() {
+                        off = off.max(d.sqrt());
+                    }
+                }
+            });
+            to_path.max(off)
         })
         .fold(0.0, f64::max)
 }
@@ -317,17 +347,20 @@ fn rows(morph: &ShapeMorph, tol: f64) -> [Row; 3] {
         })
         .collect();
     let compatible = morph.frames_bezpath(&ts, tol);
-    let row = |paths: &[BezPath]| Row {
+    let closed: Vec<bool> = (0..morph.contour_count())
+        .map(|k| morph.is_closed(k))
+        .collect();
+    let row = |paths: &[BezPath], curves: bool| Row {
         segments: paths.iter().map(|p| p.segments().count()).sum(),
-        bytes: paths.iter().map(|p| path_data(p).len()).sum(),
+        bytes: paths.iter().map(|p| path_data(p, curves, tol).len()).sum(),
         worst: frames
             .iter()
             .zip(paths)
-            .map(|(f, p)| deviation(f, p))
+            .map(|(f, p)| deviation(f, &closed, p, tol))
             .fold(0.0, f64::max),
         same_structure: paths.iter().all(|p| structure(p) == structure(&paths[0])),
     };
-    [row(&poly), row(&each), row(&compatible)]
+    [row(&poly, false), row(&each, true), row(&compatible, true)]
 }
 
 /// The results as markdown, and a log line per pair.
@@ -349,8 +382,10 @@ pub fn run(examples: &Path) -> Result<(String, Vec<String>), String> {
          structure for all frames (`frames_bezpath`: shared breaks, a least-squares cubic per run, \
          split until every frame fits), the structure an animated SVG needs for the browser to \
          interpolate between keyframes. The tolerance is {RELATIVE_TOLERANCE} of the diagonal of \
-         the two shapes' joint bounding box. Bytes: the SVG path data at 3 decimals, summed over \
-         the frames. Worst: the largest distance of any frame vertex from its path, over the \
+         the two shapes' joint bounding box. Bytes: the SVG path data as the CLI writes it (compact relative commands; polylines at \
+         3 decimals, curves at the fewest decimals that keep the rounding within a tenth of the \
+         tolerance), summed over the frames. Worst: the largest distance between a frame and its path, both ways (any \
+         frame vertex from the path, any point of the path from the frame's polygon), over the \
          tolerance.\n",
         FRAMES - 1
     );

@@ -9,8 +9,8 @@ use shapemorph::{
     Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMorph,
 };
 use shapemorph_svg::{
-    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Easing,
-    Frames, Input, PlotShape, WriteOptions,
+    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
+    Easing, Frames, Input, PlotShape, WriteOptions,
 };
 
 use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
@@ -59,8 +59,11 @@ Formats:
           the frame nearest t = 0.5)
   json    {\"frames\": [{\"t\": f64, \"contours\": [[[x, y], ...], ...]}, ...]}: every
           contour of every frame, the same count and vertex counts in every frame
+  lottie  a Lottie (Bodymovin) animation for lottie-web, lottie-ios, lottie-android and
+          Skottie: one shape layer, its paths keyframed with the frames, source to target
+          once in --duration seconds at 60 frames a second, filled with the inputs' colours
 
-svg, frames and html draw each frame as cubic Béziers of one command structure within
+svg, frames, html and lottie draw each frame as cubic Béziers of one command structure within
 --tolerance of the exact frame (corners kept); --polyline draws the exact polygons; json
 always gives the exact polygons.
 
@@ -184,10 +187,11 @@ struct Common {
     open: bool,
     /// Decimals kept in SVG and HTML coordinates for a drawing up to a few hundred units
     /// across; a smaller one keeps as many more as it needs for the same significant digits
-    /// (so a shape 1e-300 across writes). JSON writes every number exactly (the shortest
-    /// form that reads back to the same double).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(0..=12))]
-    precision: u8,
+    /// (so a shape 1e-300 across writes) [default: 3, and for curve frames no more than keep
+    /// the rounding within a tenth of --tolerance]. JSON and Lottie write every number
+    /// exactly (the shortest form that reads back to the same double).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(0..=12))]
+    precision: Option<u8>,
     /// Keep only each input's largest outline (the closed subpath of largest area), as one
     /// contour.
     #[arg(long)]
@@ -213,6 +217,8 @@ enum Format {
     Html,
     /// JSON frames.
     Json,
+    /// A Lottie (Bodymovin) animation.
+    Lottie,
 }
 
 fn parse_ease(s: &str) -> Result<Easing, String> {
@@ -378,6 +384,9 @@ struct Drawing {
     ease: Easing,
 }
 
+/// Decimals of SVG and HTML coordinates unless `--precision` says.
+const DEFAULT_PRECISION: u8 = 3;
+
 /// The tolerance of curve frames relative to the frames' bounding-box diagonal.
 const RELATIVE_TOLERANCE: f64 = 1e-3;
 
@@ -428,6 +437,7 @@ fn morph(
             "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
         ));
     }
+    let mut tolerance = None;
     if format != Format::Json && !drawing.polyline {
         let tol = drawing.tolerance.unwrap_or_else(|| {
             let b = frames.bounds().unwrap_or_default();
@@ -443,15 +453,28 @@ fn morph(
         let finite = curves.iter().all(BezPath::is_finite);
         if finite {
             frames = frames.with_curves(curves);
+            tolerance = Some(tol);
         }
     }
     let opts = WriteOptions {
-        precision: common.precision,
+        precision: common.precision.unwrap_or(DEFAULT_PRECISION),
         duration: drawing.duration,
+        // Curve frames are no closer than the tolerance: unless decimals were asked for,
+        // they are written with as many as keep a tenth of it.
+        curve_tolerance: if common.precision.is_none() {
+            tolerance
+        } else {
+            None
+        },
     };
     match format {
         Format::Svg => write_atomic(out, animated_svg(&frames, &opts).as_bytes()),
         Format::Json => write_atomic(out, frames_json(&frames, &opts).as_bytes()),
+        Format::Lottie => {
+            let name = format!("shapemorph: {} to {}", display_name(src), display_name(tgt));
+            let frames = frames.with_fills([a_input.fill, b_input.fill]);
+            write_atomic(out, lottie(&frames, &name, &opts).as_bytes())
+        }
         Format::Html => {
             let title = format!("shapemorph: {} to {}", display_name(src), display_name(tgt));
             write_atomic(out, html_preview(&frames, &title, &opts).as_bytes())
@@ -614,7 +637,7 @@ fn match_cmd(
         used_a[u] = true;
         used_b[v] = true;
     }
-    let prec = common.precision;
+    let prec = common.precision.unwrap_or(DEFAULT_PRECISION);
     let ja = |u: usize| JsonFeature::new(&a_points[u], contour_of(&so, u));
     let jb = |v: usize| JsonFeature::new(&b_points[v], contour_of(&to, v));
     let match_cost: f64 = (0..morph.contour_count())
@@ -785,7 +808,7 @@ fn features_cmd(
     let input = read_input(shape_path, common.open, common.largest)?;
     let s = shape(shape_path, &input, common)?;
     let a = pipe.analyze_shape(&s).map_err(failure)?;
-    let prec = common.precision;
+    let prec = common.precision.unwrap_or(DEFAULT_PRECISION);
     let samples: usize = a.contours().iter().map(|c| c.sampled.len()).sum();
     let output = if json {
         to_json(&FeatureJson {

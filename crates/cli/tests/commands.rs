@@ -13,48 +13,27 @@ fn xy(v: &Value) -> (f64, f64) {
     (v["x"].as_f64().unwrap(), v["y"].as_f64().unwrap())
 }
 
-/// The numbers of SVG path data `M x y L x y ... Z`, as points.
+/// The points of polygon path data (absolute or relative, as kurbo reads SVG path data):
+/// every move and line end.
 fn d_points(d: &str) -> Vec<(f64, f64)> {
-    let nums: Vec<f64> = d
-        .split(|c: char| matches!(c, 'M' | 'L' | 'C' | 'Z') || c.is_whitespace())
-        .filter(|s| !s.is_empty())
-        .map(|s| s.parse().unwrap())
-        .collect();
-    nums.chunks(2).map(|c| (c[0], c[1])).collect()
+    on_curve_points(d)
 }
 
-/// The on-curve points of SVG path data of `M`, `L`, `C` and `Z` commands (a cubic's end
-/// point, not its control points).
+/// The on-curve points of SVG path data (a move's point and each segment's end, not the
+/// control points), read by kurbo's SVG path parser.
 fn on_curve_points(d: &str) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let mut letter = 'M';
-    let mut nums: Vec<f64> = Vec::new();
-    let flush = |letter: char, nums: &mut Vec<f64>, out: &mut Vec<(f64, f64)>| {
-        let per = if letter == 'C' { 6 } else { 2 };
-        for c in nums.chunks(per) {
-            if c.len() == per {
-                out.push((c[per - 2], c[per - 1]));
-            }
-        }
-        nums.clear();
-    };
-    let mut token = String::new();
-    for ch in d.chars().chain([' ']) {
-        if matches!(ch, 'M' | 'L' | 'C' | 'Z') || ch.is_whitespace() {
-            if !token.is_empty() {
-                nums.push(token.parse().unwrap());
-                token.clear();
-            }
-            if matches!(ch, 'M' | 'L' | 'C' | 'Z') {
-                flush(letter, &mut nums, &mut out);
-                letter = ch;
-            }
-        } else {
-            token.push(ch);
-        }
-    }
-    flush(letter, &mut nums, &mut out);
-    out
+    use shapemorph::kurbo::{BezPath, PathEl};
+    let path = BezPath::from_svg(d).unwrap_or_else(|e| panic!("bad path data ({e}): {d}"));
+    path.elements()
+        .iter()
+        .filter_map(|el| match *el {
+            PathEl::MoveTo(p)
+            | PathEl::LineTo(p)
+            | PathEl::QuadTo(_, p)
+            | PathEl::CurveTo(_, _, p) => Some((p.x, p.y)),
+            PathEl::ClosePath => None,
+        })
+        .collect()
 }
 
 fn attr<'a>(text: &'a str, name: &str) -> &'a str {
@@ -437,9 +416,14 @@ fn morph_animated_svg() {
     // Curves, one command structure in every keyframe (the browser interpolates between
     // identical structures only; otherwise it steps).
     let letters = |d: &str| -> String { d.chars().filter(|c| c.is_ascii_alphabetic()).collect() };
-    assert!(values[0].contains('C'), "{}", values[0]);
+    let kinds = |d: &str| -> Vec<std::mem::Discriminant<shapemorph::kurbo::PathEl>> {
+        let p = shapemorph::kurbo::BezPath::from_svg(d).unwrap();
+        p.elements().iter().map(std::mem::discriminant).collect()
+    };
+    assert!(values[0].contains('c'), "{}", values[0]);
     for v in &values {
         assert_eq!(letters(v), letters(values[0]));
+        assert_eq!(kinds(v), kinds(values[0]));
     }
 }
 

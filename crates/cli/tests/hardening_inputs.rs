@@ -357,12 +357,13 @@ fn shapes_of_any_size_are_written_with_their_digits() {
             .split('"')
             .next()
             .unwrap();
-        let nums: Vec<f64> = d
-            .split(|c: char| matches!(c, 'M' | 'L' | 'Z') || c.is_whitespace())
-            .filter(|s| !s.is_empty())
-            .map(|s| s.parse().unwrap())
-            .collect();
-        let max = nums.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Absolute or relative path data, as a reader sees it.
+        let path = shapemorph::kurbo::BezPath::from_svg(d).unwrap();
+        let max = path
+            .elements()
+            .iter()
+            .filter_map(|el| el.end_point())
+            .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
         assert!((max / (100.0 * scale) - 1.0).abs() < 1e-4, "{scale}: {d}");
         assert!(d.len() < 400, "{scale}: {} bytes of path data", d.len());
         std::fs::remove_file(&json_out).unwrap();

@@ -11,7 +11,7 @@
 //! writes 0.7-1.1 times kurbo's bytes while sharing one structure across frames, and kurbo's
 //! fitter can take seconds on a frame whose vertices nearly double back.
 
-use kurbo::{BezPath, ParamCurve, ParamCurveDeriv, Point, Vec2};
+use kurbo::{BezPath, ParamCurve, ParamCurveDeriv, ParamCurveNearest, Point, Vec2};
 
 /// A frame vertex whose edges turn by more than this (radians, 25°) is a corner: the fit
 /// starts and ends a curve there. Frames of smooth outlines turn by a few degrees a vertex
@@ -471,9 +471,11 @@ fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> 
     }
 }
 
-/// The largest distance from the vertices `a..=b` of `f` to the cubic `f[a], p1, p2, f[b]`:
-/// each vertex projected onto the cubic by Newton's method from its chord-length parameter
-/// (the vertices run along the cubic in order), the nearer of that and the cubic's ends.
+/// The largest distance between the polygon `a..=b` of `f` and the cubic `f[a], p1, p2,
+/// f[b]`: from each vertex to the cubic (projected by Newton's method from its chord-length
+/// parameter, the vertices running along the cubic in order; the nearer of that and the
+/// cubic's ends), and from the cubic's point halfway between two consecutive vertices'
+/// parameters to their edge, where a curve bows away from a long edge.
 fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
     let n = f.len();
     let c = kurbo::CubicBez::new(f[a % n], p1, p2, f[b % n]);
@@ -481,6 +483,7 @@ fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
     let d2 = d1.deriv();
     let u = chord_params(f, a, b);
     let mut worst = 0.0f64;
+    let mut prev: Option<f64> = None;
     for (i, &u0) in u.iter().enumerate() {
         let q = f[(a + i) % n];
         let mut t = u0;
@@ -495,8 +498,43 @@ fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
             .min((c.p0 - q).hypot())
             .min((c.p3 - q).hypot());
         worst = worst.max(d);
+        if let Some(tp) = prev {
+            let k = a + i - 1;
+            let edge = kurbo::Line::new(f[k % n], q);
+            let mid = c.eval(0.5 * (tp + t.max(tp)));
+            let off = edge.nearest(mid, 0.0).distance_sq.sqrt();
+            worst = worst.max(off - sagitta(f, k));
+        }
+        prev = Some(t);
     }
     worst
+}
+
+/// How far a smooth curve through the vertices may bow away from the edge `k -> k + 1` of
+/// the closed or open polygon `f`: the sagitta `l θ / 8` of an arc whose chord is the edge
+/// and which turns by the mean `θ` of the turns at the edge's two ends, as the chords of a
+/// densely sampled curve do; none for an edge over twice as long as one of its neighbours
+/// (a straight stretch of the outline, which the curve keeps to).
+fn sagitta(f: &[Point], k: usize) -> f64 {
+    let n = f.len();
+    if n < 4 {
+        return 0.0;
+    }
+    let at = |j: usize| f[j % n];
+    let (p0, p1, p2, p3) = (at(k + n - 1), at(k), at(k + 1), at(k + 2));
+    let (u, v, w) = (p1 - p0, p2 - p1, p3 - p2);
+    let l = v.hypot();
+    if l > 2.0 * u.hypot().min(w.hypot()) {
+        return 0.0;
+    }
+    let angle = |a: Vec2, b: Vec2| {
+        if a.hypot2() == 0.0 || b.hypot2() == 0.0 {
+            0.0
+        } else {
+            a.cross(b).atan2(a.dot(b)).abs()
+        }
+    };
+    l * 0.5 * (angle(u, v) + angle(v, w)) / 8.0
 }
 
 /// One Newton step from parameter `t` toward the point of the cubic `c` nearest `q` (`d1`,

@@ -3,12 +3,13 @@
 //! Reading: SVG files through usvg (transforms, CSS, `use` and basic shapes resolved, arcs
 //! turned into curves), of which the outer outline is taken, and JSON point lists
 //! `[[x, y], ...]`. Writing: an animated SVG (SMIL), one SVG per frame, a self-contained HTML
-//! preview, JSON frames, and the paper's feature and correspondence plots. Every writer is a
+//! preview, JSON frames, a Lottie animation, and the paper's feature and correspondence plots. Every writer is a
 //! pure function: the same input gives the same bytes, coordinates rounded to a chosen
 //! number of decimals.
 
 mod ease;
 mod error;
+mod lottie;
 mod number;
 mod output;
 mod plot;
@@ -16,9 +17,12 @@ mod read;
 
 pub use ease::{Easing, EasingError};
 pub use error::InputError;
-pub use number::{bezpath_d, fmt_exact, fmt_num, polygon_d, push_exact, push_num, xml_escape};
+pub use lottie::{lottie, LOTTIE_FRAME_RATE};
+pub use number::{
+    bezpath_d, compact_d, fmt_exact, fmt_num, polygon_d, push_exact, push_num, xml_escape,
+};
 pub use output::{
-    animated_svg, frame_svgs, frames_json, html_preview, Frame, Frames, WriteOptions,
+    animated_svg, frame_svgs, frames_json, html_preview, Color, Frame, Frames, WriteOptions,
 };
 pub use plot::{correspondence_plot, feature_plot, PlotShape};
 pub use read::{

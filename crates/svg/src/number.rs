@@ -194,6 +194,114 @@ pub(crate) fn bezpath_d_scaled(path: &BezPath, precision: i32) -> String {
     out
 }
 
+/// A fixed-point number `q · 10^-decimals` appended in its shortest SVG form: no trailing
+/// zeros, no leading zero before the point (`.5`, `-.25`), `0` for zero.
+fn push_fixed_point(out: &mut String, q: i64, decimals: u32) {
+    if q == 0 {
+        out.push('0');
+        return;
+    }
+    if q < 0 {
+        out.push('-');
+    }
+    let digits = q.unsigned_abs().to_string();
+    let d = decimals as usize;
+    let (int, frac) = if digits.len() > d {
+        digits.split_at(digits.len() - d)
+    } else {
+        ("", digits.as_str())
+    };
+    out.push_str(int);
+    let frac = frac.trim_end_matches('0');
+    if !frac.is_empty() {
+        out.push('.');
+        for _ in 0..d.saturating_sub(digits.len()) {
+            out.push('0');
+        }
+        out.push_str(frac);
+    }
+}
+
+/// Compact SVG path data of `elements`, rounded to `decimals` decimals: the first point of
+/// each subpath absolute, every other command relative to the current point (`l`, `q`, `c`,
+/// `z`), a command letter written only where it changes, and no separator before a minus
+/// sign, as SVG minifiers write it. The points are rounded first and the offsets taken
+/// between the rounded points, so they add up exactly: a reader lands on each rounded
+/// point. One structure of commands gives one structure of letters, so frames written this
+/// way still animate into each other. `None` where a rounded coordinate would not fit an
+/// exact integer (`decimals` over 15, or a coordinate over about 9e15 units of the last
+/// decimal); the caller then writes absolute commands.
+///
+/// ```
+/// use shapemorph::kurbo::BezPath;
+/// let p = BezPath::from_svg("M10 10 L20 10 L20 20.5 C20 30 10 30 10 20 Z").unwrap();
+/// assert_eq!(shapemorph_svg::compact_d(p.elements(), 3).unwrap(), "M10 10l10 0 0 10.5c0 9.5-10 9.5-10-.5z");
+/// ```
+#[must_use]
+pub fn compact_d(elements: &[PathEl], decimals: u32) -> Option<String> {
+    const EXACT: f64 = 9.0e15;
+    if decimals > 15 {
+        return None;
+    }
+    let scale = 10f64.powi(decimals as i32);
+    let quantize = |p: Point| -> Option<(i64, i64)> {
+        let (x, y) = ((p.x * scale).round(), (p.y * scale).round());
+        (x.abs() < EXACT && y.abs() < EXACT).then_some((x as i64, y as i64))
+    };
+    let mut out = String::with_capacity(elements.len() * 12);
+    let mut cur = (0i64, 0i64);
+    let mut start = cur;
+    let mut last: Option<char> = None;
+    // Appends one number, with a space before it unless it starts with a minus or follows
+    // a command letter.
+    let push = |out: &mut String, v: i64, after_letter: bool| {
+        if !after_letter && v >= 0 {
+            out.push(' ');
+        }
+        push_fixed_point(out, v, decimals);
+    };
+    for el in elements {
+        let (letter, pts, count) = match *el {
+            PathEl::MoveTo(p) => ('M', [p; 3], 1),
+            PathEl::LineTo(p) => ('l', [p; 3], 1),
+            PathEl::QuadTo(a, b) => ('q', [a, b, b], 2),
+            PathEl::CurveTo(a, b, c) => ('c', [a, b, c], 3),
+            PathEl::ClosePath => {
+                out.push('z');
+                last = Some('z');
+                cur = start;
+                continue;
+            }
+        };
+        // After a move the implicit command is a line, absolute: a letter after every `M`.
+        let mut after_letter = letter == 'M' || last != Some(letter);
+        if after_letter {
+            out.push(letter);
+        }
+        let mut end = cur;
+        for p in &pts[..count] {
+            let q = quantize(*p)?;
+            let (dx, dy) = if letter == 'M' {
+                q
+            } else {
+                (q.0 - cur.0, q.1 - cur.1)
+            };
+            push(&mut out, dx, after_letter);
+            push(&mut out, dy, false);
+            after_letter = false;
+            end = q;
+        }
+        if letter == 'M' {
+            start = end;
+            last = None;
+        } else {
+            last = Some(letter);
+        }
+        cur = end;
+    }
+    Some(out)
+}
+
 /// Escapes text for XML content and attribute values.
 #[must_use]
 pub fn xml_escape(s: &str) -> String {

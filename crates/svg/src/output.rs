@@ -1,12 +1,12 @@
 //! Morph outputs: animated SVG, one SVG per frame, the HTML preview and JSON frames. Pure
 //! functions of their inputs: the same frames give the same bytes.
 
-use shapemorph::kurbo::{BezPath, Point, Rect};
+use shapemorph::kurbo::{BezPath, PathEl, Point, Rect};
 use shapemorph::FillRule;
 
 use crate::number::{
-    bezpath_d_scaled, decimals_for, fmt_num, polygon_d_scaled, push_exact, push_num, push_scaled,
-    xml_escape,
+    bezpath_d_scaled, compact_d, decimals_for, fmt_num, polygon_d_scaled, push_exact, push_num,
+    push_scaled, xml_escape,
 };
 
 /// Formatting options shared by every writer.
@@ -19,6 +19,31 @@ pub struct WriteOptions {
     /// Seconds for one pass from the source to the target in the animated SVG and the preview's
     /// play button (default 2; the animation then plays back, so a loop takes twice as long).
     pub duration: f64,
+    /// The tolerance the frames' curves were fitted within (input units), when the decimals
+    /// may follow it: curve frames are then written with fewer decimals than `precision`
+    /// gives where fewer keep the rounding within a tenth of the tolerance (the curves are no
+    /// closer than that to the exact frames anyway). `None` (default): `precision` alone.
+    pub curve_tolerance: Option<f64>,
+}
+
+impl WriteOptions {
+    /// The decimals of frame coordinates in a drawing of `view`: the view's for `precision`,
+    /// or fewer for curve frames where [`WriteOptions::curve_tolerance`] allows.
+    pub(crate) fn frame_decimals(&self, view: &View, frames: &Frames) -> i32 {
+        let p = view.decimals(self.precision);
+        match self.curve_tolerance {
+            Some(tol) if frames.curves.is_some() && tol.is_finite() && tol > 0.0 => {
+                // Rounding to d decimals moves a coordinate by at most 0.5e-d <= tol / 10.
+                let d = (5.0 / tol).log10().ceil();
+                if d.is_finite() {
+                    p.min(d.clamp(-400.0, 400.0) as i32)
+                } else {
+                    p
+                }
+            }
+            _ => p,
+        }
+    }
 }
 
 impl Default for WriteOptions {
@@ -26,7 +51,34 @@ impl Default for WriteOptions {
         WriteOptions {
             precision: 3,
             duration: 2.0,
+            curve_tolerance: None,
         }
+    }
+}
+
+/// A solid colour, 8 bits a channel; `alpha` is the opacity (255 opaque).
+///
+/// ```
+/// use shapemorph_svg::Color;
+/// let c = Color { red: 255, green: 128, blue: 0, alpha: 255 };
+/// assert_eq!(c.to_string(), "#ff8000");
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Color {
+    /// Red, 0 to 255.
+    pub red: u8,
+    /// Green, 0 to 255.
+    pub green: u8,
+    /// Blue, 0 to 255.
+    pub blue: u8,
+    /// Opacity, 0 (transparent) to 255 (opaque).
+    pub alpha: u8,
+}
+
+impl std::fmt::Display for Color {
+    /// `#rrggbb` (the opacity is not written).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "#{:02x}{:02x}{:02x}", self.red, self.green, self.blue)
     }
 }
 
@@ -52,6 +104,9 @@ pub struct Frames {
     /// HTML writers draw instead of the polygons when present; see [`Frames::with_curves`].
     /// JSON always writes the polygons, as computed.
     pub curves: Option<Vec<BezPath>>,
+    /// The fill colours of the source and the target where the inputs give them, which the
+    /// Lottie writer animates from one to the other; see [`Frames::with_fills`].
+    pub fills: [Option<Color>; 2],
 }
 
 impl Frames {
@@ -82,6 +137,7 @@ impl Frames {
             fill_rule,
             frames,
             curves: None,
+            fills: [None, None],
         }
     }
 
@@ -99,13 +155,29 @@ impl Frames {
     /// curve.curve_to((1.0, 0.0), (1.0, 1.0), (0.0, 1.0));
     /// curve.close_path();
     /// let svg = animated_svg(&frames.with_curves(vec![curve.clone(), curve]), &WriteOptions::default());
-    /// assert!(svg.contains("C1 0 1 1 0 1"), "{svg}");
+    /// assert!(svg.contains("M0 0c1 0 1 1 0 1z"), "{svg}");
     /// ```
     #[must_use]
     pub fn with_curves(mut self, curves: Vec<BezPath>) -> Frames {
         if curves.len() == self.frames.len() {
             self.curves = Some(curves);
         }
+        self
+    }
+
+    /// The same frames with the fill colours of the source and the target (`None` where an
+    /// input has no solid fill).
+    ///
+    /// ```
+    /// use shapemorph_svg::{Color, Frames};
+    /// use shapemorph::kurbo::Point;
+    /// let red = Color { red: 255, green: 0, blue: 0, alpha: 255 };
+    /// let f = Frames::uniform_single(2, true, |_| vec![Point::ORIGIN; 3]).with_fills([Some(red), None]);
+    /// assert_eq!(f.fills, [Some(red), None]);
+    /// ```
+    #[must_use]
+    pub fn with_fills(mut self, fills: [Option<Color>; 2]) -> Frames {
+        self.fills = fills;
         self
     }
 
@@ -170,10 +242,35 @@ impl Frames {
         )
     }
 
-    /// The path data of frame `k`: one subpath per contour (its curves when there are).
+    /// The path data of frame `k`: one subpath per contour (its curves when there are), in
+    /// the compact relative form ([`crate::compact_d`]) where every coordinate of the frames
+    /// fits it at `precision` decimals, absolute otherwise (the same choice for every frame,
+    /// so their command structures match).
     fn d(&self, k: usize, precision: i32) -> String {
+        let compact = self.compact_fits(precision);
         if let Some(c) = self.curves.as_ref().and_then(|c| c.get(k)) {
+            if compact {
+                if let Some(d) = compact_d(c.elements(), precision as u32) {
+                    return d;
+                }
+            }
             return bezpath_d_scaled(c, precision);
+        }
+        if compact {
+            let mut els = Vec::new();
+            for (i, c) in self.frames[k].contours.iter().enumerate() {
+                let Some((first, rest)) = c.split_first() else {
+                    continue;
+                };
+                els.push(PathEl::MoveTo(*first));
+                els.extend(rest.iter().map(|p| PathEl::LineTo(*p)));
+                if self.closed.get(i).copied().unwrap_or(true) {
+                    els.push(PathEl::ClosePath);
+                }
+            }
+            if let Some(d) = compact_d(&els, precision as u32) {
+                return d;
+            }
         }
         let mut out = String::new();
         for (i, c) in self.frames[k].contours.iter().enumerate() {
@@ -187,6 +284,17 @@ impl Frames {
             ));
         }
         out
+    }
+
+    /// Whether the compact form holds every coordinate at `precision` decimals (with room
+    /// for control points up to the frames' extent beyond their bounds).
+    fn compact_fits(&self, precision: i32) -> bool {
+        let Some(b) = self.bounds() else {
+            return false;
+        };
+        let reach =
+            b.x0.abs().max(b.x1.abs()).max(b.y0.abs()).max(b.y1.abs()) + b.width().max(b.height());
+        (0..=15).contains(&precision) && reach * 10f64.powi(precision) < 1e15
     }
 
     fn style(&self, stroke: f64, precision: i32) -> String {
@@ -298,6 +406,7 @@ const SVG_HEAD: &str = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
 pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
     let view = View::around(frames.bounds());
     let p = view.decimals(opts.precision);
+    let fp = opts.frame_decimals(&view, frames);
     let n = frames.frames.len();
     let mut values = String::new();
     let order = (0..n).chain((0..n.saturating_sub(1)).rev());
@@ -305,9 +414,13 @@ pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
         if i > 0 {
             values.push(';');
         }
-        values.push_str(&frames.d(k, p));
+        values.push_str(&frames.d(k, fp));
     }
-    let first = if n > 0 { frames.d(0, p) } else { String::new() };
+    let first = if n > 0 {
+        frames.d(0, fp)
+    } else {
+        String::new()
+    };
     let dur = if n > 1 {
         2.0 * opts.duration
     } else {
@@ -326,6 +439,7 @@ pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
 pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
     let view = View::around(frames.bounds());
     let p = view.decimals(opts.precision);
+    let fp = opts.frame_decimals(&view, frames);
     let attrs = view.attrs(p);
     let style = frames.style(view.stroke, p);
     (0..frames.frames.len())
@@ -334,7 +448,7 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
                 "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {attrs}>\n<title>shapemorph: frame {k} of {n}, t = {t}</title>\n<path {style} d=\"{d}\"/>\n</svg>\n",
                 n = frames.frames.len(),
                 t = fmt_num(frames.frames[k].t, 6),
-                d = frames.d(k, p),
+                d = frames.d(k, fp),
             )
         })
         .collect()
@@ -386,13 +500,14 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
 pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String {
     let view = View::around(frames.bounds());
     let p = view.decimals(opts.precision);
+    let fp = opts.frame_decimals(&view, frames);
     let n = frames.frames.len();
     let mut data = String::from("{\"frames\": [\n");
     for k in 0..n {
         data.push_str("{\"t\": ");
         push_num(&mut data, frames.frames[k].t, 6);
         data.push_str(", \"d\": \"");
-        data.push_str(&frames.d(k, p));
+        data.push_str(&frames.d(k, fp));
         data.push_str("\"}");
         if k + 1 < n {
             data.push(',');
@@ -400,7 +515,11 @@ pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String
         data.push('\n');
     }
     data.push_str("]}");
-    let first = if n > 0 { frames.d(0, p) } else { String::new() };
+    let first = if n > 0 {
+        frames.d(0, fp)
+    } else {
+        String::new()
+    };
     let step_ms = if n > 1 {
         (opts.duration * 1000.0 / (n - 1) as f64).round().max(1.0)
     } else {
@@ -519,8 +638,8 @@ mod tests {
             .unwrap();
         let v: Vec<&str> = values.split(';').collect();
         assert_eq!(v.len(), 5);
-        assert_eq!(v[0], "M0 0 L1 0 L1 1 L0 1 Z");
-        assert_eq!(v[2], "M0 0 L2 0 L2 2 L0 2 Z");
+        assert_eq!(v[0], "M0 0l1 0 0 1-1 0z");
+        assert_eq!(v[2], "M0 0l2 0 0 2-2 0z");
         assert_eq!(v[0], v[4]);
         assert_eq!(v[1], v[3]);
         assert!(s.contains("repeatCount=\"indefinite\""));
@@ -557,7 +676,7 @@ mod tests {
             .unwrap();
         let data = data.split("</script>").next().unwrap();
         let v: serde_json::Value = serde_json::from_str(data).unwrap();
-        assert_eq!(v["frames"][2]["d"], "M0 0 L2 0 L2 2 L0 2 Z");
+        assert_eq!(v["frames"][2]["d"], "M0 0l2 0 0 2-2 0z");
     }
 
     #[test]
@@ -567,6 +686,6 @@ mod tests {
         for s in &f {
             assert!(s.contains("viewBox=\"-0.1 -0.1 2.2 2.2\" width=\"400\" height=\"400\""));
         }
-        assert!(f[1].contains("d=\"M0 0 L1.5 0 L1.5 1.5 L0 1.5 Z\""));
+        assert!(f[1].contains("d=\"M0 0l1.5 0 0 1.5-1.5 0z\""));
     }
 }

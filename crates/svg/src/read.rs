@@ -5,6 +5,7 @@ use shapemorph::{polygon_path, Contour, ContourError, FillRule, Shape, ShapeErro
 use usvg::tiny_skia_path::PathSegment;
 
 use crate::error::InputError;
+use crate::output::Color;
 
 /// Accuracy of subpath perimeters, in input units (only used to rank open subpaths).
 const LENGTH_ACCURACY: f64 = 1e-6;
@@ -42,6 +43,9 @@ pub struct Input {
     pub points: Option<Vec<Vec<Point>>>,
     /// The fill rule (of the first filled element in an SVG; non-zero for point lists).
     pub fill_rule: FillRule,
+    /// The colour of the first filled element, when it is a solid colour (`None` for point
+    /// lists, and for gradients and patterns).
+    pub fill: Option<Color>,
     /// The largest subpath: the closed one of largest area, or when none is closed the
     /// longest open one (ties: the earlier).
     pub path: BezPath,
@@ -253,9 +257,12 @@ pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
     let to_user = viewport_to_user(text, tree.size());
     let mut subpaths: Vec<(BezPath, bool)> = Vec::new();
-    let mut fill_rule: Option<FillRule> = None;
-    collect_group(tree.root(), &to_user, &mut subpaths, &mut fill_rule);
-    choose(subpaths, None, fill_rule.unwrap_or_default())
+    let mut fill: Option<(FillRule, Option<Color>)> = None;
+    collect_group(tree.root(), &to_user, &mut subpaths, &mut fill);
+    let (rule, color) = fill.unwrap_or_default();
+    let mut input = choose(subpaths, None, rule)?;
+    input.fill = color;
+    Ok(input)
 }
 
 fn choose(
@@ -303,6 +310,7 @@ fn choose(
         subpaths,
         points,
         fill_rule,
+        fill: None,
         path,
         closed,
         taken,
@@ -392,11 +400,11 @@ fn collect_group(
     g: &usvg::Group,
     to_user: &Affine,
     out: &mut Vec<(BezPath, bool)>,
-    fill_rule: &mut Option<FillRule>,
+    fill: &mut Option<(FillRule, Option<Color>)>,
 ) {
     for node in g.children() {
         match node {
-            usvg::Node::Group(child) => collect_group(child, to_user, out, fill_rule),
+            usvg::Node::Group(child) => collect_group(child, to_user, out, fill),
             usvg::Node::Path(p) => {
                 if !p.is_visible() {
                     continue;
@@ -413,9 +421,21 @@ fn collect_group(
                     ]);
                 let filled = p.fill().is_some();
                 if let Some(f) = p.fill() {
-                    fill_rule.get_or_insert(match f.rule() {
-                        usvg::FillRule::EvenOdd => FillRule::EvenOdd,
-                        usvg::FillRule::NonZero => FillRule::NonZero,
+                    fill.get_or_insert_with(|| {
+                        let rule = match f.rule() {
+                            usvg::FillRule::EvenOdd => FillRule::EvenOdd,
+                            usvg::FillRule::NonZero => FillRule::NonZero,
+                        };
+                        let color = match f.paint() {
+                            usvg::Paint::Color(c) => Some(Color {
+                                red: c.red,
+                                green: c.green,
+                                blue: c.blue,
+                                alpha: (f.opacity().get().clamp(0.0, 1.0) * 255.0).round() as u8,
+                            }),
+                            _ => None,
+                        };
+                        (rule, color)
                     });
                 }
                 split_subpaths(p.data(), m, filled, out);

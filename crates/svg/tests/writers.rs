@@ -3,8 +3,8 @@
 use shapemorph::kurbo::{BezPath, Point};
 use shapemorph::{FeatureKind, FeaturePoint};
 use shapemorph_svg::{
-    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, Frames,
-    PlotShape, WriteOptions,
+    animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
+    Color, Frames, PlotShape, WriteOptions,
 };
 
 fn settings() -> insta::Settings {
@@ -36,6 +36,7 @@ fn morph_writers() {
         insta::assert_snapshot!("frame-1", frame_svgs(&f, &o)[1].clone());
         insta::assert_snapshot!("frames-json", frames_json(&f, &o));
         insta::assert_snapshot!("html", html_preview(&f, "square to rectangle", &o));
+        insta::assert_snapshot!("lottie", pretty(&lottie(&f, "square to rectangle", &o)));
     });
     // Two decimals: the same structure, shorter numbers. Decimals count for a drawing a few
     // hundred units across; this one is about 2 across, so it keeps two more.
@@ -44,7 +45,7 @@ fn morph_writers() {
         ..o.clone()
     };
     let small = animated_svg(&f, &two);
-    assert!(small.contains("L1.5 0 L1.5 0.3333 L0 1 Z"), "{small}");
+    assert!(small.contains("M0 0l1.5 0 0 .3333-1.5 .6667z"), "{small}");
     let big = Frames::uniform_single(3, true, |t| {
         let w = 100.0 * (1.0 + t);
         vec![
@@ -55,14 +56,14 @@ fn morph_writers() {
         ]
     });
     let big = animated_svg(&big, &two);
-    assert!(big.contains("L150 0 L150 33.33 L0 100 Z"), "{big}");
+    assert!(big.contains("M0 0l150 0 0 33.33-150 66.67z"), "{big}");
     // An open polyline is not filled.
     let open = Frames {
         closed: vec![false],
-        ..f
+        ..f.clone()
     };
     let s = animated_svg(&open, &o);
-    assert!(s.contains("fill=\"none\"") && !s.contains(" Z"));
+    assert!(s.contains("fill=\"none\"") && !s.contains('z'));
 }
 
 fn feature(k: usize, kind: FeatureKind, x: f64, y: f64, s: f64) -> FeaturePoint {
@@ -158,4 +159,79 @@ fn plots() {
         insta::assert_snapshot!("feature-plot", fp);
         insta::assert_snapshot!("correspondence-plot", cp);
     });
+}
+
+/// A Lottie file for review: its bytes as written, with a line break before every shape
+/// item and keyframe (after checking that it is JSON).
+fn pretty(json: &str) -> String {
+    let _: serde_json::Value = serde_json::from_str(json).expect("the Lottie file is JSON");
+    json.replace("{\"ty\":", "\n{\"ty\":")
+        .replace("{\"t\":", "\n  {\"t\":")
+}
+
+/// A circle of radius 1 around the origin growing into radius 2, as 4 cubics (the usual
+/// quarter-circle arms), with colours: the curve keyframes, the closing curve's tangents, and
+/// the fill going from red to half-transparent blue.
+#[test]
+fn lottie_keyframes_curves_and_fills() {
+    const K: f64 = 0.5522847498307936;
+    let circle = |r: f64| {
+        let mut p = BezPath::new();
+        p.move_to((r, 0.0));
+        p.curve_to((r, K * r), (K * r, r), (0.0, r));
+        p.curve_to((-K * r, r), (-r, K * r), (-r, 0.0));
+        p.curve_to((-r, -K * r), (-K * r, -r), (0.0, -r));
+        p.curve_to((K * r, -r), (r, -K * r), (r, 0.0));
+        p.close_path();
+        p
+    };
+    let polygon = |r: f64| {
+        (0..16)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 16.0;
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect::<Vec<_>>()
+    };
+    let red = Color {
+        red: 255,
+        green: 0,
+        blue: 0,
+        alpha: 255,
+    };
+    let blue = Color {
+        red: 0,
+        green: 0,
+        blue: 255,
+        alpha: 128,
+    };
+    let f = Frames::uniform_single(3, true, |t| polygon(1.0 + t))
+        .with_curves(vec![circle(1.0), circle(1.5), circle(2.0)])
+        .with_fills([Some(red), Some(blue)]);
+    let o = WriteOptions {
+        duration: 0.5,
+        ..WriteOptions::default()
+    };
+    let text = lottie(&f, "circles", &o);
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["op"], 30);
+    let keys = json["layers"][0]["shapes"][0]["it"][0]["ks"]["k"]
+        .as_array()
+        .unwrap();
+    assert_eq!(keys.len(), 3);
+    let times: Vec<f64> = keys.iter().map(|k| k["t"].as_f64().unwrap()).collect();
+    assert_eq!(times, [0.0, 15.0, 30.0]);
+    // The middle keyframe: 4 vertices (the closing duplicate dropped), tangents relative.
+    let mid = &keys[1]["s"][0];
+    let pt = |v: &serde_json::Value| [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()];
+    let v: Vec<[f64; 2]> = mid["v"].as_array().unwrap().iter().map(pt).collect();
+    let i: Vec<[f64; 2]> = mid["i"].as_array().unwrap().iter().map(pt).collect();
+    let out: Vec<[f64; 2]> = mid["o"].as_array().unwrap().iter().map(pt).collect();
+    assert_eq!(v, [[1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, -1.5]]);
+    assert_eq!(out[0], [0.0, K * 1.5]);
+    assert_eq!(i[1], [K * 1.5, 0.0]);
+    // The closing curve arrives at (1.5, 0) from (1.5, -K 1.5).
+    assert_eq!(i[0], [0.0, -K * 1.5]);
+    assert_eq!(mid["c"], true);
+    settings().bind(|| insta::assert_snapshot!("lottie-curves", pretty(&text)));
 }
