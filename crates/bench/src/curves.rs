@@ -394,7 +394,9 @@ pub fn run(examples: &Path) -> Result<(String, Vec<String>), String> {
         "| pair | frame vertices | polyline bytes | per-frame curves: segments | bytes | worst / tol | one structure | one-structure curves: segments | bytes | worst / tol |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    let mut bar = shapemorph_svg::Progress::new(PAIRS.len() as u64, "curves");
     for (a, b) in PAIRS {
+        bar.inc(1);
         let (sa, sb) = (load(examples, a, 0.0)?, load(examples, b, 0.0)?);
         let bb = sa.bounding_box().union(sb.bounding_box());
         let tol = RELATIVE_TOLERANCE * (bb.width().hypot(bb.height()));

@@ -936,7 +936,9 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     let mut failures: Vec<String> = Vec::new();
     let mut touching: Vec<String> = Vec::new();
     let mut nesting_changed: Vec<String> = Vec::new();
+    let mut bar = shapemorph_svg::Progress::new(inputs.shapes.len() as u64, command);
     for (k, input) in inputs.shapes.iter().enumerate() {
+        bar.inc(1);
         let src = &input.shape;
         let si = usize::from(input.set == Set::Icons);
         let dense: Vec<Vec<Point>> = src.contours().iter().map(dense_outline).collect();

@@ -10,7 +10,7 @@ use shapemorph::{
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
-    Easing, Frames, Input, PlotShape, WriteOptions,
+    Easing, Frames, Input, PlotShape, Progress, WriteOptions,
 };
 
 use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
@@ -62,6 +62,9 @@ Formats:
   lottie  a Lottie (Bodymovin) animation for lottie-web, lottie-ios, lottie-android and
           Skottie: one shape layer, its paths keyframed with the frames, source to target
           once in --duration seconds at 60 frames a second, filled with the inputs' colours
+
+A progress bar shows on standard error when it is a terminal and the run has gone on for a
+second (SHAPEMORPH_PROGRESS_DELAY_MS sets the delay); pipes, files and CI logs get none.
 
 svg, frames, html and lottie draw each frame as cubic Béziers of one command structure within
 --tolerance of the exact frame (corners kept); --polyline draws the exact polygons; json
@@ -429,7 +432,10 @@ fn morph(
     let closed: Vec<bool> = (0..morph.contour_count())
         .map(|k| morph.is_closed(k))
         .collect();
+    let mut progress = Progress::new(count as u64, "shapemorph");
+    progress.set_message("frames");
     let mut frames = Frames::uniform_eased(count, closed, morph.fill_rule(), drawing.ease, |t| {
+        progress.inc(1);
         morph.frame(t)
     });
     if !frames.is_finite() {
@@ -449,6 +455,7 @@ fn morph(
             .iter()
             .map(|f| f.contours.as_slice())
             .collect();
+        progress.set_message("fitting curves");
         let curves = shapemorph::curves::fit_compatible_contours(&polygons, &frames.closed, tol);
         let finite = curves.iter().all(BezPath::is_finite);
         if finite {
@@ -467,7 +474,8 @@ fn morph(
             None
         },
     };
-    match format {
+    progress.set_message("writing");
+    let written = match format {
         Format::Svg => write_atomic(out, animated_svg(&frames, &opts).as_bytes()),
         Format::Json => write_atomic(out, frames_json(&frames, &opts).as_bytes()),
         Format::Lottie => {
@@ -489,7 +497,9 @@ fn morph(
                 .collect();
             write_dir_atomic(out, &files, &inputs)
         }
-    }
+    };
+    progress.finish();
+    written
 }
 
 /// A number for JSON output: exactly as computed (serde_json writes the shortest form that

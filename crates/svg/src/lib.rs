@@ -13,6 +13,8 @@ mod lottie;
 mod number;
 mod output;
 mod plot;
+#[cfg(feature = "progress")]
+mod progress;
 mod read;
 
 pub use ease::{Easing, EasingError};
@@ -25,6 +27,8 @@ pub use output::{
     animated_svg, frame_svgs, frames_json, html_preview, Color, Frame, Frames, WriteOptions,
 };
 pub use plot::{correspondence_plot, feature_plot, PlotShape};
+#[cfg(feature = "progress")]
+pub use progress::{Progress, PROGRESS_DELAY};
 pub use read::{
     read_point_list, read_shape, read_svg, sniff, Input, InputKind, Subpath, MAX_ARC_RADIUS,
 };

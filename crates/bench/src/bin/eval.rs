@@ -363,7 +363,9 @@ fn accuracy(args: &Args) -> Res<()> {
         ("flubber-style baseline", flubber()),
     ];
     let mut tallies = vec![[Tally::default(); CONDITIONS.len()]; methods.len()];
+    let mut bar = shapemorph_svg::Progress::new(shapes.len() as u64, "accuracy");
     for (k, s) in shapes.iter().enumerate() {
+        bar.inc(1);
         for (c, cond) in CONDITIONS.iter().enumerate() {
             let mut rng = Lcg(1000 + 17 * k as u64 + c as u64);
             let (tgt, warp, sim, tper) = make_target(&s.points, *cond, &mut rng);
@@ -452,7 +454,9 @@ fn timing(args: &Args) -> Res<()> {
     let _ = writeln!(md, "|---|---|---|---|");
     let mut dp_alive = true;
     let mut paper_alive = true;
+    let mut bar = shapemorph_svg::Progress::new(sizes.len() as u64, "timing");
     for &n in &sizes {
+        bar.inc(1);
         let mut p = paper();
         p.sampling.samples = n;
         let tp = if paper_alive {
@@ -699,7 +703,9 @@ fn quality(args: &Args) -> Res<()> {
     let _ = writeln!(md, "|---|---|---|---|---|---|---|");
     for (label, pairs) in [("same class", &same), ("cross class", &cross)] {
         let mut q = [Quality::default(), Quality::default(), Quality::default()];
+        let mut bar = shapemorph_svg::Progress::new(pairs.len() as u64, label);
         for (a, b) in pairs.iter() {
+            bar.inc(1);
             let (Ok(ca), Ok(cb)) = (Contour::polygon(&a.points), Contour::polygon(&b.points))
             else {
                 continue;
