@@ -9,6 +9,7 @@
 
 mod ease;
 mod error;
+mod fixed;
 mod lottie;
 mod number;
 mod output;

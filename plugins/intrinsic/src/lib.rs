@@ -32,6 +32,8 @@ use kurbo::{Point, Vec2};
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{Error, Interpolation, PathInterpolator};
 
+mod sincos;
+
 const TAG: &str = "intrinsic";
 
 /// An edge shorter than this fraction of the polygon's longest edge has no direction of its own.
@@ -527,7 +529,7 @@ impl IntrinsicInterpolation {
             self.edges
                 .iter()
                 .map(|e| {
-                    let (sin, cos) = (e.a + t * e.b).sin_cos();
+                    let (sin, cos) = sincos::sin_cos(e.a + t * e.b);
                     (e.a + t * e.b, self.length(e, t, &s, cos, sin))
                 })
                 .collect(),
@@ -550,7 +552,7 @@ impl IntrinsicInterpolation {
         out.reserve(n);
         let mut s = Sums::default();
         for (i, e) in self.edges.iter().enumerate() {
-            let (sin, cos) = (e.a + t * e.b).sin_cos();
+            let (sin, cos) = sincos::sin_cos(e.a + t * e.b);
             out.push(Point::new(cos, sin));
             let l = e.l + t * e.dl;
             let k = (n - 1 - i) as f64;
