@@ -12,10 +12,13 @@ const CUTOFF: f64 = 4.0;
 /// The positions of `c`'s samples convolved with a Gaussian of standard deviation `sigma`
 /// (a fraction of the perimeter) in arc length, one point per sample.
 ///
-/// The convolution integral is taken exactly along the sample polyline (piecewise linear in
-/// arc length: each segment contributes closed-form integrals of the Gaussian and of `u` times
-/// it), so the result depends on the polyline only, not on how densely it is sampled: a
-/// polygon smooths to the same curve at 256 or 1024 samples. Closed contours wrap. On an open
+/// The convolution is of the sample polyline (piecewise linear in arc length), so the result
+/// depends on the polyline only, not on how densely it is sampled: a polygon smooths to the
+/// same curve at 256 or 1024 samples. It is computed on a uniform grid of `sigma / 8` (the
+/// polyline's exact mean over each cell, a discrete Gaussian, Catmull-Rom between grid
+/// points), within `1e-4 sigma` of the exact integral and in time linear in the samples;
+/// where the grid would not pay (a kernel spanning few samples) and near an open contour's
+/// ends, the integral is taken exactly, segment by segment in closed form. Closed contours wrap. On an open
 /// contour the kernel of a sample shrinks so that it never reaches past an end
 /// (`sigma_i = min(sigma, e_i / 4)`, `e_i` the arc length to the nearer end): the kernel stays
 /// symmetric, so the ends stay put and nothing near an end is pulled inwards. `sigma <= 0`
@@ -26,9 +29,189 @@ pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
     if sigma <= 0.0 || pts.len() < 3 {
         return pts.to_vec();
     }
+    let grid = Grid::new(c, sigma);
     (0..pts.len())
-        .map(|i| smooth_at(c, sigma, i, 0.0))
+        .map(|i| match &grid {
+            Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
+            _ => smooth_at(c, sigma, i, 0.0),
+        })
         .collect()
+}
+
+/// The grid step, in standard deviations.
+const GRID_STEP: f64 = 0.125;
+
+/// The smoothed curve on a uniform grid of arc length: the polyline's points every `h`,
+/// convolved with the Gaussian sampled at the same step (cut at [`CUTOFF`] deviations,
+/// normalised), read between grid points by Catmull-Rom interpolation. A fixed number of points
+/// for a given `sigma`, so smoothing costs `O(n)` for `n` samples instead of the exact
+/// integral's `O(n² sigma)`; it differs from the exact integral by under `1e-4 sigma` (the grid
+/// points are the polyline's means over their cells, which blur it by a box of one step:
+/// the discrete kernel's deviation is reduced to make up the Gaussian's variance).
+#[derive(Debug)]
+struct Grid {
+    pts: Vec<Point>,
+    h: f64,
+    closed: bool,
+    /// On an open contour, the arc length from each end within which the kernel would
+    /// reach past the end: those points are smoothed exactly, with a shrunk kernel.
+    margin: f64,
+    total: f64,
+}
+
+/// The mean of the polyline of `c` over each grid cell `[(j - ½) h, (j + ½) h]` (wrapping on
+/// a closed contour, clipped to `[0, total]` on an open one), integrated exactly piece by
+/// piece: a corner between two grid points counts in full, as in the exact integral, where
+/// a point sample of the polyline would cut it.
+fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point> {
+    let smp = c.samples();
+    let pts = c.points();
+    let n = pts.len();
+    let closed = c.is_closed();
+    // The polyline's vertices by arc length; a closed one unrolled over three periods, so
+    // that every cell's span (from -h/2 to 1 - h/2) lies on it.
+    let verts: Vec<(f64, Point)> = if closed {
+        [-1.0, 0.0, 1.0]
+            .into_iter()
+            .flat_map(|shift| (0..n).map(move |k| (smp[k].s + shift, pts[k])))
+            .collect()
+    } else {
+        (0..n).map(|k| (smp[k].s, pts[k])).collect()
+    };
+    let (start, end) = if closed {
+        (-0.5 * h, 1.0 - 0.5 * h)
+    } else {
+        (0.0, total)
+    };
+    let mut sum = vec![Vec2::ZERO; count];
+    let mut width = vec![0.0f64; count];
+    for w in verts.windows(2) {
+        let ((ua, pa), (ub, pb)) = (w[0], w[1]);
+        let (lo, hi) = (ua.max(start), ub.min(end));
+        if hi <= lo || ub <= ua {
+            continue;
+        }
+        let at = |u: f64| pa.lerp(pb, ((u - ua) / (ub - ua)).clamp(0.0, 1.0));
+        let mut u = lo;
+        while u < hi {
+            // Cell `j` spans [(j - ½) h, (j + ½) h].
+            let mut j = ((u / h + 0.5).floor().max(0.0) as usize).min(count - 1);
+            if j + 1 < count && (j as f64 + 0.5) * h <= u {
+                // Rounding put `u` on its cell's upper boundary: it starts the next cell.
+                j += 1;
+            }
+            let upper = (j as f64 + 0.5) * h;
+            let v = if j + 1 == count || upper >= hi {
+                hi
+            } else {
+                upper
+            };
+            sum[j] += (at(u).to_vec2() + at(v).to_vec2()) * (0.5 * (v - u));
+            width[j] += v - u;
+            u = v;
+        }
+    }
+    (0..count)
+        .map(|j| {
+            if width[j] > 0.0 {
+                (sum[j] / width[j]).to_point()
+            } else if j == 0 {
+                pts[0]
+            } else {
+                pts[n - 1]
+            }
+        })
+        .collect()
+}
+
+impl Grid {
+    /// The grid for `c` at `sigma`, or `None` where the exact integral is as cheap (a
+    /// kernel spanning only a few samples, or too few samples for the grid to pay).
+    fn new(c: &SampledContour, sigma: f64) -> Option<Grid> {
+        let smp = c.samples();
+        let pts = c.points();
+        let n = pts.len();
+        let closed = c.is_closed();
+        let total = if closed { 1.0 } else { smp[n - 1].s };
+        if !(total > 0.0) {
+            return None;
+        }
+        let cells = (total / (GRID_STEP * sigma)).ceil();
+        if !(cells.is_finite() && cells <= 4.0 * n as f64) || cells < 16.0 {
+            return None;
+        }
+        let m = cells as usize;
+        let h = total / m as f64;
+        let count = if closed { m } else { m + 1 };
+        let raw = cell_means(c, h, count, total);
+        let reach = (CUTOFF * sigma / h).floor() as usize;
+        // The cell means are the polyline already blurred by a box of width h (variance
+        // h²/12): the discrete kernel makes up the rest of the Gaussian's variance.
+        let inner = (sigma * sigma - h * h / 12.0).sqrt();
+        let weights: Vec<f64> = (0..=reach)
+            .map(|q| {
+                let u = q as f64 * h / inner;
+                (-0.5 * u * u).exp()
+            })
+            .collect();
+        let smoothed: Vec<Point> = (0..count)
+            .map(|j| {
+                let (mut acc, mut wsum) = (raw[j].to_vec2() * weights[0], weights[0]);
+                for (q, &w) in weights.iter().enumerate().skip(1) {
+                    for jj in [j as isize - q as isize, (j + q) as isize] {
+                        let idx = if closed {
+                            Some(jj.rem_euclid(count as isize) as usize)
+                        } else {
+                            usize::try_from(jj).ok().filter(|&x| x < count)
+                        };
+                        if let Some(x) = idx {
+                            acc += raw[x].to_vec2() * w;
+                            wsum += w;
+                        }
+                    }
+                }
+                (acc / wsum).to_point()
+            })
+            .collect();
+        Some(Grid {
+            pts: smoothed,
+            h,
+            closed,
+            margin: CUTOFF * sigma + 2.0 * h,
+            total,
+        })
+    }
+
+    /// Whether the grid gives the smoothed point at arc length `s` (on an open contour,
+    /// not near an end, where the kernel shrinks).
+    fn covers(&self, s: f64) -> bool {
+        self.closed || (s >= self.margin && s <= self.total - self.margin)
+    }
+
+    /// The smoothed point at arc length `s`: Catmull-Rom between the grid points around it
+    /// (the smoothed curve varies on the scale of `sigma`, eight grid steps, so the cubic
+    /// follows it to about `1e-4 sigma`).
+    fn at(&self, s: f64) -> Point {
+        let m = self.pts.len();
+        let x = (s / self.h).max(0.0);
+        let j = (x.floor() as usize).min(m - 1);
+        let f = (x - j as f64).clamp(0.0, 1.0);
+        let idx = |d: isize| -> usize {
+            let k = j as isize + d;
+            if self.closed {
+                k.rem_euclid(m as isize) as usize
+            } else {
+                k.clamp(0, m as isize - 1) as usize
+            }
+        };
+        let [p0, p1, p2, p3] = [-1, 0, 1, 2].map(|d| self.pts[idx(d)].to_vec2());
+        let (f2, f3) = (f * f, f * f * f);
+        let v = p1 * (1.5 * f3 - 2.5 * f2 + 1.0)
+            + p2 * (-1.5 * f3 + 2.0 * f2 + 0.5 * f)
+            + p0 * (-0.5 * f3 + f2 - 0.5 * f)
+            + p3 * (0.5 * f3 - 0.5 * f2);
+        v.to_point()
+    }
 }
 
 /// The same smoothed curve as [`smooth_points`], evaluated at every sample and, between two
@@ -43,18 +226,27 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
         return (pts.to_vec(), (0..n).collect());
     }
     let closed = c.is_closed();
+    let grid = Grid::new(c, sigma);
+    let point = |i: usize, x: f64| {
+        let s = c.samples()[i].s + x;
+        let s = if closed && s >= 1.0 { s - 1.0 } else { s };
+        match &grid {
+            Some(g) if g.covers(s) => g.at(s),
+            _ => smooth_at(c, sigma, i, x),
+        }
+    };
     let mut out = Vec::with_capacity(2 * n);
     let mut at = Vec::with_capacity(n);
     for i in 0..n {
         at.push(out.len());
-        out.push(smooth_at(c, sigma, i, 0.0));
+        out.push(point(i, 0.0));
         if let Some(k) = next_sample(i, n, closed, true).filter(|_| closed || i + 1 < n) {
             let len = c.forward_distance(i, k);
             let parts = (len / (DENSE * sigma)).ceil();
             if parts > 1.0 && parts.is_finite() {
                 let parts = parts as usize;
                 for q in 1..parts {
-                    out.push(smooth_at(c, sigma, i, len * q as f64 / parts as f64));
+                    out.push(point(i, len * q as f64 / parts as f64));
                 }
             }
         }
@@ -196,6 +388,35 @@ mod tests {
     fn sampled(points: &[Point], closed: bool, n: usize) -> SampledContour {
         let c = Contour::from_points(points, closed).unwrap();
         SampledContour::new(&c, &SamplingParams { samples: n }).unwrap()
+    }
+
+    #[test]
+    fn the_grid_follows_the_exact_integral() {
+        for (shape, closed) in [
+            (fixtures::star(5, 50.0, 20.0), true),
+            (fixtures::star(7, 50.0, 45.0), false),
+            (
+                (0..300)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 300.0;
+                        let r = 40.0 + 6.0 * (9.0 * a).sin() + 2.0 * (31.0 * a).cos();
+                        Point::new(r * a.cos(), r * a.sin())
+                    })
+                    .collect(),
+                true,
+            ),
+        ] {
+            for sigma in [0.004, 0.008, 0.03] {
+                let c = sampled(&shape, closed, 1024);
+                let grid = smooth_points(&c, sigma);
+                let worst = (0..c.len())
+                    .map(|i| (grid[i] - smooth_at(&c, sigma, i, 0.0)).hypot())
+                    .fold(0.0, f64::max);
+                // Positions are in the normalised frame (perimeter 1).
+                println!("sigma {sigma}: {worst:e} ({:e} sigma)", worst / sigma);
+                assert!(worst < 2e-4 * sigma, "sigma {sigma}: off by {worst}");
+            }
+        }
     }
 
     #[test]

@@ -4,11 +4,12 @@
 use kurbo::Point;
 use shapemorph_core::SampledContour;
 
-/// Two deviations or lengths closer than this (perimeter fractions) are a tie. It sits far
-/// above floating-point noise (about 1e-16) and the error of kurbo's Bézier circle (about
-/// 1e-11), and far below any difference a shape can show at the sampling density, so ties
-/// between symmetric samples break by a rule rather than by rounding.
-const TIE: f64 = 1e-9;
+/// Two deviations or lengths closer than this (perimeter fractions) are a tie. It sits above
+/// floating-point noise (about 1e-16), the error of kurbo's Bézier circle (about 1e-11) and
+/// that of the smoothing grid (about 1e-4 of its deviation, a few 1e-7), and far below any
+/// difference a shape can show at the sampling density (a sample step is 2e-3 at 512
+/// samples), so ties between symmetric samples break by a rule rather than by rounding.
+const TIE: f64 = 1e-5;
 
 /// Distance from `p` to the segment `a b`.
 fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
