@@ -133,7 +133,7 @@ impl Grid {
         let n = pts.len();
         let closed = c.is_closed();
         let total = if closed { 1.0 } else { smp[n - 1].s };
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return None;
         }
         let cells = (total / (GRID_STEP * sigma)).ceil();
