@@ -151,56 +151,122 @@ pub(crate) fn virtual_features(
     added
 }
 
-/// Above this many inserted points the farthest pair is approximated in two linear passes.
-const EXACT_DIAMETER: usize = 2048;
-
 /// Two anchors for a closed contour without features: the two inserted points (polygon
 /// vertices, curve joins) farthest apart. Inserted points sit at the same place at every
 /// sampling density and start point, and the pair is symmetric, so a mirror-symmetric blob
-/// does not flip between two equally good anchors. Ties (a circle, a regular polygon) go to
-/// the lowest indices. With a single inserted point, it and the sample farthest from it.
+/// does not flip between two equally good anchors. Ties (a circle, a regular polygon: pairs
+/// within [`TIE`] of the farthest) go to the lowest indices. With a single inserted point,
+/// it and the sample farthest from it. The pair is found by rotating calipers on the convex
+/// hull, in `O(m log m)` for `m` inserted points.
 fn diameter(c: &SampledContour, pts: &[Point]) -> Vec<usize> {
     let ins: Vec<usize> = (0..c.len())
         .filter(|&k| c.samples()[k].kind.is_inserted())
         .collect();
-    let far_from = |a: usize, among: &mut dyn Iterator<Item = usize>| {
-        let mut best: Option<(usize, f64)> = None;
-        for k in among {
-            let d = pts[k].distance(pts[a]);
-            if best.is_none_or(|(_, bd)| d > bd + TIE) {
-                best = Some((k, d));
-            }
-        }
-        best.map(|(k, _)| k)
-    };
     match ins.len() {
         0 => vec![0],
         1 => {
             let a = ins[0];
-            far_from(a, &mut (0..c.len()).filter(|&k| k != a)).map_or(vec![a], |b| vec![a, b])
-        }
-        m if m <= EXACT_DIAMETER => {
-            let mut best = (ins[0], ins[1], f64::NEG_INFINITY);
-            for (x, &i) in ins.iter().enumerate() {
-                for &j in &ins[x + 1..] {
-                    let d = pts[i].distance(pts[j]);
-                    if d > best.2 + TIE {
-                        best = (i, j, d);
-                    }
+            let mut best: Option<(usize, f64)> = None;
+            for k in (0..c.len()).filter(|&k| k != a) {
+                let d = pts[k].distance(pts[a]);
+                if best.is_none_or(|(_, bd)| d > bd + TIE) {
+                    best = Some((k, d));
                 }
             }
-            vec![best.0, best.1]
+            best.map_or(vec![a], |(b, _)| vec![a, b])
         }
         _ => {
-            let a = far_from(ins[0], &mut ins.iter().copied()).unwrap_or(ins[0]);
-            let b = far_from(a, &mut ins.iter().copied()).unwrap_or(a);
-            if a == b {
-                vec![a]
+            let (i, j) = farthest_pair(pts, &ins);
+            if i == j {
+                vec![i]
             } else {
-                vec![a, b]
+                vec![i, j]
             }
         }
     }
+}
+
+/// The farthest pair among the points `pts[k]` for `k` in `among` (at least one), as indices
+/// `(i, j)` with `i <= j`: of the pairs within [`TIE`] of the largest distance, the
+/// lexicographically smallest. The candidates are the antipodal pairs of the convex hull
+/// (rotating calipers), which hold every farthest pair.
+fn farthest_pair(pts: &[Point], among: &[usize]) -> (usize, usize) {
+    let hull = convex_hull(pts, among);
+    let h = hull.len();
+    if h < 2 {
+        return (among[0], among[0]);
+    }
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    if h == 2 {
+        pairs.push((hull[0], hull[1]));
+    } else {
+        let p = |k: usize| pts[hull[k % h]];
+        let area = |a: usize, b: usize, c: usize| (p(b) - p(a)).cross(p(c) - p(a)).abs();
+        let mut j = 1;
+        for i in 0..h {
+            let ni = i + 1;
+            while area(i, ni, j + 1) > area(i, ni, j) {
+                j += 1;
+            }
+            pairs.push((hull[i], hull[j % h]));
+            pairs.push((hull[ni % h], hull[j % h]));
+            // A parallel edge opposite: its far end is antipodal too.
+            if area(i, ni, j + 1) == area(i, ni, j) {
+                pairs.push((hull[i], hull[(j + 1) % h]));
+                pairs.push((hull[ni % h], hull[(j + 1) % h]));
+            }
+        }
+    }
+    let dist = |(a, b): (usize, usize)| pts[a].distance(pts[b]);
+    let top = pairs
+        .iter()
+        .map(|&q| dist(q))
+        .fold(f64::NEG_INFINITY, f64::max);
+    pairs
+        .into_iter()
+        .filter(|&q| dist(q) >= top - TIE)
+        .map(|(a, b)| (a.min(b), a.max(b)))
+        .filter(|(a, b)| a != b)
+        .min()
+        .unwrap_or((hull[0], hull[1]))
+}
+
+/// The convex hull of the points `pts[k]`, `k` in `among`, as indices in counter-clockwise
+/// order without collinear or repeated points (Andrew's monotone chain; a repeated point
+/// keeps its lowest index).
+fn convex_hull(pts: &[Point], among: &[usize]) -> Vec<usize> {
+    let mut order: Vec<usize> = among.to_vec();
+    order.sort_by(|&a, &b| {
+        pts[a]
+            .x
+            .total_cmp(&pts[b].x)
+            .then(pts[a].y.total_cmp(&pts[b].y))
+            .then(a.cmp(&b))
+    });
+    order.dedup_by(|b, a| pts[*a] == pts[*b]);
+    if order.len() < 3 {
+        return order;
+    }
+    let cross = |o: usize, a: usize, b: usize| (pts[a] - pts[o]).cross(pts[b] - pts[o]);
+    let mut hull: Vec<usize> = Vec::with_capacity(2 * order.len());
+    for pass in [false, true] {
+        let start = hull.len();
+        let it: Box<dyn Iterator<Item = &usize>> = if pass {
+            Box::new(order.iter().rev())
+        } else {
+            Box::new(order.iter())
+        };
+        for &k in it {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], k) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(k);
+        }
+        hull.pop();
+    }
+    hull
 }
 
 /// The sample that splits the longest gap between consecutive features of `all` (sorted, at
@@ -235,5 +301,77 @@ fn split_longest_gap(c: &SampledContour, all: &[usize]) -> Option<usize> {
             }
             pick.map(|(k, _)| k)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The brute-force farthest distance among `among`.
+    fn brute(pts: &[Point], among: &[usize]) -> f64 {
+        let mut best = 0.0f64;
+        for (x, &i) in among.iter().enumerate() {
+            for &j in &among[x + 1..] {
+                best = best.max(pts[i].distance(pts[j]));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn calipers_find_the_farthest_pair() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for trial in 0..300 {
+            let n = 2 + trial % 60;
+            let pts: Vec<Point> = (0..n)
+                .map(|_| {
+                    if trial % 3 == 0 {
+                        // On a grid: many collinear points and equal distances.
+                        Point::new((rnd() * 5.0).floor(), (rnd() * 5.0).floor())
+                    } else {
+                        Point::new(rnd(), rnd() * 0.3)
+                    }
+                })
+                .collect();
+            let among: Vec<usize> = (0..n).collect();
+            let (i, j) = farthest_pair(&pts, &among);
+            let want = brute(&pts, &among);
+            if want > 0.0 {
+                assert!(i < j, "trial {trial}: ({i}, {j})");
+            }
+            assert!(
+                (pts[i].distance(pts[j]) - want).abs() <= TIE,
+                "trial {trial}: {} against {want}",
+                pts[i].distance(pts[j])
+            );
+        }
+    }
+
+    #[test]
+    fn ties_go_to_the_lowest_indices() {
+        // A regular 12-gon: six diameters tie; the first vertex and its opposite win.
+        let pts: Vec<Point> = (0..12)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 12.0 + 0.3;
+                Point::new(a.cos(), a.sin())
+            })
+            .collect();
+        let among: Vec<usize> = (0..12).collect();
+        assert_eq!(farthest_pair(&pts, &among), (0, 6));
+        // Collinear points: the ends.
+        let line: Vec<Point> = (0..5)
+            .map(|k| Point::new(f64::from(k), 2.0 * f64::from(k)))
+            .collect();
+        assert_eq!(farthest_pair(&line, &[0, 1, 2, 3, 4]), (0, 4));
+        // One point, repeated.
+        let same = vec![Point::new(1.0, 1.0); 3];
+        assert_eq!(farthest_pair(&same, &[0, 1, 2]), (0, 0));
     }
 }
