@@ -25,31 +25,54 @@ const CUTOFF: f64 = 4.0;
 /// returns the samples unchanged.
 #[must_use]
 pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
+    smooth_with_grid(c, sigma).0
+}
+
+/// [`smooth_points`], and the grid it read the smoothed curve from where it used one (see
+/// [`SmoothedGrid`]), for a caller that walks the smoothed curve at a bounded resolution.
+///
+/// ```
+/// use shapemorph_core::{fixtures, smooth_with_grid, Contour, SampledContour, SamplingParams};
+/// let c = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+/// let s = SampledContour::new(&c, &SamplingParams { samples: 2048 }).unwrap();
+/// let (points, grid) = smooth_with_grid(&s, 0.008);
+/// assert_eq!(points.len(), s.len());
+/// let grid = grid.unwrap();
+/// assert_eq!(grid.points().len(), 1000); // a step of sigma / 8 around the perimeter
+/// ```
+#[must_use]
+pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<SmoothedGrid>) {
     let pts = c.points();
     if sigma <= 0.0 || pts.len() < 3 {
-        return pts.to_vec();
+        return (pts.to_vec(), None);
     }
-    let grid = Grid::new(c, sigma);
-    (0..pts.len())
+    let grid = SmoothedGrid::new(c, sigma);
+    let out = (0..pts.len())
         .map(|i| match &grid {
             Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
             _ => smooth_at(c, sigma, i, 0.0),
         })
-        .collect()
+        .collect();
+    (out, grid)
 }
 
 /// The grid step, in standard deviations.
 const GRID_STEP: f64 = 0.125;
 
-/// The smoothed curve on a uniform grid of arc length: the polyline's points every `h`,
-/// convolved with the Gaussian sampled at the same step (cut at [`CUTOFF`] deviations,
+/// The smoothed curve on a uniform grid of arc length: the polyline's means over cells of
+/// width `h`, convolved with the Gaussian sampled at the same step (cut at [`CUTOFF`] deviations,
 /// normalised), read between grid points by Catmull-Rom interpolation. A fixed number of points
 /// for a given `sigma`, so smoothing costs `O(n)` for `n` samples instead of the exact
 /// integral's `O(n² sigma)`; it differs from the exact integral by under `1e-4 sigma` (the grid
 /// points are the polyline's means over their cells, which blur it by a box of one step:
 /// the discrete kernel's deviation is reduced to make up the Gaussian's variance).
-#[derive(Debug)]
-struct Grid {
+///
+/// Its points, one every [`SmoothedGrid::step`] of arc length (a fraction of the perimeter)
+/// from the contour's start, lie on the smoothed curve; on an open contour those within
+/// [`SmoothedGrid::margin`] of an end are smoothed with a kernel clipped at the end rather
+/// than shrunk, so they are not the smoothed curve there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SmoothedGrid {
     pts: Vec<Point>,
     h: f64,
     closed: bool,
@@ -124,10 +147,10 @@ fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point
         .collect()
 }
 
-impl Grid {
+impl SmoothedGrid {
     /// The grid for `c` at `sigma`, or `None` where the exact integral is as cheap (a
     /// kernel spanning only a few samples, or too few samples for the grid to pay).
-    fn new(c: &SampledContour, sigma: f64) -> Option<Grid> {
+    fn new(c: &SampledContour, sigma: f64) -> Option<SmoothedGrid> {
         let smp = c.samples();
         let pts = c.points();
         let n = pts.len();
@@ -173,13 +196,39 @@ impl Grid {
                 (acc / wsum).to_point()
             })
             .collect();
-        Some(Grid {
+        Some(SmoothedGrid {
             pts: smoothed,
             h,
             closed,
             margin: CUTOFF * sigma + 2.0 * h,
             total,
         })
+    }
+
+    /// The grid points, in order along the contour.
+    #[must_use]
+    pub fn points(&self) -> &[Point] {
+        &self.pts
+    }
+
+    /// The arc length between two grid points (perimeter fraction).
+    #[must_use]
+    pub fn step(&self) -> f64 {
+        self.h
+    }
+
+    /// Whether the contour is closed (the grid wraps: its last point is followed by the
+    /// first).
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// On an open contour, the arc length from each end within which the grid is not the
+    /// smoothed curve.
+    #[must_use]
+    pub fn margin(&self) -> f64 {
+        self.margin
     }
 
     /// Whether the grid gives the smoothed point at arc length `s` (on an open contour,
@@ -226,7 +275,7 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
         return (pts.to_vec(), (0..n).collect());
     }
     let closed = c.is_closed();
-    let grid = Grid::new(c, sigma);
+    let grid = SmoothedGrid::new(c, sigma);
     let point = |i: usize, x: f64| {
         let s = c.samples()[i].s + x;
         let s = if closed && s >= 1.0 { s - 1.0 } else { s };

@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 use std::f64::consts::{PI, TAU};
 
 use kurbo::{Point, Vec2};
-use shapemorph_core::SampledContour;
+use shapemorph_core::{SampledContour, SmoothedGrid};
 
 use shapemorph_core::next_sample as step;
 
@@ -39,9 +39,20 @@ const HALF_TURN: f64 = 0.5;
 /// 1024 samples); `α` is
 /// the smallest opening angle over all pairs, admissible when `α <= α_max`. The cost is
 /// `O(n k log k)` with `k` the samples within `d_max`.
-pub(crate) fn sharpness(c: &SampledContour, q: &[Point], p: &IpanParams) -> Vec<Option<f64>> {
+///
+/// Where the smoothed curve comes with a grid coarser than the samples (`grid`: a closed
+/// contour with more samples than grid points), the side points are the grid points instead
+/// of the samples: points of the same smoothed curve at a resolution that does not grow with
+/// the sample count, so the pass costs `O(n)` (the triangles' apexes are still every sample).
+pub(crate) fn sharpness(
+    c: &SampledContour,
+    q: &[Point],
+    grid: Option<&SmoothedGrid>,
+    p: &IpanParams,
+) -> Vec<Option<f64>> {
     let n = q.len();
     let closed = c.is_closed();
+    let grid = grid.filter(|g| g.is_closed() && closed && g.points().len() < n);
     let mut minus: Vec<f64> = Vec::new();
     let mut plus: Vec<f64> = Vec::new();
     (0..n)
@@ -50,11 +61,17 @@ pub(crate) fn sharpness(c: &SampledContour, q: &[Point], p: &IpanParams) -> Vec<
                 // An end has only one side (it is a feature anyway).
                 return None;
             }
-            side(c, q, i, true, p, &mut plus);
+            match grid {
+                Some(g) => grid_side(c, q, g, i, true, p, &mut plus),
+                None => side(c, q, i, true, p, &mut plus),
+            }
             if plus.is_empty() {
                 return None;
             }
-            side(c, q, i, false, p, &mut minus);
+            match grid {
+                Some(g) => grid_side(c, q, g, i, false, p, &mut minus),
+                None => side(c, q, i, false, p, &mut minus),
+            }
             if minus.is_empty() {
                 return None;
             }
@@ -109,6 +126,57 @@ fn side(
             out.push(v.y.atan2(v.x));
         }
         prev = q[j];
+    }
+}
+
+/// [`side`] with the grid points of a closed contour's smoothed curve as the side points.
+fn grid_side(
+    c: &SampledContour,
+    q: &[Point],
+    g: &SmoothedGrid,
+    i: usize,
+    forward: bool,
+    p: &IpanParams,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    let pts = g.points();
+    let m = pts.len();
+    let h = g.step();
+    let si = c.samples()[i].s;
+    let x = si / h;
+    // The first grid point strictly after (or before) the sample.
+    let first = if forward {
+        x.floor() as isize + 1
+    } else {
+        x.ceil() as isize - 1
+    };
+    let mut prev = q[i];
+    for step in 0..m as isize {
+        let j = if forward { first + step } else { first - step };
+        let arc = if forward {
+            j as f64 * h - si
+        } else {
+            si - j as f64 * h
+        };
+        if arc >= HALF_TURN {
+            break;
+        }
+        let at = pts[j.rem_euclid(m as isize) as usize];
+        let v: Vec2 = at - q[i];
+        let d = v.hypot();
+        if d > p.d_max {
+            if let Some(w) = leave_disc(prev - q[i], v, p.d_max) {
+                if w.hypot() >= p.d_min {
+                    out.push(w.y.atan2(w.x));
+                }
+            }
+            break;
+        }
+        if d >= p.d_min {
+            out.push(v.y.atan2(v.x));
+        }
+        prev = at;
     }
 }
 

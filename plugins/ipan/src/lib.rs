@@ -44,7 +44,7 @@ use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
     check_range, check_range_open_low, Error, Feature, FeatureDetector, FeatureKind,
-    SampledContour, SpecError, MAX_SAMPLES,
+    SampledContour, SmoothedGrid, SpecError, MAX_SAMPLES,
 };
 
 use crate::corners::IpanParams;
@@ -108,29 +108,35 @@ impl Ipan {
     /// with its sharpness `π - α` in radians.
     pub fn corners(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error> {
         self.validate()?;
-        let (smoothed, unit) = self.smoothed(contour);
-        Ok(self.corner_pass(contour, &smoothed, unit))
+        let (smoothed, grid, unit) = self.smoothed(contour);
+        Ok(self.corner_pass(contour, &smoothed, grid.as_ref(), unit))
     }
 
-    /// The smoothed copy of the samples and its length over the raw polyline's: the unit
-    /// Euclidean parameters are measured in.
-    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, f64) {
-        let smoothed = shapemorph_core::smooth_points(c, self.smoothing);
+    /// The smoothed copy of the samples, the grid it was read from (if any), and its length
+    /// over the raw polyline's: the unit Euclidean parameters are measured in.
+    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, Option<SmoothedGrid>, f64) {
+        let (smoothed, grid) = shapemorph_core::smooth_with_grid(c, self.smoothing);
         let unit = if self.smoothed_unit {
             smooth::length_ratio(c, &smoothed)
         } else {
             1.0
         };
-        (smoothed, unit)
+        (smoothed, grid, unit)
     }
 
-    fn corner_pass(&self, c: &SampledContour, smoothed: &[Point], unit: f64) -> Vec<Feature> {
+    fn corner_pass(
+        &self,
+        c: &SampledContour,
+        smoothed: &[Point],
+        grid: Option<&SmoothedGrid>,
+        unit: f64,
+    ) -> Vec<Feature> {
         let params = IpanParams {
             d_min: self.d_min * unit,
             d_max: self.d_max * unit,
             alpha_max: self.alpha_max.to_radians(),
         };
-        let sharp = corners::sharpness(c, smoothed, &params);
+        let sharp = corners::sharpness(c, smoothed, grid, &params);
         let mut out: Vec<Feature> = corners::suppress(c, &sharp, self.d_max)
             .into_iter()
             .map(|k| Feature {
@@ -196,8 +202,8 @@ impl FeatureDetector for Ipan {
                 message: "the contour has no samples".into(),
             });
         }
-        let (smoothed, unit) = self.smoothed(contour);
-        let mut features = self.corner_pass(contour, &smoothed, unit);
+        let (smoothed, grid, unit) = self.smoothed(contour);
+        let mut features = self.corner_pass(contour, &smoothed, grid.as_ref(), unit);
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
