@@ -237,8 +237,8 @@ fn open_against_closed_is_an_error() {
 
 /// Over [`MAX_SEGMENTS`]: a clear error, at once. At the limit the contour is accepted.
 #[test]
-fn a_million_vertices_is_a_clear_error() {
-    let n = 1_000_000;
+fn over_a_million_vertices_is_a_clear_error() {
+    let n = 1_100_000;
     let circle: Vec<Point> = (0..n)
         .map(|k| {
             let a = TAU * k as f64 / n as f64;

@@ -420,7 +420,7 @@ fn morph(
     let a = shape(src, &a_input, common)?;
     let b = shape(tgt, &b_input, common)?;
     let morph = pipe.morph_shapes(&a, &b).map_err(failure)?;
-    // Every frame is held in memory and written out: bound the total (a 65,536-vertex input
+    // Every frame is held in memory and written out: bound the total (a 1,048,576-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
     let points = count.saturating_mul(morph.vertex_count());
     if points > MAX_OUTPUT_POINTS {

@@ -14,8 +14,8 @@ const SVG_HEAD: &str = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"100\" 
 /// Input files of the catalogue and the needle expected in the error (empty: a success).
 fn bad_inputs() -> Vec<(&'static str, String, &'static str)> {
     let mut million = String::from("[");
-    for k in 0..1_000_000u32 {
-        let a = std::f64::consts::TAU * f64::from(k) / 1e6;
+    for k in 0..1_100_000u32 {
+        let a = std::f64::consts::TAU * f64::from(k) / 1.1e6;
         if k > 0 {
             million.push(',');
         }
@@ -42,7 +42,7 @@ fn bad_inputs() -> Vec<(&'static str, String, &'static str)> {
         ("one.json", "[[1, 1]]".into(), "at least 3 distinct points"),
         ("same.json", "[[1, 1], [1, 1], [1, 1], [1, 1]]".into(), "at least 3 distinct points"),
         ("huge-extent.json", "[[-1e308, 0], [1e308, 0], [0, 1e308]]".into(), "overflows"),
-        ("million.json", million, "more than the 65536 accepted"),
+        ("million.json", million, "more than the 1048576 accepted"),
     ]
 }
 

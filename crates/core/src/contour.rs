@@ -31,12 +31,11 @@ pub struct Contour {
 /// The most segments (polygon edges, curve pieces) a contour may have; longer inputs are
 /// rejected with [`ContourError::TooManySegments`] rather than processed.
 ///
-/// Every polygon vertex becomes a sample (paper §2: vertices are inserted exactly), and the
-/// default feature detector's windows span a fixed fraction of the perimeter, so its work grows
-/// with the square of the sample count: a morph of a 65,536-vertex polygon with a square takes
-/// about 30 s and 60 MB in a release build (16,384 vertices: 2 s), a million vertices would
-/// take hours. Simplify longer outlines first (e.g. Douglas-Peucker to a tolerance).
-pub const MAX_SEGMENTS: usize = 1 << 16;
+/// Every polygon vertex becomes a sample (paper §2: vertices are inserted exactly); the
+/// default stages' work grows linearly with the sample count (smoothing and the corner search
+/// run on a grid of fixed resolution), so the bound is memory: a morph of a 1,048,576-vertex
+/// polygon with a square takes a few seconds and a few hundred MB in a release build.
+pub const MAX_SEGMENTS: usize = 1 << 20;
 
 /// Relative accuracy of arc-length computations on curves, as a fraction of a segment's length.
 pub const ARCLEN_ACCURACY: f64 = 1e-10;

@@ -25,10 +25,9 @@ impl Default for SamplingParams {
     }
 }
 
-/// Largest accepted `samples` (as many as [`crate::MAX_SEGMENTS`]): detection and
-/// description grow with the square of the sample count, and 65,536 samples already take
-/// about 30 s in a release build.
-pub const MAX_SAMPLES: usize = 1 << 16;
+/// Largest accepted `samples` (as many as [`crate::MAX_SEGMENTS`]): the analysis is linear
+/// in the sample count, so the bound is memory.
+pub const MAX_SAMPLES: usize = 1 << 20;
 
 impl SamplingParams {
     /// Checks the parameters; the error names the field.

@@ -101,12 +101,80 @@ pub fn push_exact(out: &mut String, x: f64) {
         out.push('0');
         return;
     }
+    // The shortest digits that read back to the same f64 (zmij's Schubfach, the formatter
+    // serde_json uses, several times faster than std's), laid out as Rust's `{}` (plain,
+    // from 1e-5 to 1e16) and `{:e}` (outside) write them.
+    let mut buf = zmij::Buffer::new();
+    let text = buf.format_finite(x);
+    let (neg, text) = match text.strip_prefix('-') {
+        Some(t) => (true, t),
+        None => (false, text),
+    };
+    let (mant, exp) = match text.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        None => (text, 0),
+    };
+    let (int, frac) = mant.split_once('.').unwrap_or((mant, ""));
+    // digits × 10^(point - len): the significant digits (at most 17, and the zeros zmij
+    // writes around them) without allocating.
+    let mut all = [0u8; 48];
+    let len = int.len() + frac.len();
+    if len > all.len() {
+        // Never for zmij's output; keep std's layout rather than fail.
+        let _ = if (1e-5..1e16).contains(&x.abs()) {
+            write!(out, "{x}")
+        } else {
+            write!(out, "{x:e}")
+        };
+        return;
+    }
+    all[..int.len()].copy_from_slice(int.as_bytes());
+    all[int.len()..len].copy_from_slice(frac.as_bytes());
+    let lead = all[..len].iter().take_while(|&&b| b == b'0').count();
+    let trail = all[lead..len]
+        .iter()
+        .rev()
+        .take_while(|&&b| b == b'0')
+        .count();
+    let digits = std::str::from_utf8(&all[lead..len - trail]).unwrap_or("0");
+    if digits.is_empty() {
+        out.push('0');
+        return;
+    }
+    // The decimal exponent of the first significant digit.
+    let first = int.len() as i32 - lead as i32 - 1 + exp;
+    if neg {
+        out.push('-');
+    }
     let a = x.abs();
-    // Rust's `{}` and `{:e}` write the shortest digits that read back to the same f64.
     if (1e-5..1e16).contains(&a) {
-        let _ = write!(out, "{x}");
+        if first < 0 {
+            out.push_str("0.");
+            for _ in 0..(-first - 1) {
+                out.push('0');
+            }
+            out.push_str(digits);
+        } else {
+            let whole = first as usize + 1;
+            if digits.len() <= whole {
+                out.push_str(digits);
+                for _ in digits.len()..whole {
+                    out.push('0');
+                }
+            } else {
+                out.push_str(&digits[..whole]);
+                out.push('.');
+                out.push_str(&digits[whole..]);
+            }
+        }
     } else {
-        let _ = write!(out, "{x:e}");
+        out.push_str(&digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            out.push_str(&digits[1..]);
+        }
+        out.push('e');
+        let _ = write!(out, "{first}");
     }
 }
 
@@ -323,6 +391,76 @@ mod tests {
         assert_eq!(fmt_num(100.0, 3), "100");
         assert_eq!(fmt_num(f64::NAN, 3), "0");
         assert_eq!(fmt_num(0.1 + 0.2, 6), "0.3");
+    }
+
+    /// The JSON writer's number as it was written with std's shortest formatting.
+    fn exact_std(x: f64) -> String {
+        if !x.is_finite() || x == 0.0 {
+            return "0".into();
+        }
+        if (1e-5..1e16).contains(&x.abs()) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    }
+
+    #[test]
+    fn exact_numbers_are_as_short_as_std_and_read_back() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        // The same layout and as few digits as std's (which picks the digits nearest the
+        // exact value where two shortest forms read back alike; zmij may pick the other),
+        // reading back to the same f64.
+        let check = |x: f64| {
+            let (ours, std) = (fmt_exact(x), exact_std(x));
+            assert_eq!(ours.len(), std.len(), "{x:e}: {ours} against {std}");
+            assert_eq!(
+                ours.contains('e'),
+                std.contains('e'),
+                "{x:e}: {ours} against {std}"
+            );
+            if x.is_finite() {
+                assert_eq!(
+                    ours.parse::<f64>().unwrap(),
+                    if x == 0.0 { 0.0 } else { x },
+                    "{ours}"
+                );
+            }
+        };
+        for _ in 0..200_000 {
+            let bits = next();
+            check(f64::from_bits(bits));
+            let u = (bits >> 11) as f64 / (1u64 << 53) as f64;
+            check((u - 0.5) * 2000.0);
+            check(u * 10f64.powi((next() % 40) as i32 - 20));
+        }
+        for x in [
+            1e-5,
+            9.999999999999999e-6,
+            1e16,
+            9999999999999998.0,
+            1.0,
+            0.1,
+            0.5,
+            100.0,
+            123456.0,
+            1e15,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            2.5e-5,
+            1.0000000000000002,
+            0.3,
+        ] {
+            check(x);
+            check(-x);
+        }
     }
 
     #[test]

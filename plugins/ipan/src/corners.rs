@@ -279,16 +279,32 @@ fn walk(
 /// sharper (suppressed candidates still suppress others).
 pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) -> Vec<Corner> {
     let mut out = Vec::new();
+    let n = c.len();
+    let closed = c.is_closed();
     for (i, s) in sharp.iter().enumerate() {
         let Some(sharpness) = *s else { continue };
+        // Both sides in step, out to d_max, until one beats `i`: a candidate on a slope meets
+        // the sharper neighbour at once, so only the peaks (at least d_max apart) walk the
+        // whole window and the pass is linear in the samples.
         let mut keep = true;
-        for forward in [true, false] {
-            walk(c, i, forward, d_max, |j, _| {
-                if beats(c, sharp, j, i) {
-                    keep = false;
+        let (mut fwd, mut back) = (Some(i), Some(i));
+        while keep && (fwd.is_some() || back.is_some()) {
+            for (side, forward) in [(&mut fwd, true), (&mut back, false)] {
+                let Some(at) = *side else { continue };
+                *side = step(at, n, closed, forward).filter(|&j| {
+                    let d = if forward {
+                        c.forward_distance(i, j)
+                    } else {
+                        c.forward_distance(j, i)
+                    };
+                    j != i && d <= d_max && !(closed && d >= HALF_TURN)
+                });
+                if let Some(j) = *side {
+                    if beats(c, sharp, j, i) {
+                        keep = false;
+                    }
                 }
-                keep
-            });
+            }
         }
         if keep {
             out.push(Corner {

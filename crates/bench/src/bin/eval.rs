@@ -890,7 +890,7 @@ fn limits(args: &Args) -> Res<()> {
     let sizes: Vec<usize> = if args.quick {
         vec![1024, 4096]
     } else {
-        vec![1024, 4096, 16384, shapemorph::MAX_SEGMENTS]
+        vec![1024, 4096, 16384, 65536, 262_144, shapemorph::MAX_SEGMENTS]
     };
     let mut md = String::new();
     let _ = writeln!(md, "# Bounded work: the largest accepted inputs\n");
