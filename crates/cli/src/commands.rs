@@ -10,10 +10,13 @@ use shapemorph::{
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
-    Easing, Frames, Input, PlotShape, Progress, WriteOptions,
+    write_frames_json, Easing, Frames, Input, PlotShape, Progress, WriteOptions,
 };
 
-use crate::files::{ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_dir_atomic};
+use crate::files::{
+    ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_atomic_with,
+    write_dir_atomic,
+};
 use crate::Failure;
 
 /// The most points (frames times vertices) `morph` writes: about 320 MB in memory.
@@ -387,6 +390,17 @@ struct Drawing {
     ease: Easing,
 }
 
+/// Frames computed together (in parallel) before the progress bar moves and, for JSON, before
+/// they are written.
+const FRAME_CHUNK: usize = 64;
+
+/// The frames of `morph` at `times`, computed in parallel, in order: the same frames whatever
+/// the thread count.
+fn frames_in_parallel(morph: &shapemorph::ShapeMorph, times: &[f64]) -> Vec<Vec<Vec<Point>>> {
+    use rayon::prelude::*;
+    times.par_iter().map(|&t| morph.frame(t)).collect()
+}
+
 /// Decimals of SVG and HTML coordinates unless `--precision` says.
 const DEFAULT_PRECISION: u8 = 3;
 
@@ -434,14 +448,56 @@ fn morph(
         .collect();
     let mut progress = Progress::new(count as u64, "shapemorph");
     progress.set_message("frames");
-    let mut frames = Frames::uniform_eased(count, closed, morph.fill_rule(), drawing.ease, |t| {
-        progress.inc(1);
-        morph.frame(t)
-    });
-    if !frames.is_finite() {
-        return Err(Failure::Other(
+    let times = Frames::eased_times(count, drawing.ease);
+    let non_finite = || {
+        Failure::Other(
             "internal error (a bug in shapemorph): the interpolator produced a non-finite coordinate".into(),
-        ));
+        )
+    };
+    if format == Format::Json {
+        // Streamed: frames computed a chunk at a time (in parallel, in order) and written as
+        // they come, so the output is never held whole.
+        let bad = std::cell::Cell::new(false);
+        let written = write_atomic_with(out, |w| {
+            let bad = &bad;
+            let frames = times.chunks(FRAME_CHUNK).flat_map(|chunk| {
+                let computed = frames_in_parallel(&morph, chunk);
+                progress.inc(chunk.len() as u64);
+                chunk.iter().copied().zip(computed).map(move |(t, f)| {
+                    if f.iter().flatten().all(|p| p.is_finite()) {
+                        Ok((t, f))
+                    } else {
+                        bad.set(true);
+                        Err(std::io::Error::other("non-finite frame"))
+                    }
+                })
+            });
+            write_frames_json(frames, w)
+        });
+        progress.finish();
+        return if bad.get() {
+            Err(non_finite())
+        } else {
+            written
+        };
+    }
+    let mut frames = Frames::uniform(count, closed, morph.fill_rule(), |_| Vec::new());
+    for (chunk_t, chunk_f) in times
+        .chunks(FRAME_CHUNK)
+        .zip(frames.frames.chunks_mut(FRAME_CHUNK))
+    {
+        for ((t, f), contours) in chunk_t
+            .iter()
+            .zip(chunk_f.iter_mut())
+            .zip(frames_in_parallel(&morph, chunk_t))
+        {
+            f.t = *t;
+            f.contours = contours;
+        }
+        progress.inc(chunk_t.len() as u64);
+    }
+    if !frames.is_finite() {
+        return Err(non_finite());
     }
     let mut tolerance = None;
     if format != Format::Json && !drawing.polyline {

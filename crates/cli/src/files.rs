@@ -2,7 +2,7 @@
 //! directory first and is renamed into place, so a failure leaves nothing behind.
 
 use std::fs;
-use std::io::Write as _;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -133,21 +133,38 @@ fn file_name(path: &Path) -> Result<String, Failure> {
         .ok_or_else(|| Failure::BadInput(format!("{}: not a file name", path.display())))
 }
 
-fn write_temp(tmp: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut f = fs::OpenOptions::new()
+fn write_temp(
+    tmp: &Path,
+    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let f = fs::OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(tmp)?;
-    f.write_all(bytes)?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+    write(&mut w)?;
+    let f = w
+        .into_inner()
+        .map_err(std::io::IntoInnerError::into_error)?;
     f.sync_all()
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename; to
 /// standard output for `-`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `write` writes, through a buffered writer: the output is streamed
+/// to the temporary file (or standard output) rather than built in memory first. An error
+/// from `write` (or the disk) removes the temporary file: no partial output is left.
+pub fn write_atomic_with(
+    path: &Path,
+    mut write: impl FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), Failure> {
     if is_stdio(path) {
-        let mut out = std::io::stdout().lock();
-        return match out.write_all(bytes).and_then(|()| out.flush()) {
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+        return match write(&mut out).and_then(|()| out.flush()) {
             // The reader went away (`| head`): nothing more to say.
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
             Err(e) => Err(Failure::Other(format!(
@@ -164,7 +181,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
         )));
     }
     let tmp = temp_name(parent_of(path), &file_name(path)?);
-    let res = write_temp(&tmp, bytes).and_then(|()| fs::rename(&tmp, path));
+    let res = write_temp(&tmp, &mut write).and_then(|()| fs::rename(&tmp, path));
     res.map_err(|e| {
         let _ = fs::remove_file(&tmp);
         Failure::Other(format!(
@@ -196,7 +213,7 @@ pub fn write_dir_atomic(
         let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
         for (name, text) in files {
             let tmp = temp_name(dir, name);
-            if let Err(e) = write_temp(&tmp, text.as_bytes()) {
+            if let Err(e) = write_temp(&tmp, &mut |w| w.write_all(text.as_bytes())) {
                 let _ = fs::remove_file(&tmp);
                 for (t, _) in &temps {
                     let _ = fs::remove_file(t);
@@ -227,7 +244,7 @@ pub fn write_dir_atomic(
     let res = (|| -> std::io::Result<()> {
         fs::create_dir(&tmp)?;
         for (name, text) in files {
-            write_temp(&tmp.join(name), text.as_bytes())?;
+            write_temp(&tmp.join(name), &mut |w| w.write_all(text.as_bytes()))?;
         }
         fs::rename(&tmp, dir)
     })();

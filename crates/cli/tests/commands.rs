@@ -890,3 +890,37 @@ fn ease_sets_the_frames_t_and_bad_eases_are_refused() {
         assert!(!o.exists());
     }
 }
+
+/// Frames are computed in parallel: the output is the same bytes on one thread or several,
+/// streamed (JSON) or not (SVG).
+#[test]
+fn outputs_do_not_depend_on_the_thread_count() {
+    let dir = TempDir::new("threads");
+    for format in ["json", "svg"] {
+        let mut outs = Vec::new();
+        for threads in ["1", "3"] {
+            let out = dir.path(&format!("m-{threads}.{format}"));
+            let o = std::process::Command::new(BIN)
+                .args([
+                    "morph".as_ref(),
+                    example("cat.svg").as_os_str(),
+                    example("dog.svg").as_os_str(),
+                    "-o".as_ref(),
+                    out.as_os_str(),
+                    "--format".as_ref(),
+                    format.as_ref(),
+                    "--frames".as_ref(),
+                    "150".as_ref(),
+                ])
+                .env("RAYON_NUM_THREADS", threads)
+                .output()
+                .unwrap();
+            ok(&o);
+            outs.push(std::fs::read(&out).unwrap());
+        }
+        assert!(
+            outs[0] == outs[1],
+            "{format} differs between 1 and 3 threads"
+        );
+    }
+}

@@ -202,11 +202,32 @@ impl Frames {
         mut frame: impl FnMut(f64) -> Vec<Vec<Point>>,
     ) -> Frames {
         let mut f = Frames::uniform(count, closed, fill_rule, |_| Vec::new());
-        for fr in &mut f.frames {
-            fr.t = easing.apply(fr.t);
-            fr.contours = frame(fr.t);
+        for (fr, t) in f.frames.iter_mut().zip(Frames::eased_times(count, easing)) {
+            fr.t = t;
+            fr.contours = frame(t);
         }
         f
+    }
+
+    /// The `t` of the frames [`Frames::uniform_eased`] makes: `count` (at least 2) evenly
+    /// spaced times, eased, from exactly 0 to exactly 1.
+    ///
+    /// ```
+    /// use shapemorph_svg::{Easing, Frames};
+    /// assert_eq!(Frames::eased_times(3, Easing::Linear), vec![0.0, 0.5, 1.0]);
+    /// ```
+    #[must_use]
+    pub fn eased_times(count: usize, easing: crate::Easing) -> Vec<f64> {
+        let count = count.max(2);
+        (0..count)
+            .map(|k| {
+                if k + 1 == count {
+                    1.0
+                } else {
+                    easing.apply(k as f64 / (count - 1) as f64)
+                }
+            })
+            .collect()
     }
 
     /// Frames of one contour each (a morph of two contours).
@@ -460,12 +481,48 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
 #[must_use]
 pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
     let _ = opts;
-    let mut out = String::from("{\"frames\": [\n");
-    for (k, f) in frames.frames.iter().enumerate() {
+    let mut out = Vec::new();
+    let frames = frames
+        .frames
+        .iter()
+        .map(|f| Ok::<_, std::io::Error>((f.t, f.contours.as_slice())));
+    // Writing into a Vec cannot fail, and the text is ASCII.
+    let _ = write_frames_json(frames, &mut out);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// [`frames_json`] streamed: each frame, as the iterator yields it, written to `w` (one
+/// frame's text in memory at a time), so frames can be computed as they are written and the
+/// whole output is never held. An `Err` from the iterator stops the writing and is returned.
+///
+/// ```
+/// use shapemorph::kurbo::Point;
+/// let tri = vec![vec![Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 0.5)]];
+/// let mut out = Vec::new();
+/// shapemorph_svg::write_frames_json([0.0, 1.0].map(|t| Ok((t, tri.clone()))), &mut out).unwrap();
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.starts_with("{\"frames\": [\n{\"t\": 0, \"contours\": [[[0, 0], [1, 0], [0, 0.5]]]},\n"), "{text}");
+/// ```
+pub fn write_frames_json<C, I, W>(frames: I, w: &mut W) -> std::io::Result<()>
+where
+    C: AsRef<[Vec<Point>]>,
+    I: IntoIterator<Item = std::io::Result<(f64, C)>>,
+    W: std::io::Write + ?Sized,
+{
+    w.write_all(b"{\"frames\": [\n")?;
+    let mut out = String::new();
+    let mut first = true;
+    for frame in frames {
+        let (t, contours) = frame?;
+        out.clear();
+        if !first {
+            out.push_str(",\n");
+        }
+        first = false;
         out.push_str("{\"t\": ");
-        push_exact(&mut out, f.t);
+        push_exact(&mut out, t);
         out.push_str(", \"contours\": [");
-        for (c, points) in f.contours.iter().enumerate() {
+        for (c, points) in contours.as_ref().iter().enumerate() {
             if c > 0 {
                 out.push_str(", ");
             }
@@ -483,13 +540,9 @@ pub fn frames_json(frames: &Frames, opts: &WriteOptions) -> String {
             out.push(']');
         }
         out.push_str("]}");
-        if k + 1 < frames.frames.len() {
-            out.push(',');
-        }
-        out.push('\n');
+        w.write_all(out.as_bytes())?;
     }
-    out.push_str("]}\n");
-    out
+    w.write_all(if first { b"]}\n" } else { b"\n]}\n" })
 }
 
 /// A self-contained HTML page: the morph as an inline SVG, a slider over the frames and a
