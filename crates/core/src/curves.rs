@@ -198,13 +198,15 @@ pub fn fit_compatible<F: AsRef<[Point]>>(
     let mut breaks: Vec<usize> = (0..n).filter(|&k| k == 0 || corner[k]).collect();
     breaks.push(if closed { n } else { n - 1 });
     // Runs of vertex indices (the last one of a closed frame ends at n, which is vertex 0).
+    let arcs: Vec<Vec<f64>> = frames.iter().map(|f| prefix_arc(f)).collect();
     let mut runs: Vec<(usize, usize)> = Vec::new();
     for w in breaks.windows(2) {
-        split_run(frames, closed, &corner, w[0], w[1], tol, &mut runs);
+        split_run(frames, &arcs, closed, &corner, w[0], w[1], tol, &mut runs);
     }
     frames
         .iter()
-        .map(|f| {
+        .zip(&arcs)
+        .map(|(f, arc)| {
             let mut path = BezPath::new();
             path.move_to(f[0]);
             for &(a, b) in &runs {
@@ -212,7 +214,7 @@ pub fn fit_compatible<F: AsRef<[Point]>>(
                 if b - a == 1 {
                     path.line_to(end);
                 } else {
-                    let (p1, p2) = fit_cubic(f, closed, &corner, a, b);
+                    let (p1, p2) = fit_cubic(f, arc, closed, &corner, a, b, 1);
                     path.curve_to(p1, p2, end);
                 }
             }
@@ -247,11 +249,18 @@ pub fn fit_compatible_contours<F: AsRef<[Vec<Point>]>>(
     out
 }
 
+/// Above this many vertices left in a run, [`split_run`] searches with quick checks.
+const DENSE_RUN: usize = 2048;
+
+/// The vertices a quick check of a run looks at.
+const QUICK_VERTICES: usize = 64;
+
 /// Cuts the run `a..=b` (vertex indices, `b` up to `n`) into runs that every frame's cubic
 /// fits within `tol`, greedily: from each start, the farthest end that fits (found by
 /// bisection; one edge always fits, as a line), pushing the runs in order.
 fn split_run(
     frames: &[&[Point]],
+    arcs: &[Vec<f64>],
     closed: bool,
     corner: &[bool],
     a: usize,
@@ -259,16 +268,50 @@ fn split_run(
     tol: f64,
     out: &mut Vec<(usize, usize)>,
 ) {
-    let fits = |s: usize, e: usize| {
+    let check = |s: usize, e: usize, stride: usize| {
         e - s <= 1
-            || frames.iter().all(|f| {
-                let (p1, p2) = fit_cubic(f, closed, corner, s, e);
-                cubic_error(f, s, e, p1, p2) <= tol
+            || frames.iter().zip(arcs).all(|(f, arc)| {
+                let (p1, p2) = fit_cubic(f, arc, closed, corner, s, e, stride);
+                cubic_error(f, arc, s, e, p1, p2, stride) <= tol
             })
     };
+    let fits = |s: usize, e: usize| check(s, e, 1);
     let first = out.len();
     let mut s = a;
     while s < b {
+        if b - s > DENSE_RUN {
+            // A long run of dense vertices: grow the run by doubling and bisect, checking
+            // every `stride`-th vertex only (a fit's cost then does not grow with the run),
+            // then confirm the run on every vertex, shortening it until it holds.
+            let quick = |e: usize| check(s, e, ((e - s) / QUICK_VERTICES).max(1));
+            let (mut good, mut bad) = (s + 1, None);
+            let mut len = 2;
+            while bad.is_none() && good < b {
+                let e = (s + len).min(b);
+                if quick(e) {
+                    good = e;
+                } else {
+                    bad = Some(e);
+                }
+                len *= 2;
+            }
+            if let Some(mut hi) = bad {
+                while hi - good > 1 {
+                    let m = good + (hi - good) / 2;
+                    if quick(m) {
+                        good = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+            }
+            while good - s > 1 && !fits(s, good) {
+                good = s + (good - s) * 3 / 4;
+            }
+            out.push((s, good.max(s + 1)));
+            s = good.max(s + 1);
+            continue;
+        }
         if fits(s, b) {
             out.push((s, b));
             break;
@@ -354,44 +397,60 @@ fn tangent_at(f: &[Point], closed: bool, corner: &[bool], k: usize, side: i32) -
     }
 }
 
-/// Chord-length parameters of the vertices `a..=b` of `f` (indices mod its length).
-fn chord_params(f: &[Point], a: usize, b: usize) -> Vec<f64> {
-    let n = f.len();
-    let mut u = Vec::with_capacity(b - a + 1);
-    let mut s = 0.0;
-    u.push(0.0);
-    for k in a..b {
-        s += (f[(k + 1) % n] - f[k % n]).hypot();
-        u.push(s);
-    }
-    if s > 0.0 {
-        for x in &mut u {
-            *x /= s;
+/// Chord-length parameters of the vertices `a..=b` of `f` (indices mod its length), every
+/// `stride`-th one and the last, as `(offset from a, parameter)`; `arc` is the frame's
+/// prefix arc length (`arc[k]` the length from vertex 0 to vertex `k`, up to `n`).
+fn chord_params(arc: &[f64], a: usize, b: usize, stride: usize) -> Vec<(usize, f64)> {
+    let total = arc[b] - arc[a];
+    let m = b - a;
+    let at = |i: usize| {
+        if total > 0.0 {
+            (arc[a + i] - arc[a]) / total
+        } else {
+            i as f64 / m as f64
         }
-    } else {
-        let m = (b - a) as f64;
-        for (i, x) in u.iter_mut().enumerate() {
-            *x = i as f64 / m;
-        }
-    }
+    };
+    let mut u: Vec<(usize, f64)> = (0..m).step_by(stride.max(1)).map(|i| (i, at(i))).collect();
+    u.push((m, 1.0));
     u
+}
+
+/// The prefix arc length of the polygon `f`: `n + 1` entries, the last the closed length.
+fn prefix_arc(f: &[Point]) -> Vec<f64> {
+    let n = f.len();
+    let mut arc = Vec::with_capacity(n + 1);
+    let mut s = 0.0;
+    arc.push(0.0);
+    for k in 0..n {
+        s += (f[(k + 1) % n] - f[k]).hypot();
+        arc.push(s);
+    }
+    arc
 }
 
 /// The inner control points of the cubic from vertex `a` to vertex `b` of `f` with the end
 /// tangents fixed, fitted by least squares to the vertices between (two rounds of Newton
 /// reparametrisation); the chord's thirds where the system is singular or turns back.
-fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> (Point, Point) {
+fn fit_cubic(
+    f: &[Point],
+    arc: &[f64],
+    closed: bool,
+    corner: &[bool],
+    a: usize,
+    b: usize,
+    stride: usize,
+) -> (Point, Point) {
     let n = f.len();
     let (p0, p3) = (f[a % n], f[b % n]);
     let t0 = tangent_at(f, closed, corner, a, 1);
     let t3 = tangent_at(f, closed, corner, b, -1);
     let chord = (p3 - p0).hypot();
     let fallback = (p0 + t0 * (chord / 3.0), p3 - t3 * (chord / 3.0));
-    let mut u = chord_params(f, a, b);
+    let mut u = chord_params(arc, a, b, stride);
     let mut best = fallback;
     for round in 0..3 {
         let (mut c11, mut c12, mut c22, mut x1, mut x2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for (i, &t) in u.iter().enumerate() {
+        for &(i, t) in &u {
             let s = 1.0 - t;
             let (b0, b1, b2, b3) = (s * s * s, 3.0 * s * s * t, 3.0 * s * t * t, t * t * t);
             let a1 = t0 * b1;
@@ -424,11 +483,9 @@ fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> 
         let c = kurbo::CubicBez::new(p0, best.0, best.1, p3);
         let d1 = c.deriv();
         let d2 = d1.deriv();
-        for (i, t) in u.iter_mut().enumerate().skip(1) {
-            if i + 1 == b - a + 1 {
-                break;
-            }
-            if let Some(next) = newton_step(&c, &d1, &d2, f[(a + i) % n], *t) {
+        let last = u.len() - 1;
+        for (i, t) in u[1..last].iter_mut() {
+            if let Some(next) = newton_step(&c, &d1, &d2, f[(a + *i) % n], *t) {
                 *t = next;
             }
         }
@@ -437,12 +494,14 @@ fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> 
         return fallback;
     }
     // Least squares spreads the error; the tolerance bounds the largest. Scale the two
-    // control arms together (golden section) to the least largest error.
+    // control arms together (golden section) to the least largest error, measured on at most
+    // a few hundred of the vertices (the caller checks the result on all of them).
+    let golden_stride = stride.max((b - a) / QUICK_VERTICES);
     let (a1, a2) = (best.0 - p0, best.1 - p3);
     let at = |s: f64| (p0 + a1 * s, p3 + a2 * s);
     let err = |s: f64| {
         let (q1, q2) = at(s);
-        cubic_error(f, a, b, q1, q2)
+        cubic_error(f, arc, a, b, q1, q2, golden_stride)
     };
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut lo, mut hi) = (0.8, 1.2);
@@ -475,16 +534,25 @@ fn fit_cubic(f: &[Point], closed: bool, corner: &[bool], a: usize, b: usize) -> 
 /// f[b]`: from each vertex to the cubic (projected by Newton's method from its chord-length
 /// parameter, the vertices running along the cubic in order; the nearer of that and the
 /// cubic's ends), and from the cubic's point halfway between two consecutive vertices'
-/// parameters to their edge, where a curve bows away from a long edge.
-fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
+/// parameters to their edge, where a curve bows away from a long edge. With `stride` over 1,
+/// only every `stride`-th vertex (and the last), and no edges: the quick check of a search.
+fn cubic_error(
+    f: &[Point],
+    arc: &[f64],
+    a: usize,
+    b: usize,
+    p1: Point,
+    p2: Point,
+    stride: usize,
+) -> f64 {
     let n = f.len();
     let c = kurbo::CubicBez::new(f[a % n], p1, p2, f[b % n]);
     let d1 = c.deriv();
     let d2 = d1.deriv();
-    let u = chord_params(f, a, b);
+    let u = chord_params(arc, a, b, stride);
     let mut worst = 0.0f64;
     let mut prev: Option<f64> = None;
-    for (i, &u0) in u.iter().enumerate() {
+    for &(i, u0) in &u {
         let q = f[(a + i) % n];
         let mut t = u0;
         for _ in 0..4 {
@@ -498,7 +566,7 @@ fn cubic_error(f: &[Point], a: usize, b: usize, p1: Point, p2: Point) -> f64 {
             .min((c.p0 - q).hypot())
             .min((c.p3 - q).hypot());
         worst = worst.max(d);
-        if let Some(tp) = prev {
+        if let Some(tp) = prev.filter(|_| stride <= 1) {
             let k = a + i - 1;
             let edge = kurbo::Line::new(f[k % n], q);
             let mid = c.eval(0.5 * (tp + t.max(tp)));
