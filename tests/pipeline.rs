@@ -194,3 +194,64 @@ fn custom_spec_pipeline_runs() {
     assert!(m.source().sampled.len() >= 64);
     assert!(m.vertex_count() >= 64);
 }
+
+/// A dense traced outline (40,000 vertices, above `simplify_above`) morphs with frames of
+/// the vertices that matter: far fewer, all of them input vertices, and the first frame
+/// within the tolerance of the full polygon (brute force: input vertices against the
+/// simplified polygon's edges). With the simplification off nothing is dropped.
+#[test]
+fn dense_outlines_keep_the_vertices_that_matter() {
+    use shapemorph::kurbo::{Line, ParamCurveNearest};
+    let n = 40_000;
+    let blob: Vec<Point> = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            let r = 100.0 + 10.0 * (5.0 * a).sin() + 3.0 * (17.0 * a).cos();
+            Point::new(r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let a = Contour::polygon(&blob).unwrap();
+    let b = Contour::polygon(&fixtures::square(100.0)).unwrap();
+    let p = shapemorph::default_pipeline();
+    let m = p.morph(&a, &b).unwrap();
+    let frame0 = m.frame(0.0);
+    assert!(
+        frame0.len() < n / 10,
+        "{} of {n} vertices kept",
+        frame0.len()
+    );
+    let diag = |v: &[Point]| {
+        let r = v
+            .iter()
+            .fold(shapemorph::kurbo::Rect::from_points(v[0], v[0]), |r, p| {
+                r.union_pt(*p)
+            });
+        r.width().hypot(r.height())
+    };
+    let tol = p.correspondence.simplify_tolerance * diag(&blob);
+    let edges: Vec<Line> = (0..frame0.len())
+        .map(|k| Line::new(frame0[k], frame0[(k + 1) % frame0.len()]))
+        .collect();
+    for (k, q) in blob.iter().enumerate().step_by(7) {
+        let d = edges
+            .iter()
+            .map(|e| e.nearest(*q, 0.0).distance_sq)
+            .fold(f64::INFINITY, f64::min)
+            .sqrt();
+        assert!(
+            d <= tol * (1.0 + 1e-9),
+            "vertex {k} is {d} from the frame (tolerance {tol})"
+        );
+    }
+    // Every kept vertex is an input vertex (nothing moves).
+    for q in &frame0 {
+        assert!(
+            blob.iter().any(|p| p.distance(*q) < 1e-9),
+            "{q:?} is not an input vertex"
+        );
+    }
+    // Below the threshold: every vertex.
+    let mut all = p.clone();
+    all.correspondence.simplify_above = 0;
+    assert!(all.morph(&a, &b).unwrap().frame(0.0).len() >= n);
+}

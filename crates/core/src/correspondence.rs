@@ -22,6 +22,15 @@ pub struct CorrespondenceParams {
     /// than `√(8 · tolerance / κ)`), and never shorter than 1e-6 of the perimeter (default
     /// 0: `curve_resolution` decides).
     pub curve_tolerance: f64,
+    /// Above this many vertices (default 16384; 0: never) the correspondence keeps only the
+    /// vertices that matter: the feature pairs' vertices, and of the others those that
+    /// Douglas-Peucker, run on the source and the target together, needs to keep both
+    /// polygons within `simplify_tolerance` of their full versions. A traced outline of
+    /// hundreds of thousands of vertices then morphs with frames of a few thousand.
+    pub simplify_above: usize,
+    /// The tolerance of that simplification, a fraction of each shape's bounding-box
+    /// diagonal (default 1e-4, a tenth of the default curve-drawing tolerance).
+    pub simplify_tolerance: f64,
 }
 
 impl Default for CorrespondenceParams {
@@ -29,6 +38,8 @@ impl Default for CorrespondenceParams {
         CorrespondenceParams {
             curve_resolution: 1.0 / 256.0,
             curve_tolerance: 0.0,
+            simplify_above: 16384,
+            simplify_tolerance: 1e-4,
         }
     }
 }
@@ -37,7 +48,8 @@ impl CorrespondenceParams {
     /// Checks the parameters; the error names the field.
     pub fn validate(&self) -> Result<(), SpecError> {
         check_range_open_low("curve_resolution", self.curve_resolution, 1e-6, 0.5)?;
-        crate::error::check_range("curve_tolerance", self.curve_tolerance, 0.0, f64::MAX)
+        crate::error::check_range("curve_tolerance", self.curve_tolerance, 0.0, f64::MAX)?;
+        check_range_open_low("simplify_tolerance", self.simplify_tolerance, 0.0, 0.1)
     }
 }
 
@@ -286,7 +298,10 @@ pub fn correspond(
         anchors.len() - 1
     };
     let mut slots: Vec<Slot> = Vec::new();
+    // The output vertices that sit on a feature pair (each arc's first vertex) or an end.
+    let mut anchor_at: Vec<usize> = Vec::with_capacity(arcs + 1);
     for k in 0..arcs {
+        anchor_at.push(out_s.len());
         let (s0, t0) = anchors[k];
         let (s1, t1) = anchors[(k + 1) % anchors.len()];
         // Arc lengths, in input units, along the processing direction of each side (the
@@ -353,10 +368,38 @@ pub fn correspond(
     }
     if !closed {
         let (s_end, t_end) = anchors[anchors.len() - 1];
+        anchor_at.push(out_s.len());
         out_s.push(point_at_arc(source, &sb, s_end * sp));
         out_t.push(point_at_arc(target, &tb, t_end * tp));
         out_su.push(s_end);
         out_tu.push(t_end);
+    }
+    if params.simplify_above > 0 && out_s.len() > params.simplify_above {
+        let keep = simplify_jointly(
+            &out_s,
+            &out_t,
+            &anchor_at,
+            closed,
+            params.simplify_tolerance,
+        );
+        let pick = |v: &[Point]| -> Vec<Point> {
+            v.iter()
+                .zip(&keep)
+                .filter(|(_, k)| **k)
+                .map(|(p, _)| *p)
+                .collect()
+        };
+        let pick_f = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .zip(&keep)
+                .filter(|(_, k)| **k)
+                .map(|(p, _)| *p)
+                .collect()
+        };
+        out_s = pick(&out_s);
+        out_t = pick(&out_t);
+        out_su = pick_f(&out_su);
+        out_tu = pick_f(&out_tu);
     }
     let mut out_su: Vec<f64> = out_su.iter().map(|u| source.input_fraction(*u)).collect();
     let mut out_tu: Vec<f64> = out_tu.iter().map(|u| target.input_fraction(*u)).collect();
@@ -382,6 +425,77 @@ pub fn correspond(
         closed,
         pairs: kept,
     })
+}
+
+/// Which vertices of the corresponding polygons `a` and `b` to keep: every anchor, and
+/// between consecutive anchors (cyclically when `closed`) the vertices Douglas-Peucker keeps
+/// when a vertex counts as far from a chord if it is farther than `rel` of its own polygon's
+/// bounding-box diagonal in either polygon.
+fn simplify_jointly(
+    a: &[Point],
+    b: &[Point],
+    anchors: &[usize],
+    closed: bool,
+    rel: f64,
+) -> Vec<bool> {
+    let n = a.len();
+    let diag = |v: &[Point]| {
+        let r = v
+            .iter()
+            .fold(kurbo::Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
+        r.width().hypot(r.height())
+    };
+    let (ta, tb) = (rel * diag(a), rel * diag(b));
+    let mut keep = vec![false; n];
+    let mut ends: Vec<usize> = anchors.iter().copied().filter(|&k| k < n).collect();
+    ends.sort_unstable();
+    ends.dedup();
+    if ends.is_empty() {
+        ends.push(0);
+    }
+    if !closed {
+        ends.push(n - 1);
+        ends.dedup();
+    }
+    for &k in &ends {
+        keep[k] = true;
+    }
+    let off = |v: &[Point], i: usize, j: usize, k: usize| {
+        let l = kurbo::Line::new(v[i % n], v[j % n]);
+        kurbo::ParamCurveNearest::nearest(&l, v[k % n], 0.0)
+            .distance_sq
+            .sqrt()
+    };
+    let spans: Vec<(usize, usize)> = if closed {
+        let m = ends.len();
+        (0..m)
+            .map(|x| {
+                let (i, j) = (ends[x], ends[(x + 1) % m]);
+                (i, if j > i { j } else { j + n })
+            })
+            .collect()
+    } else {
+        ends.windows(2).map(|w| (w[0], w[1])).collect()
+    };
+    let mut stack: Vec<(usize, usize)> = spans;
+    while let Some((i, j)) = stack.pop() {
+        if j <= i + 1 {
+            continue;
+        }
+        let mut best = (0usize, 1.0f64);
+        for k in i + 1..j {
+            let e = (off(a, i, j, k) / ta).max(off(b, i, j, k) / tb);
+            if e > best.1 {
+                best = (k, e);
+            }
+        }
+        if best.1 > 1.0 {
+            keep[best.0 % n] = true;
+            stack.push((i, best.0));
+            stack.push((best.0, j));
+        }
+    }
+    keep
 }
 
 fn wrap(u: f64, closed: bool) -> f64 {

@@ -200,8 +200,14 @@ pub fn fit_compatible<F: AsRef<[Point]>>(
     // Runs of vertex indices (the last one of a closed frame ends at n, which is vertex 0).
     let arcs: Vec<Vec<f64>> = frames.iter().map(|f| prefix_arc(f)).collect();
     let mut runs: Vec<(usize, usize)> = Vec::new();
+    let fit = FitFrames {
+        frames,
+        arcs: &arcs,
+        closed,
+        corner: &corner,
+    };
     for w in breaks.windows(2) {
-        split_run(frames, &arcs, closed, &corner, w[0], w[1], tol, &mut runs);
+        split_run(&fit, w[0], w[1], tol, &mut runs);
     }
     frames
         .iter()
@@ -249,6 +255,16 @@ pub fn fit_compatible_contours<F: AsRef<[Vec<Point>]>>(
     out
 }
 
+/// The frames a structure is fitted to: each frame's vertices and prefix arc length, whether
+/// they are closed, and which vertices are corners.
+#[derive(Clone, Copy, Debug)]
+struct FitFrames<'a> {
+    frames: &'a [&'a [Point]],
+    arcs: &'a [Vec<f64>],
+    closed: bool,
+    corner: &'a [bool],
+}
+
 /// Above this many vertices left in a run, [`split_run`] searches with quick checks.
 const DENSE_RUN: usize = 2048;
 
@@ -258,16 +274,13 @@ const QUICK_VERTICES: usize = 64;
 /// Cuts the run `a..=b` (vertex indices, `b` up to `n`) into runs that every frame's cubic
 /// fits within `tol`, greedily: from each start, the farthest end that fits (found by
 /// bisection; one edge always fits, as a line), pushing the runs in order.
-fn split_run(
-    frames: &[&[Point]],
-    arcs: &[Vec<f64>],
-    closed: bool,
-    corner: &[bool],
-    a: usize,
-    b: usize,
-    tol: f64,
-    out: &mut Vec<(usize, usize)>,
-) {
+fn split_run(fit: &FitFrames<'_>, a: usize, b: usize, tol: f64, out: &mut Vec<(usize, usize)>) {
+    let FitFrames {
+        frames,
+        arcs,
+        closed,
+        corner,
+    } = *fit;
     let check = |s: usize, e: usize, stride: usize| {
         e - s <= 1
             || frames.iter().zip(arcs).all(|(f, arc)| {

@@ -285,7 +285,7 @@ fn interior_point(shape: &Shape, j: usize, near: Point) -> Point {
         || {
             let coarse = CorrespondenceParams {
                 curve_resolution: 0.01,
-                curve_tolerance: 0.0,
+                ..CorrespondenceParams::default()
             };
             mean(&outline_vertices(c, &coarse))
         },
