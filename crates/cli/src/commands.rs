@@ -10,7 +10,8 @@ use shapemorph::{
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
-    write_frames_json, Easing, Frames, Input, PlotShape, Progress, WriteOptions,
+    push_frame_json, write_frames_json_text, Easing, Frames, Input, PlotShape, Progress,
+    WriteOptions,
 };
 
 use crate::files::{
@@ -461,18 +462,30 @@ fn morph(
         let written = write_atomic_with(out, |w| {
             let bad = &bad;
             let frames = times.chunks(FRAME_CHUNK).flat_map(|chunk| {
-                let computed = frames_in_parallel(&morph, chunk);
+                // Computed and written as text on every thread, in order.
+                let texts: Vec<Option<String>> = {
+                    use rayon::prelude::*;
+                    chunk
+                        .par_iter()
+                        .map(|&t| {
+                            let f = morph.frame(t);
+                            f.iter().flatten().all(|p| p.is_finite()).then(|| {
+                                let mut s = String::new();
+                                push_frame_json(&mut s, t, &f);
+                                s
+                            })
+                        })
+                        .collect()
+                };
                 progress.inc(chunk.len() as u64);
-                chunk.iter().copied().zip(computed).map(move |(t, f)| {
-                    if f.iter().flatten().all(|p| p.is_finite()) {
-                        Ok((t, f))
-                    } else {
+                texts.into_iter().map(move |text| {
+                    text.ok_or_else(|| {
                         bad.set(true);
-                        Err(std::io::Error::other("non-finite frame"))
-                    }
+                        std::io::Error::other("non-finite frame")
+                    })
                 })
             });
-            write_frames_json(frames, w)
+            write_frames_json_text(frames, w)
         });
         progress.finish();
         return if bad.get() {

@@ -25,8 +25,8 @@ pub use number::{
     bezpath_d, compact_d, fmt_exact, fmt_num, polygon_d, push_exact, push_num, xml_escape,
 };
 pub use output::{
-    animated_svg, frame_svgs, frames_json, html_preview, write_frames_json, Color, Frame, Frames,
-    WriteOptions,
+    animated_svg, frame_svgs, frames_json, html_preview, push_frame_json, write_frames_json,
+    write_frames_json_text, Color, Frame, Frames, WriteOptions,
 };
 pub use plot::{correspondence_plot, feature_plot, PlotShape};
 #[cfg(feature = "progress")]

@@ -106,6 +106,21 @@ pub fn push_exact(out: &mut String, x: f64) {
     // from 1e-5 to 1e16) and `{:e}` (outside) write them.
     let mut buf = zmij::Buffer::new();
     let text = buf.format_finite(x);
+    let plain = (1e-5..1e16).contains(&x.abs());
+    // The common case: zmij's own layout is std's but for a trailing `.0` on whole numbers.
+    let has_exp = text.bytes().any(|b| b == b'e');
+    if plain && !has_exp {
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
+    if !plain && has_exp {
+        // zmij writes `1.5e+16` where std writes `1.5e16`.
+        let (m, e) = text.split_once('e').unwrap_or((text, ""));
+        out.push_str(m.strip_suffix(".0").unwrap_or(m));
+        out.push('e');
+        out.push_str(e.strip_prefix('+').unwrap_or(e));
+        return;
+    }
     let (neg, text) = match text.strip_prefix('-') {
         Some(t) => (true, t),
         None => (false, text),

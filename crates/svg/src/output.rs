@@ -509,40 +509,68 @@ where
     I: IntoIterator<Item = std::io::Result<(f64, C)>>,
     W: std::io::Write + ?Sized,
 {
+    let mut text = String::new();
+    write_frames_json_text(
+        frames.into_iter().map(|f| {
+            let (t, contours) = f?;
+            text.clear();
+            push_frame_json(&mut text, t, contours.as_ref());
+            Ok(std::mem::take(&mut text))
+        }),
+        w,
+    )
+}
+
+/// [`write_frames_json`] of frames already written as text, each by [`push_frame_json`]
+/// (which a caller may run on several threads).
+pub fn write_frames_json_text<I, W>(frames: I, w: &mut W) -> std::io::Result<()>
+where
+    I: IntoIterator<Item = std::io::Result<String>>,
+    W: std::io::Write + ?Sized,
+{
     w.write_all(b"{\"frames\": [\n")?;
-    let mut out = String::new();
     let mut first = true;
     for frame in frames {
-        let (t, contours) = frame?;
-        out.clear();
+        let text = frame?;
         if !first {
-            out.push_str(",\n");
+            w.write_all(b",\n")?;
         }
         first = false;
-        out.push_str("{\"t\": ");
-        push_exact(&mut out, t);
-        out.push_str(", \"contours\": [");
-        for (c, points) in contours.as_ref().iter().enumerate() {
-            if c > 0 {
+        w.write_all(text.as_bytes())?;
+    }
+    w.write_all(if first { b"]}\n" } else { b"\n]}\n" })
+}
+
+/// Appends one frame of [`frames_json`]: `{"t": t, "contours": [[[x, y], ...], ...]}`, exact.
+///
+/// ```
+/// use shapemorph::kurbo::Point;
+/// let mut s = String::new();
+/// shapemorph_svg::push_frame_json(&mut s, 0.5, &[vec![Point::new(0.25, -1.0)]]);
+/// assert_eq!(s, "{\"t\": 0.5, \"contours\": [[[0.25, -1]]]}");
+/// ```
+pub fn push_frame_json(out: &mut String, t: f64, contours: &[Vec<Point>]) {
+    out.push_str("{\"t\": ");
+    push_exact(out, t);
+    out.push_str(", \"contours\": [");
+    for (c, points) in contours.iter().enumerate() {
+        if c > 0 {
+            out.push_str(", ");
+        }
+        out.push('[');
+        for (i, q) in points.iter().enumerate() {
+            if i > 0 {
                 out.push_str(", ");
             }
             out.push('[');
-            for (i, q) in points.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                out.push('[');
-                push_exact(&mut out, q.x);
-                out.push_str(", ");
-                push_exact(&mut out, q.y);
-                out.push(']');
-            }
+            push_exact(out, q.x);
+            out.push_str(", ");
+            push_exact(out, q.y);
             out.push(']');
         }
-        out.push_str("]}");
-        w.write_all(out.as_bytes())?;
+        out.push(']');
     }
-    w.write_all(if first { b"]}\n" } else { b"\n]}\n" })
+    out.push_str("]}");
 }
 
 /// A self-contained HTML page: the morph as an inline SVG, a slider over the frames and a

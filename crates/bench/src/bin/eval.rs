@@ -37,7 +37,7 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
          DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
          --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
@@ -85,6 +85,7 @@ fn main() {
         "limits" => limits(&args),
         "multi" => multi(&args),
         "curves" => curves(&args),
+        "whole" => whole(&args),
         "all" => accuracy(&args)
             .and_then(|_| timing(&args))
             .and_then(|_| throughput(&args))
@@ -630,6 +631,188 @@ fn run_flubber(inputs: &[(Vec<Point>, Vec<Point>)]) -> Res<Vec<f64>> {
     let v: Vec<f64> =
         serde_json::from_str(text.trim()).map_err(|e| format!("flubber output: {e}"))?;
     Ok(v)
+}
+
+/// One timed run of a command: wall seconds and peak resident memory (MiB, through GNU
+/// time where it is installed).
+fn timed_run(cmd: &[&std::ffi::OsStr], rss_file: &Path) -> Res<(f64, Option<f64>)> {
+    let gnu_time = Path::new("/usr/bin/time");
+    let mut c = if gnu_time.exists() {
+        let mut c = std::process::Command::new(gnu_time);
+        c.arg("-f").arg("%M").arg("-o").arg(rss_file).args(cmd);
+        c
+    } else {
+        let mut c = std::process::Command::new(cmd[0]);
+        c.args(&cmd[1..]);
+        c
+    };
+    let t0 = Instant::now();
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot run {:?}: {e}", cmd[0]))?;
+    let secs = t0.elapsed().as_secs_f64();
+    if !out.status.success() {
+        return Err(format!(
+            "{:?} failed: {}",
+            cmd[0],
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let rss = std::fs::read_to_string(rss_file)
+        .ok()
+        .and_then(|t| t.trim().lines().last()?.trim().parse::<f64>().ok())
+        .map(|kib| kib / 1024.0);
+    Ok((secs, rss))
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The whole process against flubber: two 2000-vertex polygons (a wavy blob and a star) to
+/// 1000 JSON frames, `shapemorph morph` and flubber in node, alternately, median of several.
+fn whole(args: &Args) -> Res<()> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let bin = exe.with_file_name("shapemorph");
+    if !bin.exists() {
+        return Err(format!(
+            "{} is missing: build it first (`cargo build --release -p shapemorph-cli`)",
+            bin.display()
+        ));
+    }
+    let dir = std::env::temp_dir().join(format!("shapemorph-whole-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let list = |p: &[Point]| {
+        let items: Vec<String> = p
+            .iter()
+            .map(|q| {
+                format!(
+                    "[{},{}]",
+                    shapemorph_svg::fmt_exact(q.x),
+                    shapemorph_svg::fmt_exact(q.y)
+                )
+            })
+            .collect();
+        format!("[{}]", items.join(","))
+    };
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    std::fs::write(&a, list(&shapemorph_bench::wavy_polygon(2000, 4)))
+        .map_err(|e| e.to_string())?;
+    std::fs::write(&b, list(&shapemorph_bench::spiky_polygon(2000, 9)))
+        .map_err(|e| e.to_string())?;
+    let frames = "1000";
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("flubber/whole.sh");
+    let (ours_out, flub_out, rss) = (
+        dir.join("ours.json"),
+        dir.join("flubber.json"),
+        dir.join("rss"),
+    );
+    let ours: Vec<&std::ffi::OsStr> = vec![
+        bin.as_os_str(),
+        "morph".as_ref(),
+        a.as_os_str(),
+        b.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+        "--frames".as_ref(),
+        frames.as_ref(),
+        "-o".as_ref(),
+        ours_out.as_os_str(),
+    ];
+    let node_dir = dir.join("node");
+    let flub: Vec<&std::ffi::OsStr> = vec![
+        "bash".as_ref(),
+        script.as_os_str(),
+        node_dir.as_os_str(),
+        a.as_os_str(),
+        b.as_os_str(),
+        frames.as_ref(),
+        flub_out.as_os_str(),
+    ];
+    // A first flubber run installs it (untimed); the output must replace ours each time.
+    let flubber_ok = timed_run(&flub, &rss);
+    let runs = if args.quick { 2 } else { 5 };
+    let (mut to, mut tf, mut mo, mut mf) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut bar = shapemorph_svg::Progress::new(runs as u64, "whole");
+    for _ in 0..runs {
+        bar.inc(1);
+        let _ = std::fs::remove_file(&ours_out);
+        let (t, m) = timed_run(&ours, &rss)?;
+        to.push(t);
+        mo.extend(m);
+        if flubber_ok.is_ok() {
+            let _ = std::fs::remove_file(&flub_out);
+            let (t, m) = timed_run(&flub, &rss)?;
+            tf.push(t);
+            mf.extend(m);
+        }
+    }
+    let size = |p: &Path| std::fs::metadata(p).map_or(0, |m| m.len());
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Whole process against flubber
+"
+    );
+    let _ = writeln!(
+        md,
+        "Two closed polygons of 2000 vertices (`wavy_polygon(2000, 4)` and `spiky_polygon(2000, 9)`, \
+         written as JSON point lists) to {frames} frames of JSON (`{{\"frames\": [{{\"t\", \"contours\"}}]}}`), \
+         whole process, from reading the inputs to the written file: `shapemorph morph A B \
+         --format json --frames {frames}` (release build; exact numbers) and flubber 0.4.2 in node \
+         (`interpolate(a, b, {{string: false}})`, its default resampling; `JSON.stringify`). The two \
+         run alternately, {runs} times each on the shared 2-core machine; medians. Peak memory is \
+         GNU time's maximum resident set.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| tool | median (s) | runs (s) | peak memory (MiB) | output (bytes) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    let fmt_runs = |v: &[f64]| {
+        v.iter()
+            .map(|t| format!("{t:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (mut to_s, mut tf_s) = (to.clone(), tf.clone());
+    let med_o = median(&mut to_s);
+    let peak = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
+    };
+    let _ = writeln!(
+        md,
+        "| shapemorph | {med_o:.3} | {} | {} | {} |",
+        fmt_runs(&to),
+        peak(&mo).map_or("-".into(), |m| format!("{m:.0}")),
+        size(&ours_out)
+    );
+    match &flubber_ok {
+        Ok(_) => {
+            let med_f = median(&mut tf_s);
+            let _ = writeln!(
+                md,
+                "| flubber 0.4.2 (node) | {med_f:.3} | {} | {} | {} |",
+                fmt_runs(&tf),
+                peak(&mf).map_or("-".into(), |m| format!("{m:.0}")),
+                size(&flub_out)
+            );
+            let _ = writeln!(
+                md,
+                "\nshapemorph / flubber: {:.2}x the time.",
+                med_o / med_f
+            );
+        }
+        Err(e) => {
+            let _ = writeln!(md, "\nflubber was not timed: {e}");
+        }
+    }
+    let _ = writeln!(md, "\nRegenerate: `cargo build --release -p shapemorph-cli && cargo run --release -p shapemorph-bench --bin eval -- whole` (needs node and npm for flubber)");
+    let _ = std::fs::remove_dir_all(&dir);
+    write(args, "whole-process.md", &md)
 }
 
 // ---------------------------------------------------------------------------------------
