@@ -6,11 +6,6 @@
 set -euo pipefail
 dir=$1
 polygons=$2
-command -v node >/dev/null || { echo "node is not installed" >&2; exit 1; }
-command -v npm >/dev/null || { echo "npm is not installed" >&2; exit 1; }
-if [ ! -d "$dir/node_modules/flubber" ]; then
-    npm install --prefix "$dir" --no-audit --no-fund --silent flubber@0.4.2 >/dev/null 2>&1 \
-        || { echo "npm could not install flubber" >&2; exit 1; }
-fi
+bash "$(dirname "$0")/install.sh" "$dir"
 cp "$(dirname "$0")/time-flubber.js" "$dir/time-flubber.js"
 node "$dir/time-flubber.js" "$polygons"

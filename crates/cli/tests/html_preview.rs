@@ -5,43 +5,12 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 use common::*;
-
-const CHROMIUM: &str = "/usr/bin/chromium";
 
 /// The DOM of `page` after its scripts ran.
 fn dump_dom(page: &Path, query: &str, profile: &Path) -> String {
     dump_dom_after(page, query, profile, None)
-}
-
-/// The DOM of `page` after its scripts ran, and `budget_ms` of virtual time when given.
-fn dump_dom_after(page: &Path, query: &str, profile: &Path, budget_ms: Option<u32>) -> String {
-    let url = format!("file://{}{query}", page.display());
-    let o = Command::new(CHROMIUM)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(budget_ms.map(|ms| format!("--virtual-time-budget={ms}")))
-        .arg("--dump-dom")
-        .arg(&url)
-        .output()
-        .expect("chromium runs");
-    assert!(
-        o.status.success(),
-        "chromium failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
 }
 
 /// The value of attribute `name` on the element whose `id` is `id`.
@@ -143,19 +112,8 @@ fn play_button_moves_the_frames() {
 
 /// A screenshot of `file` after `budget_ms` of virtual time.
 fn screenshot(file: &Path, png: &Path, profile: &Path, budget_ms: u32) -> Vec<u8> {
-    let o = Command::new(CHROMIUM)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-            "--window-size=420,420",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
+    let o = chromium(profile)
+        .arg("--window-size=420,420")
         .arg(format!("--virtual-time-budget={budget_ms}"))
         .arg(format!("--screenshot={}", png.display()))
         .arg(format!("file://{}", file.display()))

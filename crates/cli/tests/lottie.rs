@@ -7,12 +7,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use common::*;
 use shapemorph::kurbo::{Affine, BezPath, Line, ParamCurveNearest, Point};
-
-const CHROMIUM: &str = "/usr/bin/chromium";
 
 fn lottie_web() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -47,25 +44,7 @@ anim.addEventListener('DOMLoaded', () => {{
         player = lottie_web().display(),
     );
     std::fs::write(&page, html).unwrap();
-    let o = Command::new(CHROMIUM)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-            "--virtual-time-budget=5000",
-        ])
-        .arg(format!("--user-data-dir={}", dir.path("profile").display()))
-        .arg("--dump-dom")
-        .arg(format!("file://{}", page.display()))
-        .output()
-        .expect("chromium runs");
-    assert!(o.status.success(), "chromium failed: {}", stderr(&o));
-    let dom = String::from_utf8(o.stdout).unwrap();
+    let dom = dump_dom_after(&page, "", &dir.path("profile"), Some(5000));
     let text = dom
         .split("<pre id=\"drawn\">")
         .nth(1)

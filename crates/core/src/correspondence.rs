@@ -382,24 +382,17 @@ pub fn correspond(
             closed,
             params.simplify_tolerance,
         );
-        let pick = |v: &[Point]| -> Vec<Point> {
+        fn pick<T: Copy>(v: &[T], keep: &[bool]) -> Vec<T> {
             v.iter()
-                .zip(&keep)
+                .zip(keep)
                 .filter(|(_, k)| **k)
                 .map(|(p, _)| *p)
                 .collect()
-        };
-        let pick_f = |v: &[f64]| -> Vec<f64> {
-            v.iter()
-                .zip(&keep)
-                .filter(|(_, k)| **k)
-                .map(|(p, _)| *p)
-                .collect()
-        };
-        out_s = pick(&out_s);
-        out_t = pick(&out_t);
-        out_su = pick_f(&out_su);
-        out_tu = pick_f(&out_tu);
+        }
+        out_s = pick(&out_s, &keep);
+        out_t = pick(&out_t, &keep);
+        out_su = pick(&out_su, &keep);
+        out_tu = pick(&out_tu, &keep);
     }
     let mut out_su: Vec<f64> = out_su.iter().map(|u| source.input_fraction(*u)).collect();
     let mut out_tu: Vec<f64> = out_tu.iter().map(|u| target.input_fraction(*u)).collect();

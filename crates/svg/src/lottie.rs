@@ -195,46 +195,8 @@ fn push_path(out: &mut String, p: &LottiePath) {
     out.push('}');
 }
 
-/// A static property `{"a":0,"k":value}` of numbers.
-fn push_static(out: &mut String, values: &[f64]) {
-    out.push_str("{\"a\":0,\"k\":");
-    if let [v] = values {
-        push_exact(out, *v);
-    } else {
-        out.push('[');
-        for (k, v) in values.iter().enumerate() {
-            if k > 0 {
-                out.push(',');
-            }
-            push_exact(out, *v);
-        }
-        out.push(']');
-    }
-    out.push('}');
-}
-
-fn rgba(c: Color) -> [f64; 4] {
-    let f = |v: u8| f64::from(v) / 255.0;
-    [f(c.red), f(c.green), f(c.blue), 1.0]
-}
-
-/// The fill colour property: constant, or from the source's colour to the target's over
-/// the timeline when they differ.
-fn push_fill_color(out: &mut String, fills: [Color; 2], end: f64) {
-    if fills[0] == fills[1] {
-        push_static(out, &rgba(fills[0]));
-        return;
-    }
-    out.push_str("{\"a\":1,\"k\":[{\"t\":0,\"s\":");
-    push_static_array(out, &rgba(fills[0]));
-    out.push_str(",\"i\":{\"x\":[1],\"y\":[1]},\"o\":{\"x\":[0],\"y\":[0]}},{\"t\":");
-    push_exact(out, end);
-    out.push_str(",\"s\":");
-    push_static_array(out, &rgba(fills[1]));
-    out.push_str("}]}");
-}
-
-fn push_static_array(out: &mut String, values: &[f64]) {
+/// `[a,b,...]` of exact numbers.
+fn push_array(out: &mut String, values: &[f64]) {
     out.push('[');
     for (k, v) in values.iter().enumerate() {
         if k > 0 {
@@ -243,6 +205,42 @@ fn push_static_array(out: &mut String, values: &[f64]) {
         push_exact(out, *v);
     }
     out.push(']');
+}
+
+/// A static property `{"a":0,"k":value}` of numbers (one number bare, several a list).
+fn push_static(out: &mut String, values: &[f64]) {
+    out.push_str("{\"a\":0,\"k\":");
+    if let [v] = values {
+        push_exact(out, *v);
+    } else {
+        push_array(out, values);
+    }
+    out.push('}');
+}
+
+/// A property of numbers, constant where `from` and `to` agree, else moving linearly from
+/// `from` at time 0 to `to` at `end`.
+fn push_moving(out: &mut String, from: &[f64], to: &[f64], end: f64) {
+    if from == to {
+        push_static(out, from);
+        return;
+    }
+    out.push_str("{\"a\":1,\"k\":[{\"t\":0,\"s\":");
+    push_array(out, from);
+    out.push_str(",\"i\":{\"x\":[1],\"y\":[1]},\"o\":{\"x\":[0],\"y\":[0]}},{\"t\":");
+    push_exact(out, end);
+    out.push_str(",\"s\":");
+    push_array(out, to);
+    out.push_str("}]}");
+}
+
+fn rgba(c: Color) -> [f64; 4] {
+    let f = |v: u8| f64::from(v) / 255.0;
+    [f(c.red), f(c.green), f(c.blue), 1.0]
+}
+
+fn opacity(c: Color) -> [f64; 1] {
+    [f64::from(c.alpha) * 100.0 / 255.0]
 }
 
 /// A Lottie (Bodymovin 5) animation of the frames: one shape layer with one path a contour,
@@ -364,19 +362,9 @@ pub fn lottie(frames: &Frames, name: &str, opts: &WriteOptions) -> String {
             }
         };
         out.push_str("{\"ty\":\"fl\",\"nm\":\"fill\",\"c\":");
-        push_fill_color(&mut out, [a, b], end);
+        push_moving(&mut out, &rgba(a), &rgba(b), end);
         out.push_str(",\"o\":");
-        if a.alpha == b.alpha {
-            push_static(&mut out, &[f64::from(a.alpha) * 100.0 / 255.0]);
-        } else {
-            out.push_str("{\"a\":1,\"k\":[{\"t\":0,\"s\":[");
-            push_exact(&mut out, f64::from(a.alpha) * 100.0 / 255.0);
-            out.push_str("],\"i\":{\"x\":[1],\"y\":[1]},\"o\":{\"x\":[0],\"y\":[0]}},{\"t\":");
-            push_exact(&mut out, end);
-            out.push_str(",\"s\":[");
-            push_exact(&mut out, f64::from(b.alpha) * 100.0 / 255.0);
-            out.push_str("]}]}");
-        }
+        push_moving(&mut out, &opacity(a), &opacity(b), end);
         out.push_str(",\"r\":");
         out.push_str(if frames.fill_rule == shapemorph::FillRule::EvenOdd {
             "2"

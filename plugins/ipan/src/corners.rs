@@ -110,23 +110,32 @@ fn side(
                 break;
             }
         }
-        let v: Vec2 = q[j] - q[i];
-        let d = v.hypot();
-        if d > p.d_max {
-            // Where the polyline leaves the disc of radius d_max: the widest triangle side
-            // no longer depends on how densely the contour is sampled.
-            if let Some(w) = leave_disc(prev - q[i], v, p.d_max) {
-                if w.hypot() >= p.d_min {
-                    out.push(w.y.atan2(w.x));
-                }
-            }
+        if !side_point(q[i], prev, q[j], p, out) {
             break;
-        }
-        if d >= p.d_min {
-            out.push(v.y.atan2(v.x));
         }
         prev = q[j];
     }
+}
+
+/// One side point `at` of the triangle at `apex` (`prev` the point before it on that side):
+/// its direction when it is admissible (between `d_min` and `d_max` away); past `d_max`, the
+/// direction where the curve leaves the disc of radius `d_max` (so the widest triangle side
+/// does not depend on how densely the contour is sampled), and `false`: the side ends.
+fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec<f64>) -> bool {
+    let v: Vec2 = at - apex;
+    let d = v.hypot();
+    if d > p.d_max {
+        if let Some(w) = leave_disc(prev - apex, v, p.d_max) {
+            if w.hypot() >= p.d_min {
+                out.push(w.y.atan2(w.x));
+            }
+        }
+        return false;
+    }
+    if d >= p.d_min {
+        out.push(v.y.atan2(v.x));
+    }
+    true
 }
 
 /// [`side`] with the grid points of a closed contour's smoothed curve as the side points.
@@ -163,18 +172,8 @@ fn grid_side(
             break;
         }
         let at = pts[j.rem_euclid(m as isize) as usize];
-        let v: Vec2 = at - q[i];
-        let d = v.hypot();
-        if d > p.d_max {
-            if let Some(w) = leave_disc(prev - q[i], v, p.d_max) {
-                if w.hypot() >= p.d_min {
-                    out.push(w.y.atan2(w.x));
-                }
-            }
+        if !side_point(q[i], prev, at, p, out) {
             break;
-        }
-        if d >= p.d_min {
-            out.push(v.y.atan2(v.x));
         }
         prev = at;
     }

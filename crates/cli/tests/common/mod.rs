@@ -111,3 +111,41 @@ pub fn flubber_spec(dir: &TempDir, samples: usize) -> PathBuf {
         ),
     )
 }
+
+/// Debian's Chromium, which the browser tests drive headless (skipped where it is absent).
+pub const CHROMIUM: &str = "/usr/bin/chromium";
+
+/// Headless Chromium with a fresh profile at `profile` and no network traffic of its own.
+pub fn chromium(profile: &Path) -> Command {
+    let mut c = Command::new(CHROMIUM);
+    c.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        "--disable-dev-shm-usage",
+    ])
+    .arg(format!("--user-data-dir={}", profile.display()));
+    c
+}
+
+/// The DOM of `page` (with `query` after its address) after its scripts ran, and
+/// `budget_ms` of virtual time when given.
+pub fn dump_dom_after(page: &Path, query: &str, profile: &Path, budget_ms: Option<u32>) -> String {
+    let url = format!("file://{}{query}", page.display());
+    let o = chromium(profile)
+        .args(budget_ms.map(|ms| format!("--virtual-time-budget={ms}")))
+        .arg("--dump-dom")
+        .arg(&url)
+        .output()
+        .expect("chromium runs");
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
