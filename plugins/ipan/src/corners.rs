@@ -41,9 +41,10 @@ const HALF_TURN: f64 = 0.5;
 /// `O(n k log k)` with `k` the samples within `d_max`.
 ///
 /// Where the smoothed curve comes with a grid coarser than the samples (`grid`: a closed
-/// contour with more samples than grid points), the side points are the grid points instead
-/// of the samples: points of the same smoothed curve at a resolution that does not grow with
-/// the sample count, so the pass costs `O(n)` (the triangles' apexes are still every sample).
+/// contour with more samples than grid points), the triangles are the grid's instead (apexes
+/// and side points), read at each sample by linear interpolation between the grid points
+/// around it: the same smoothed curve at a resolution that does not grow with the sample
+/// count, so the pass costs a fixed amount plus `O(n)`.
 pub(crate) fn sharpness(
     c: &SampledContour,
     q: &[Point],
@@ -55,23 +56,50 @@ pub(crate) fn sharpness(
     let grid = grid.filter(|g| g.is_closed() && closed && g.points().len() < n);
     let mut minus: Vec<f64> = Vec::new();
     let mut plus: Vec<f64> = Vec::new();
+    if let Some(g) = grid {
+        // Triangles on the grid (apexes and sides), read at each sample by linear
+        // interpolation between the grid points around it.
+        let (pts, h) = (g.points(), g.step());
+        let m = pts.len();
+        let at_grid: Vec<Option<f64>> = (0..m)
+            .map(|j| {
+                let (apex, s) = (pts[j], j as f64 * h);
+                grid_side(g, apex, s, true, p, &mut plus);
+                grid_side(g, apex, s, false, p, &mut minus);
+                if plus.is_empty() || minus.is_empty() {
+                    return None;
+                }
+                let alpha = min_angle(&mut plus, &minus);
+                (alpha <= p.alpha_max).then_some(PI - alpha)
+            })
+            .collect();
+        return c
+            .samples()
+            .iter()
+            .map(|smp| {
+                let x = smp.s / h;
+                let j = (x.floor().max(0.0) as usize).min(m - 1);
+                let f = (x - j as f64).clamp(0.0, 1.0);
+                match (at_grid[j], at_grid[(j + 1) % m]) {
+                    (Some(a), Some(b)) => Some(a + (b - a) * f),
+                    (Some(a), None) if f < 0.5 => Some(a),
+                    (None, Some(b)) if f >= 0.5 => Some(b),
+                    _ => None,
+                }
+            })
+            .collect();
+    }
     (0..n)
         .map(|i| {
             if !closed && (i == 0 || i + 1 == n) {
                 // An end has only one side (it is a feature anyway).
                 return None;
             }
-            match grid {
-                Some(g) => grid_side(c, q, g, i, true, p, &mut plus),
-                None => side(c, q, i, true, p, &mut plus),
-            }
+            side(c, q, i, true, p, &mut plus);
             if plus.is_empty() {
                 return None;
             }
-            match grid {
-                Some(g) => grid_side(c, q, g, i, false, p, &mut minus),
-                None => side(c, q, i, false, p, &mut minus),
-            }
+            side(c, q, i, false, p, &mut minus);
             if minus.is_empty() {
                 return None;
             }
@@ -138,12 +166,12 @@ fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec
     true
 }
 
-/// [`side`] with the grid points of a closed contour's smoothed curve as the side points.
+/// [`side`] on the grid of a closed contour's smoothed curve: the directions from `apex` (at
+/// arc length `si`) to the grid points on one side.
 fn grid_side(
-    c: &SampledContour,
-    q: &[Point],
     g: &SmoothedGrid,
-    i: usize,
+    apex: Point,
+    si: f64,
     forward: bool,
     p: &IpanParams,
     out: &mut Vec<f64>,
@@ -152,15 +180,14 @@ fn grid_side(
     let pts = g.points();
     let m = pts.len();
     let h = g.step();
-    let si = c.samples()[i].s;
     let x = si / h;
-    // The first grid point strictly after (or before) the sample.
+    // The first grid point strictly after (or before) the apex.
     let first = if forward {
         x.floor() as isize + 1
     } else {
         x.ceil() as isize - 1
     };
-    let mut prev = q[i];
+    let mut prev = apex;
     for step in 0..m as isize {
         let j = if forward { first + step } else { first - step };
         let arc = if forward {
@@ -172,7 +199,7 @@ fn grid_side(
             break;
         }
         let at = pts[j.rem_euclid(m as isize) as usize];
-        if !side_point(q[i], prev, at, p, out) {
+        if !side_point(apex, prev, at, p, out) {
             break;
         }
         prev = at;
