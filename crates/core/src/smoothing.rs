@@ -60,7 +60,7 @@ pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<S
 const GRID_STEP: f64 = 0.125;
 
 /// The smoothed curve on a uniform grid of arc length: the polyline's means over cells of
-/// width `h`, convolved with the Gaussian sampled at the same step (cut at [`CUTOFF`] deviations,
+/// width `h`, convolved with the Gaussian sampled at the same step (cut at four deviations,
 /// normalised), read between grid points by Catmull-Rom interpolation. A fixed number of points
 /// for a given `sigma`, so smoothing costs `O(n)` for `n` samples instead of the exact
 /// integral's `O(n² sigma)`; it differs from the exact integral by under `1e-4 sigma` (the grid
