@@ -52,6 +52,9 @@ const SINGULAR: f64 = 1e-12;
 /// negative length): the closing is solved again with such edges nearly pinned to their
 /// interpolated length, so the change goes to the others.
 const PINNED: f64 = 1e-6;
+/// Runs of edges whose running sums a frame adds up side by side (independent chains).
+const CHAINS: usize = 4;
+
 /// How much larger than the first solve's largest length change the pinned solve's may be.
 /// Measured by `eval quality` (MPEG-7 pairs, share of in-between frames without
 /// self-intersection, same class / cross class): no pinning 92.4 / 80.3, growth 1: 93.2 / 82.5,
@@ -116,12 +119,11 @@ impl PathInterpolator for Intrinsic {
     }
 }
 
-/// What a frame needs of one edge, all computed once: heading `α_i(t) = a + t b`, length
-/// `L_i(t) = l + t dl`, closing weight `W_i²` (normalised so the largest is 1).
+/// What a frame needs of one edge, all computed once: length `L_i(t) = l + t dl`, closing
+/// weight `W_i²` (normalised so the largest is 1). The heading `α_i(t) = a_i + t b_i` is kept
+/// apart ([`Headings`]), so the frame's trigonometric loop reads two dense arrays.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Edge {
-    a: f64,
-    b: f64,
     l: f64,
     dl: f64,
     w2: f64,
@@ -135,10 +137,42 @@ pub struct IntrinsicInterpolation {
     closed: bool,
     anchor: Anchor,
     edges: Vec<Edge>,
+    headings: Headings,
     centroid_source: Point,
     centroid_target: Point,
     /// Number of `±2π` shifts made to reconcile the turning-angle totals (signed).
     shifts: i64,
+}
+
+/// Edge headings `α_i(t) = a_i + t b_i`, as two arrays, with the largest `|a_i|` and `|b_i|`:
+/// where `max |a| + |t| max |b|` is below the fast `sin_cos`'s bound, a frame's loop over the
+/// headings has no branch.
+#[derive(Clone, Debug, PartialEq)]
+struct Headings {
+    a: Vec<f64>,
+    b: Vec<f64>,
+    max_a: f64,
+    max_b: f64,
+}
+
+impl Headings {
+    /// Writes the unit vector `(cos α_i(t), sin α_i(t))` of every heading into `out`.
+    fn units_into(&self, t: f64, out: &mut Vec<Point>) {
+        out.clear();
+        let pairs = self.a.iter().zip(&self.b);
+        // False for a NaN or infinite `t`: those take the checking path.
+        if self.max_a + t.abs() * self.max_b < sincos::REDUCTION_BOUND {
+            out.extend(pairs.map(|(&a, &b)| {
+                let (sin, cos) = sincos::reduced(a + t * b);
+                Point::new(cos, sin)
+            }));
+        } else {
+            out.extend(pairs.map(|(&a, &b)| {
+                let (sin, cos) = sincos::sin_cos(a + t * b);
+                Point::new(cos, sin)
+            }));
+        }
+    }
 }
 
 /// The intrinsic description of one polygon.
@@ -257,10 +291,8 @@ fn centroid(points: &[Point]) -> Point {
     (sum / points.len() as f64).to_point()
 }
 
-/// Sums over the edges of one frame, gathered in the first pass. `E, F, G` and the length sums
-/// `Σ L cos`, `Σ L sin` close the polygon; the same sums weighted by `k_i = N - 1 - i` (the
-/// number of vertices after edge `i`) give the vertex centroid of the rebuilt polygon without a
-/// pass over the vertices.
+/// Sums over the edges of one frame, gathered in the first pass: `E, F, G` and the length
+/// sums `Σ L cos`, `Σ L sin` close the polygon.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sums {
     e: f64,
@@ -268,35 +300,24 @@ struct Sums {
     g: f64,
     lc: f64,
     ls: f64,
-    ew: f64,
-    fw: f64,
-    gw: f64,
-    lcw: f64,
-    lsw: f64,
 }
 
 impl Sums {
-    /// Adds an edge of weight `W² = w2` and heading `(cos, sin)` with `k` vertices after it to
-    /// the closing sums `E, F, G` and their `k`-weighted twins.
+    /// Adds an edge of weight `W² = w2` and heading `(cos, sin)` to `E, F, G`.
     #[inline]
-    fn add_weight(&mut self, w2: f64, cos: f64, sin: f64, k: f64) {
+    fn add_weight(&mut self, w2: f64, cos: f64, sin: f64) {
         let (wc, ws) = (w2 * cos, w2 * sin);
-        let (cc, sc, ss) = (wc * cos, ws * cos, ws * sin);
-        self.e += cc;
-        self.f += sc;
-        self.g += ss;
-        self.ew += k * cc;
-        self.fw += k * sc;
-        self.gw += k * ss;
+        self.e += wc * cos;
+        self.f += ws * cos;
+        self.g += ws * sin;
     }
 }
 
-/// The closing multipliers and the position of vertex 0.
+/// The closing multipliers.
 #[derive(Clone, Copy, Debug)]
 struct Solution {
     lambda1: f64,
     lambda2: f64,
-    origin: Point,
     /// The multipliers of a first solve whose flipped edges this one pins (see [`PINNED`]).
     pin: Option<(f64, f64)>,
 }
@@ -374,6 +395,12 @@ impl IntrinsicInterpolation {
             .map(|i| (b.len[i] - a.len[i]).abs())
             .fold(0.0, f64::max);
         let uniform = max_change <= LENGTHS_AGREE * longest;
+        let mut headings = Headings {
+            a: Vec::with_capacity(m),
+            b: Vec::with_capacity(m),
+            max_a: 0.0,
+            max_b: 0.0,
+        };
         let edges = (0..m)
             .map(|i| {
                 if i > 0 {
@@ -390,9 +417,11 @@ impl IntrinsicInterpolation {
                 } else {
                     (dl.abs() / max_change).max(L_TOL).powi(2)
                 };
+                headings.a.push(ha);
+                headings.b.push(hb - ha);
+                headings.max_a = headings.max_a.max(ha.abs());
+                headings.max_b = headings.max_b.max((hb - ha).abs());
                 Edge {
-                    a: ha,
-                    b: hb - ha,
                     l: a.len[i],
                     dl,
                     w2,
@@ -405,6 +434,7 @@ impl IntrinsicInterpolation {
             closed,
             anchor,
             edges,
+            headings,
             centroid_source: centroid(source),
             centroid_target: centroid(target),
             shifts,
@@ -423,9 +453,17 @@ impl IntrinsicInterpolation {
     /// `out` has room for the vertices.
     pub fn formula_frame_into(&self, t: f64, out: &mut Vec<Point>) {
         let sums = self.first_pass(t, out);
-        match self.closing(t, &sums, out) {
-            Some(solution) => self.second_pass(t, &solution, out),
-            None => self.linear_into(t, out),
+        let Some(first) = self.solve(&sums) else {
+            return self.linear_into(t, out);
+        };
+        // Optimistic: the least-change closing flips no edge (the usual case), so the frame is
+        // built at once and the least length checked on the way; where it did flip one, the
+        // headings are computed again and the closing pins the flipped edges.
+        let least = self.second_pass(t, &first, out);
+        if self.closed && least < 0.0 {
+            self.headings.units_into(t, out);
+            let solution = self.pinned(t, first, &sums, out);
+            self.second_pass(t, &solution, out);
         }
     }
 
@@ -434,39 +472,43 @@ impl IntrinsicInterpolation {
     /// solves once more with the flipped edges nearly pinned ([`PINNED`]). `units` holds each
     /// edge's unit heading (the first pass's scratch). No allocation.
     fn closing(&self, t: f64, sums: &Sums, units: &[Point]) -> Option<Solution> {
-        let first = self.solve(t, sums)?;
+        let first = self.solve(sums)?;
         if !self.closed {
             return Some(first);
         }
-        let flips = self
+        let least = self
             .edges
             .iter()
             .zip(units)
-            .any(|(e, u)| self.length(e, t, &first, u.x, u.y) < 0.0);
-        if !flips {
-            return Some(first);
-        }
+            .map(|(e, u)| self.length(e, t, &first, u.x, u.y))
+            .fold(f64::INFINITY, f64::min);
+        Some(if least < 0.0 {
+            self.pinned(t, first, sums, units)
+        } else {
+            first
+        })
+    }
+
+    /// The closing solved once more with the edges that `first` flips nearly pinned, if that
+    /// flips nothing and changes no edge by more than [`PIN_GROWTH`] times `first`'s largest
+    /// change; otherwise `first`. `units` holds each edge's unit heading.
+    fn pinned(&self, t: f64, first: Solution, sums: &Sums, units: &[Point]) -> Solution {
         let pin = Some((first.lambda1, first.lambda2));
-        let n = self.edges.len();
         let mut s = Sums {
             e: 0.0,
             f: 0.0,
             g: 0.0,
-            ew: 0.0,
-            fw: 0.0,
-            gw: 0.0,
             ..*sums
         };
-        for (i, (e, u)) in self.edges.iter().zip(units).enumerate() {
+        for (e, u) in self.edges.iter().zip(units) {
             let w2 = self.weight(e, t, pin, u.x, u.y);
-            let k = (n - 1 - i) as f64;
-            s.add_weight(w2, u.x, u.y, k);
+            s.add_weight(w2, u.x, u.y);
         }
         // Keep the second solve only if it flips nothing and changes no edge by more than
         // PIN_GROWTH times the first's largest change (a system left with few free edges can
         // close with wild changes).
-        let Some(mut second) = self.solve(t, &s) else {
-            return Some(first);
+        let Some(mut second) = self.solve(&s) else {
+            return first;
         };
         second.pin = pin;
         let mut worst_first = 0.0f64;
@@ -475,16 +517,16 @@ impl IntrinsicInterpolation {
             let base = e.l + t * e.dl;
             let l2 = self.length(e, t, &second, u.x, u.y);
             if l2 < 0.0 {
-                return Some(first);
+                return first;
             }
             worst_first = worst_first.max((self.length(e, t, &first, u.x, u.y) - base).abs());
             worst_second = worst_second.max((l2 - base).abs());
         }
-        Some(if worst_second <= PIN_GROWTH * worst_first {
+        if worst_second <= PIN_GROWTH * worst_first {
             second
         } else {
             first
-        })
+        }
     }
 
     /// How many edges the least-change closing alone would flip (give a negative length) at
@@ -501,7 +543,7 @@ impl IntrinsicInterpolation {
                 .filter(|(e, u)| self.length(e, t, s, u.x, u.y) < 0.0)
                 .count()
         };
-        let before = self.solve(t, &sums).map_or(0, |s| count(&s));
+        let before = self.solve(&sums).map_or(0, |s| count(&s));
         let after = self.closing(t, &sums, &scratch).map_or(0, |s| count(&s));
         (before, after)
     }
@@ -525,13 +567,13 @@ impl IntrinsicInterpolation {
         let mut scratch = Vec::new();
         let sums = self.first_pass(t, &mut scratch);
         let s = self.closing(t, &sums, &scratch)?;
+        let h = &self.headings;
         Some(
             self.edges
                 .iter()
-                .map(|e| {
-                    let (sin, cos) = sincos::sin_cos(e.a + t * e.b);
-                    (e.a + t * e.b, self.length(e, t, &s, cos, sin))
-                })
+                .zip(h.a.iter().zip(&h.b))
+                .zip(&scratch)
+                .map(|((e, (&a, &b)), u)| (a + t * b, self.length(e, t, &s, u.x, u.y)))
                 .collect(),
         )
     }
@@ -545,30 +587,22 @@ impl IntrinsicInterpolation {
     }
 
     /// Pass 1: writes the unit vector of every heading into `out` (scratch) and gathers the
-    /// sums.
+    /// closing sums (none for an open polygon).
     fn first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
-        let n = self.source.len();
-        out.clear();
-        out.reserve(n);
+        self.headings.units_into(t, out);
         let mut s = Sums::default();
-        for (i, e) in self.edges.iter().enumerate() {
-            let (sin, cos) = sincos::sin_cos(e.a + t * e.b);
-            out.push(Point::new(cos, sin));
-            let l = e.l + t * e.dl;
-            let k = (n - 1 - i) as f64;
-            let (lc, ls) = (l * cos, l * sin);
-            s.lc += lc;
-            s.ls += ls;
-            s.lcw += k * lc;
-            s.lsw += k * ls;
-            if self.closed {
-                s.add_weight(e.w2, cos, sin, k);
+        if self.closed {
+            for (e, u) in self.edges.iter().zip(out.iter()) {
+                let l = e.l + t * e.dl;
+                s.lc += l * u.x;
+                s.ls += l * u.y;
+                s.add_weight(e.w2, u.x, u.y);
             }
         }
         s
     }
 
-    /// The closing multipliers and the origin (vertex 0) of the frame, or `None` when the
+    /// The closing multipliers of the frame (zero for an open polygon), or `None` when the
     /// closing system is singular.
     ///
     /// Closing (Sederberg et al. 1993): minimise `Σ S_i² / W_i²` subject to
@@ -580,11 +614,7 @@ impl IntrinsicInterpolation {
     /// `V = 2 Σ L sin`; Cramer: `λ1 = (U G - V F) / (E G - F²)`, `λ2 = (E V - F U) / (E G - F²)`.
     /// Check: `λ1 E + λ2 F = (U G E - V F E + E V F - F² U) / det = U`, and likewise for `V`,
     /// so the tweaked edges sum to zero (the tests check it on every frame).
-    ///
-    /// Placement: vertex `j` is `origin + Σ_{i<j} e_i`, so the vertex centroid is
-    /// `origin + Σ_i k_i e_i / N` with `k_i = N - 1 - i`, and
-    /// `Σ k_i S_i cos α_i = -½ (λ1 E_w + λ2 F_w)`, `Σ k_i S_i sin α_i = -½ (λ1 F_w + λ2 G_w)`.
-    fn solve(&self, t: f64, s: &Sums) -> Option<Solution> {
+    fn solve(&self, s: &Sums) -> Option<Solution> {
         let (mut lambda1, mut lambda2) = (0.0, 0.0);
         if self.closed {
             let det = s.e * s.g - s.f * s.f;
@@ -600,37 +630,80 @@ impl IntrinsicInterpolation {
                 return None;
             }
         }
-        let origin = match self.anchor {
-            Anchor::FirstVertex => self.source[0].lerp(self.target[0], t),
-            Anchor::Centroid => {
-                let n = self.source.len() as f64;
-                let mx = s.lcw - 0.5 * (lambda1 * s.ew + lambda2 * s.fw);
-                let my = s.lsw - 0.5 * (lambda1 * s.fw + lambda2 * s.gw);
-                self.centroid_source.lerp(self.centroid_target, t) - Vec2::new(mx, my) / n
-            }
-        };
         Some(Solution {
             lambda1,
             lambda2,
-            origin,
             pin: None,
         })
     }
 
     /// Pass 2: replaces each unit vector in `out` by its edge's start vertex (and, open, adds
-    /// the last vertex).
-    fn second_pass(&self, t: f64, s: &Solution, out: &mut Vec<Point>) {
-        let mut cur = s.origin;
-        for (slot, e) in out.iter_mut().zip(&self.edges) {
-            let (cos, sin) = (slot.x, slot.y);
-            *slot = cur;
-            let l = self.length(e, t, s, cos, sin);
-            cur.x += l * cos;
-            cur.y += l * sin;
+    /// the last vertex), then places the frame: vertex `j` is `origin + Σ_{i<j} e_i`, with
+    /// `origin` the blend of the first vertices ([`Anchor::FirstVertex`]) or the one that puts
+    /// the vertex centroid at the blend of the two centroids ([`Anchor::Centroid`]). Returns
+    /// the least edge length (negative where the closing flipped an edge).
+    ///
+    /// The running sums `Σ_{i<j} e_i` are a chain of dependent additions: the edges are cut
+    /// into [`CHAINS`] runs summed side by side, each run then shifted by the runs before it.
+    fn second_pass(&self, t: f64, s: &Solution, out: &mut Vec<Point>) -> f64 {
+        let m = out.len().min(self.edges.len());
+        let q = m / CHAINS;
+        // Run `c` is `[c q, (c + 1) q)`; the last also takes the remainder.
+        let mut pos = [Vec2::ZERO; CHAINS];
+        let mut sum = [Vec2::ZERO; CHAINS];
+        let mut least = f64::INFINITY;
+        let mut step = |i: usize, c: usize, out: &mut [Point]| {
+            let u = out[i];
+            let e = &self.edges[i];
+            let l = match s.pin {
+                None => e.l + t * e.dl - 0.5 * e.w2 * (s.lambda1 * u.x + s.lambda2 * u.y),
+                Some(_) => self.length(e, t, s, u.x, u.y),
+            };
+            // Not `f64::min`: a NaN length (overflow) need not be carried.
+            least = if l < least { l } else { least };
+            out[i] = pos[c].to_point();
+            sum[c] += pos[c];
+            pos[c] += Vec2::new(l * u.x, l * u.y);
+        };
+        for j in 0..q {
+            for c in 0..CHAINS {
+                step(c * q + j, c, out);
+            }
+        }
+        for i in CHAINS * q..m {
+            step(i, CHAINS - 1, out);
+        }
+        let mut shift = [Vec2::ZERO; CHAINS];
+        for c in 1..CHAINS {
+            shift[c] = shift[c - 1] + pos[c - 1];
+        }
+        let mut total = Vec2::ZERO;
+        for c in 0..CHAINS {
+            let count = if c + 1 == CHAINS { m - c * q } else { q };
+            total += sum[c] + shift[c] * count as f64;
         }
         if !self.closed {
-            out.push(cur);
+            let last = shift[CHAINS - 1] + pos[CHAINS - 1];
+            out.push(last.to_point());
+            total += last;
         }
+        let origin = match self.anchor {
+            Anchor::FirstVertex => self.source[0].lerp(self.target[0], t).to_vec2(),
+            Anchor::Centroid => {
+                self.centroid_source.lerp(self.centroid_target, t).to_vec2()
+                    - total / out.len() as f64
+            }
+        };
+        for (c, run) in out[..m].chunks_mut(q.max(1)).enumerate() {
+            let d = origin + shift[c.min(CHAINS - 1)];
+            for p in run {
+                *p += d;
+            }
+        }
+        if let Some(last) = out.get_mut(m) {
+            *last += origin;
+        }
+        least
     }
 
     fn linear_into(&self, t: f64, out: &mut Vec<Point>) {

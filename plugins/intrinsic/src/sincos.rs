@@ -49,9 +49,10 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// Fast path; only valid for `|x| < REDUCTION_BOUND`.
+/// The fast path, without a branch; only valid for `|x| < REDUCTION_BOUND` (there it is
+/// [`sin_cos`] itself).
 #[inline(always)]
-fn reduced(x: f64) -> (f64, f64) {
+pub(crate) fn reduced(x: f64) -> (f64, f64) {
     let t = x * core::f64::consts::FRAC_2_PI + TOINT;
     let k = t - TOINT;
     let q = t.to_bits(); // low bits = k mod 2^m (two's complement)

@@ -745,6 +745,9 @@ fn flipped_edges_are_pinned() {
                     sum.to_vec2().hypot() <= 1e-9 * size,
                     "t = {t}: open by {sum:?}"
                 );
+                // The frame itself (built optimistically, then again with the pins) has the
+                // pinned closing's edges.
+                assert!(assert_closes(&i, t, size, "flipping"));
             }
         }
     }
