@@ -104,3 +104,15 @@ fn frame_linear(b: Bencher, n: usize) {
             black_box(&out);
         });
 }
+
+/// The paper's Figure 8 on synthetic outlines: a full correspondence of two 300-vertex
+/// contours with the default pipeline, against the number of samples (the paper's claim: the
+/// cost stays nearly flat, the work being in the features).
+#[divan::bench(args = [512, 2048, 8192], sample_count = 20)]
+fn correspondence_by_samples(b: Bencher, samples: usize) {
+    let a = Contour::polygon(&wavy_polygon(300, 4)).unwrap();
+    let t = Contour::polygon(&spiky_polygon(300, 9)).unwrap();
+    let mut p = shapemorph::default_pipeline();
+    p.sampling.samples = samples;
+    b.bench(|| p.morph(black_box(&a), black_box(&t)).unwrap());
+}

@@ -1,5 +1,7 @@
 //! Dense semi-uniform sampling by arc length (paper §2).
 
+use std::sync::Arc;
+
 use kurbo::{ParamCurve, PathSeg, Point, Rect};
 use serde::{Deserialize, Serialize};
 
@@ -9,6 +11,7 @@ use crate::contour::{
 };
 use crate::error::SpecError;
 use crate::moments::PolylineMoments;
+use crate::smoothing::{GridCache, SmoothedGrid};
 
 /// Sampling parameters (the `[sampling]` section of a spec).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -121,6 +124,7 @@ pub struct SampledContour {
     reversed: bool,
     frame: NormalFrame,
     moments: PolylineMoments,
+    grids: GridCache,
 }
 
 impl SampledContour {
@@ -260,7 +264,32 @@ impl SampledContour {
             reversed: contour.is_reversed(),
             frame,
             moments,
+            grids: GridCache::default(),
         })
+    }
+
+    /// The contour's samples smoothed by a Gaussian of deviation `sigma` (a fraction of the
+    /// perimeter) on a uniform grid of arc length ([`SmoothedGrid`]), or `None` where the
+    /// grid would not be coarser than four points a sample (or `sigma` is not positive). Built
+    /// once per `sigma` and kept: the stages that smooth at the same scale share it.
+    ///
+    /// ```
+    /// use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+    /// use std::sync::Arc;
+    ///
+    /// let c = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    /// let s = SampledContour::new(&c, &SamplingParams { samples: 2048 }).unwrap();
+    /// let grid = s.smoothed_grid(0.008).unwrap();
+    /// assert_eq!(grid.points().len(), 1000); // a step of sigma / 8 around the perimeter
+    /// assert!(Arc::ptr_eq(&grid, &s.smoothed_grid(0.008).unwrap()));
+    /// ```
+    #[must_use]
+    pub fn smoothed_grid(&self, sigma: f64) -> Option<Arc<SmoothedGrid>> {
+        if sigma.is_nan() || sigma <= 0.0 {
+            return None;
+        }
+        self.grids
+            .get_or_build(sigma, || SmoothedGrid::new(self, sigma))
     }
 
     /// The samples in processing order.

@@ -2,6 +2,8 @@
 //! smoothed copy so that sample-scale noise does not make corners; the descriptors may be
 //! measured on one so that noise does not add to their normal variance).
 
+use std::sync::{Arc, Mutex, PoisonError};
+
 use kurbo::{Point, Vec2};
 
 use crate::sampling::SampledContour;
@@ -41,12 +43,12 @@ pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
 /// assert_eq!(grid.points().len(), 1000); // a step of sigma / 8 around the perimeter
 /// ```
 #[must_use]
-pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<SmoothedGrid>) {
+pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<Arc<SmoothedGrid>>) {
     let pts = c.points();
     if sigma <= 0.0 || pts.len() < 3 {
         return (pts.to_vec(), None);
     }
-    let grid = SmoothedGrid::new(c, sigma);
+    let grid = c.smoothed_grid(sigma);
     let out = (0..pts.len())
         .map(|i| match &grid {
             Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
@@ -80,6 +82,110 @@ pub struct SmoothedGrid {
     /// reach past the end: those points are smoothed exactly, with a shrunk kernel.
     margin: f64,
     total: f64,
+}
+
+/// The smoothed grids already built for one sampled contour, by `sigma`: a detector and a
+/// descriptor that smooth at the same scale (the default pipeline's do) share one. At most
+/// [`GridCache::KEEP`] are kept (the latest). Equality ignores it; a clone shares the grids.
+#[derive(Default)]
+pub(crate) struct GridCache(Mutex<Vec<(u64, Option<Arc<SmoothedGrid>>)>>);
+
+impl GridCache {
+    const KEEP: usize = 4;
+
+    /// The grid for `sigma`, built by `build` unless it is kept already.
+    pub(crate) fn get_or_build(
+        &self,
+        sigma: f64,
+        build: impl FnOnce() -> Option<SmoothedGrid>,
+    ) -> Option<Arc<SmoothedGrid>> {
+        let key = sigma.to_bits();
+        let find = |v: &Vec<(u64, Option<Arc<SmoothedGrid>>)>| {
+            v.iter().find(|(k, _)| *k == key).map(|(_, g)| g.clone())
+        };
+        if let Some(g) = find(&self.0.lock().unwrap_or_else(PoisonError::into_inner)) {
+            return g;
+        }
+        // Built without the lock held; a grid built meanwhile by another thread is the same.
+        let grid = build().map(Arc::new);
+        let mut kept = self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(g) = find(&kept) {
+            return g;
+        }
+        if kept.len() >= Self::KEEP {
+            kept.remove(0);
+        }
+        kept.push((key, grid.clone()));
+        grid
+    }
+}
+
+impl Clone for GridCache {
+    fn clone(&self) -> Self {
+        GridCache(Mutex::new(
+            self.0
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .clone(),
+        ))
+    }
+}
+
+impl PartialEq for GridCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for GridCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kept = self.0.lock().unwrap_or_else(PoisonError::into_inner).len();
+        write!(f, "GridCache({kept} kept)")
+    }
+}
+
+/// The discrete convolution of the cell means with the symmetric kernel `weights` (`w_0`, then
+/// `w_q` for offsets `±q`), normalised by the weights that fall on the grid (all of them on a
+/// closed grid, which wraps; fewer near the ends of an open one). The grid is padded by the
+/// kernel's reach on each side so that the inner loop does no index arithmetic; each sum is
+/// taken in the order `w_0`, then `-q` and `+q` for `q = 1, 2, …`.
+fn convolve(raw: &[Point], weights: &[f64], closed: bool) -> Vec<Point> {
+    let count = raw.len();
+    let reach = weights.len() - 1;
+    // `padded[k + reach]` is cell `k` (wrapped on a closed grid, absent past an open end).
+    let padded: Vec<Option<Vec2>> = (0..count + 2 * reach)
+        .map(|k| {
+            let k = k as isize - reach as isize;
+            let idx = if closed {
+                Some(k.rem_euclid(count as isize) as usize)
+            } else {
+                usize::try_from(k).ok().filter(|&x| x < count)
+            };
+            idx.map(|x| raw[x].to_vec2())
+        })
+        .collect();
+    let full = weights[1..].iter().fold(weights[0], |acc, &w| acc + w + w);
+    (0..count)
+        .map(|j| {
+            let c = j + reach;
+            let mut acc = padded[c].unwrap_or(Vec2::ZERO) * weights[0];
+            if closed || (j >= reach && j + reach < count) {
+                for (q, &w) in weights.iter().enumerate().skip(1) {
+                    acc += padded[c - q].unwrap_or(Vec2::ZERO) * w;
+                    acc += padded[c + q].unwrap_or(Vec2::ZERO) * w;
+                }
+                return (acc / full).to_point();
+            }
+            let mut wsum = weights[0];
+            for (q, &w) in weights.iter().enumerate().skip(1) {
+                for v in [padded[c - q], padded[c + q]].into_iter().flatten() {
+                    acc += v * w;
+                    wsum += w;
+                }
+            }
+            (acc / wsum).to_point()
+        })
+        .collect()
 }
 
 /// The mean of the polyline of `c` over each grid cell `[(j - ½) h, (j + ½) h]` (wrapping on
@@ -118,7 +224,9 @@ fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point
         let mut u = lo;
         while u < hi {
             // Cell `j` spans [(j - ½) h, (j + ½) h].
-            let mut j = ((u / h + 0.5).floor().max(0.0) as usize).min(count - 1);
+            // `as usize` is the floor here (a negative or NaN value saturates to 0), without
+            // a libm call.
+            let mut j = ((u / h + 0.5) as usize).min(count - 1);
             if j + 1 < count && (j as f64 + 0.5) * h <= u {
                 // Rounding put `u` on its cell's upper boundary: it starts the next cell.
                 j += 1;
@@ -150,7 +258,7 @@ fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point
 impl SmoothedGrid {
     /// The grid for `c` at `sigma`, or `None` where the exact integral is as cheap (a
     /// kernel spanning only a few samples, or too few samples for the grid to pay).
-    fn new(c: &SampledContour, sigma: f64) -> Option<SmoothedGrid> {
+    pub(crate) fn new(c: &SampledContour, sigma: f64) -> Option<SmoothedGrid> {
         let smp = c.samples();
         let pts = c.points();
         let n = pts.len();
@@ -177,25 +285,7 @@ impl SmoothedGrid {
                 (-0.5 * u * u).exp()
             })
             .collect();
-        let smoothed: Vec<Point> = (0..count)
-            .map(|j| {
-                let (mut acc, mut wsum) = (raw[j].to_vec2() * weights[0], weights[0]);
-                for (q, &w) in weights.iter().enumerate().skip(1) {
-                    for jj in [j as isize - q as isize, (j + q) as isize] {
-                        let idx = if closed {
-                            Some(jj.rem_euclid(count as isize) as usize)
-                        } else {
-                            usize::try_from(jj).ok().filter(|&x| x < count)
-                        };
-                        if let Some(x) = idx {
-                            acc += raw[x].to_vec2() * w;
-                            wsum += w;
-                        }
-                    }
-                }
-                (acc / wsum).to_point()
-            })
-            .collect();
+        let smoothed = convolve(&raw, &weights, closed);
         Some(SmoothedGrid {
             pts: smoothed,
             h,
@@ -243,8 +333,13 @@ impl SmoothedGrid {
     fn at(&self, s: f64) -> Point {
         let m = self.pts.len();
         let x = (s / self.h).max(0.0);
-        let j = (x.floor() as usize).min(m - 1);
+        // `as usize` is the floor of a non-negative value, without a libm call.
+        let j = (x as usize).min(m - 1);
         let f = (x - j as f64).clamp(0.0, 1.0);
+        if j >= 1 && j + 2 < m {
+            let [p0, p1, p2, p3] = [j - 1, j, j + 1, j + 2].map(|k| self.pts[k].to_vec2());
+            return catmull_rom(p0, p1, p2, p3, f);
+        }
         let idx = |d: isize| -> usize {
             let k = j as isize + d;
             if self.closed {
@@ -254,13 +349,19 @@ impl SmoothedGrid {
             }
         };
         let [p0, p1, p2, p3] = [-1, 0, 1, 2].map(|d| self.pts[idx(d)].to_vec2());
-        let (f2, f3) = (f * f, f * f * f);
-        let v = p1 * (1.5 * f3 - 2.5 * f2 + 1.0)
-            + p2 * (-1.5 * f3 + 2.0 * f2 + 0.5 * f)
-            + p0 * (-0.5 * f3 + f2 - 0.5 * f)
-            + p3 * (0.5 * f3 - 0.5 * f2);
-        v.to_point()
+        catmull_rom(p0, p1, p2, p3, f)
     }
+}
+
+/// The Catmull-Rom cubic through `p1` (at `f = 0`) and `p2` (at `f = 1`).
+#[inline]
+fn catmull_rom(p0: Vec2, p1: Vec2, p2: Vec2, p3: Vec2, f: f64) -> Point {
+    let (f2, f3) = (f * f, f * f * f);
+    let v = p1 * (1.5 * f3 - 2.5 * f2 + 1.0)
+        + p2 * (-1.5 * f3 + 2.0 * f2 + 0.5 * f)
+        + p0 * (-0.5 * f3 + f2 - 0.5 * f)
+        + p3 * (0.5 * f3 - 0.5 * f2);
+    v.to_point()
 }
 
 /// The same smoothed curve as [`smooth_points`], evaluated at every sample and, between two
@@ -275,7 +376,7 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
         return (pts.to_vec(), (0..n).collect());
     }
     let closed = c.is_closed();
-    let grid = SmoothedGrid::new(c, sigma);
+    let grid = c.smoothed_grid(sigma);
     let point = |i: usize, x: f64| {
         let s = c.samples()[i].s + x;
         let s = if closed && s >= 1.0 { s - 1.0 } else { s };

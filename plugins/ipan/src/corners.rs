@@ -78,7 +78,8 @@ pub(crate) fn sharpness(
             .iter()
             .map(|smp| {
                 let x = smp.s / h;
-                let j = (x.floor().max(0.0) as usize).min(m - 1);
+                // `as usize` is the floor here (negative saturates to 0), without libm.
+                let j = (x as usize).min(m - 1);
                 let f = (x - j as f64).clamp(0.0, 1.0);
                 match (at_grid[j], at_grid[(j + 1) % m]) {
                     (Some(a), Some(b)) => Some(a + (b - a) * f),

@@ -40,6 +40,8 @@ mod corners;
 mod smooth;
 mod virtuals;
 
+use std::sync::Arc;
+
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
@@ -109,12 +111,12 @@ impl Ipan {
     pub fn corners(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error> {
         self.validate()?;
         let (smoothed, grid, unit) = self.smoothed(contour);
-        Ok(self.corner_pass(contour, &smoothed, grid.as_ref(), unit))
+        Ok(self.corner_pass(contour, &smoothed, grid.as_deref(), unit))
     }
 
     /// The smoothed copy of the samples, the grid it was read from (if any), and its length
     /// over the raw polyline's: the unit Euclidean parameters are measured in.
-    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, Option<SmoothedGrid>, f64) {
+    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, Option<Arc<SmoothedGrid>>, f64) {
         let (smoothed, grid) = shapemorph_core::smooth_with_grid(c, self.smoothing);
         let unit = if self.smoothed_unit {
             smooth::length_ratio(c, &smoothed)
@@ -203,7 +205,7 @@ impl FeatureDetector for Ipan {
             });
         }
         let (smoothed, grid, unit) = self.smoothed(contour);
-        let mut features = self.corner_pass(contour, &smoothed, grid.as_ref(), unit);
+        let mut features = self.corner_pass(contour, &smoothed, grid.as_deref(), unit);
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
