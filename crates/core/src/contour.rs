@@ -393,10 +393,15 @@ impl Contour {
             Ok(i) => i,
             Err(i) => i.saturating_sub(1),
         };
-        let i = i.min(n - 1);
+        (i.min(n - 1), self.locate_in(i.min(n - 1), arc))
+    }
+
+    /// The parameter `t` of arc length `arc` (within `[0, perimeter]`) on segment `i`, the
+    /// last whose start is at or before it ([`Contour::locate`] without the search).
+    pub(crate) fn locate_in(&self, i: usize, arc: f64) -> f64 {
         let local = arc - self.seg_start[i];
         let len = self.seg_start[i + 1] - self.seg_start[i];
-        let t = match self.segs[i] {
+        match self.segs[i] {
             PathSeg::Line(_) => (local / len).clamp(0.0, 1.0),
             seg => {
                 if local <= 0.0 {
@@ -413,8 +418,7 @@ impl Contour {
                     }
                 }
             }
-        };
-        (i, t)
+        }
     }
 
     /// The point at processing-order arc-length fraction `u` (wrapped for closed contours).

@@ -192,6 +192,10 @@ impl SampledContour {
         };
         let mut all: Vec<(f64, usize, f64, SampleKind)> = inserted.clone();
         let mut next_ins = 0usize;
+        // The uniform arcs ascend: the segment holding each is found by walking on from the
+        // previous one's (the last segment whose start is at or before it, as
+        // `Contour::locate` finds by search).
+        let (seg_count, mut seg) = (segs.len(), 0usize);
         for k in 0..uniform_count {
             let a = (phase + k as f64 * spacing).min(total);
             // Distance to the nearest inserted point (cyclic on closed contours).
@@ -212,8 +216,12 @@ impl SampledContour {
             if near < 0.5 * spacing {
                 continue;
             }
-            let (i, t) = contour.locate(a);
-            all.push((a, i, t, SampleKind::Uniform));
+            let a_in = a.clamp(0.0, total);
+            while seg + 1 < seg_count && contour.segment_start(seg + 1) <= a_in {
+                seg += 1;
+            }
+            let t = contour.locate_in(seg, a_in);
+            all.push((a, seg, t, SampleKind::Uniform));
         }
         all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.3.cmp(&b.3).reverse()));
         let raw: Vec<(Point, f64, SampleKind)> = all
@@ -288,8 +296,12 @@ impl SampledContour {
         if sigma.is_nan() || sigma <= 0.0 {
             return None;
         }
-        self.grids
-            .get_or_build(sigma, || SmoothedGrid::new(self, sigma))
+        self.grids.grid(sigma, || SmoothedGrid::new(self, sigma))
+    }
+
+    /// What is kept of this contour's smoothings.
+    pub(crate) fn grid_cache(&self) -> &GridCache {
+        &self.grids
     }
 
     /// The samples in processing order.

@@ -49,13 +49,25 @@ pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<A
         return (pts.to_vec(), None);
     }
     let grid = c.smoothed_grid(sigma);
-    let out = (0..pts.len())
-        .map(|i| match &grid {
-            Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
-            _ => smooth_at(c, sigma, i, 0.0),
-        })
-        .collect();
-    (out, grid)
+    let out = smoothed_samples(c, sigma, grid.as_deref());
+    (out.to_vec(), grid)
+}
+
+/// The smoothed position of every sample (kept with the contour, so computed once per
+/// `sigma`).
+fn smoothed_samples(
+    c: &SampledContour,
+    sigma: f64,
+    grid: Option<&SmoothedGrid>,
+) -> Arc<Vec<Point>> {
+    c.grid_cache().samples(sigma, || {
+        (0..c.len())
+            .map(|i| match grid {
+                Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
+                _ => smooth_at(c, sigma, i, 0.0),
+            })
+            .collect()
+    })
 }
 
 /// The grid step, in standard deviations.
@@ -84,39 +96,88 @@ pub struct SmoothedGrid {
     total: f64,
 }
 
-/// The smoothed grids already built for one sampled contour, by `sigma`: a detector and a
-/// descriptor that smooth at the same scale (the default pipeline's do) share one. At most
-/// [`GridCache::KEEP`] are kept (the latest). Equality ignores it; a clone shares the grids.
+/// The smoothings already computed for one sampled contour, by `sigma`: the grid and the
+/// smoothed samples, so that a detector and a descriptor that smooth at the same scale (the
+/// default pipeline's do) share them. At most [`GridCache::KEEP`] scales are kept (the
+/// latest). Equality ignores it; a clone shares what it holds.
 #[derive(Default)]
-pub(crate) struct GridCache(Mutex<Vec<(u64, Option<Arc<SmoothedGrid>>)>>);
+pub(crate) struct GridCache(Mutex<Vec<Kept>>);
+
+/// What [`GridCache`] keeps for one `sigma` (by its bits).
+#[derive(Clone)]
+struct Kept {
+    key: u64,
+    grid: Option<Option<Arc<SmoothedGrid>>>,
+    samples: Option<Arc<Vec<Point>>>,
+}
 
 impl GridCache {
     const KEEP: usize = 4;
 
+    /// Reads (`get`) or, where it returns `None`, computes and stores (`put`) what is kept
+    /// for `sigma`. The computing runs without the lock held; a value computed meanwhile by
+    /// another thread is the same.
+    fn with<T: Clone>(
+        &self,
+        sigma: f64,
+        get: impl Fn(&Kept) -> Option<T>,
+        compute: impl FnOnce() -> T,
+        put: impl FnOnce(&mut Kept, T),
+    ) -> T {
+        let key = sigma.to_bits();
+        let lock = || self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(v) = lock().iter().find(|k| k.key == key).and_then(&get) {
+            return v;
+        }
+        let value = compute();
+        let mut kept = lock();
+        let at = match kept.iter().position(|k| k.key == key) {
+            Some(at) => at,
+            None => {
+                if kept.len() >= Self::KEEP {
+                    kept.remove(0);
+                }
+                kept.push(Kept {
+                    key,
+                    grid: None,
+                    samples: None,
+                });
+                kept.len() - 1
+            }
+        };
+        if let Some(v) = get(&kept[at]) {
+            return v;
+        }
+        put(&mut kept[at], value.clone());
+        value
+    }
+
     /// The grid for `sigma`, built by `build` unless it is kept already.
-    pub(crate) fn get_or_build(
+    pub(crate) fn grid(
         &self,
         sigma: f64,
         build: impl FnOnce() -> Option<SmoothedGrid>,
     ) -> Option<Arc<SmoothedGrid>> {
-        let key = sigma.to_bits();
-        let find = |v: &Vec<(u64, Option<Arc<SmoothedGrid>>)>| {
-            v.iter().find(|(k, _)| *k == key).map(|(_, g)| g.clone())
-        };
-        if let Some(g) = find(&self.0.lock().unwrap_or_else(PoisonError::into_inner)) {
-            return g;
-        }
-        // Built without the lock held; a grid built meanwhile by another thread is the same.
-        let grid = build().map(Arc::new);
-        let mut kept = self.0.lock().unwrap_or_else(PoisonError::into_inner);
-        if let Some(g) = find(&kept) {
-            return g;
-        }
-        if kept.len() >= Self::KEEP {
-            kept.remove(0);
-        }
-        kept.push((key, grid.clone()));
-        grid
+        self.with(
+            sigma,
+            |k| k.grid.clone(),
+            || build().map(Arc::new),
+            |k, g| k.grid = Some(g),
+        )
+    }
+
+    /// The smoothed samples for `sigma`, computed by `build` unless they are kept already.
+    pub(crate) fn samples(
+        &self,
+        sigma: f64,
+        build: impl FnOnce() -> Vec<Point>,
+    ) -> Arc<Vec<Point>> {
+        self.with(
+            sigma,
+            |k| k.samples.clone(),
+            || Arc::new(build()),
+            |k, v| k.samples = Some(v),
+        )
     }
 }
 
@@ -197,13 +258,19 @@ fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point
     let pts = c.points();
     let n = pts.len();
     let closed = c.is_closed();
-    // The polyline's vertices by arc length; a closed one unrolled over three periods, so
-    // that every cell's span (from -h/2 to 1 - h/2) lies on it.
+    // The polyline's vertices by arc length; a closed one unrolled so that every cell's span
+    // (from -h/2 to 1 - h/2) lies on it: the vertices of the period before from the last
+    // one at or before 1 - h/2, the period itself, and the next period's first vertex (the
+    // segments outside the span add nothing).
     let verts: Vec<(f64, Point)> = if closed {
-        [-1.0, 0.0, 1.0]
-            .into_iter()
-            .flat_map(|shift| (0..n).map(move |k| (smp[k].s + shift, pts[k])))
-            .collect()
+        let from = smp
+            .partition_point(|x| x.s <= 1.0 - 0.5 * h)
+            .saturating_sub(1);
+        let mut v = Vec::with_capacity(2 * n + 1 - from);
+        v.extend((from..n).map(|k| (smp[k].s - 1.0, pts[k])));
+        v.extend((0..n).map(|k| (smp[k].s, pts[k])));
+        v.push((smp[0].s + 1.0, pts[0]));
+        v
     } else {
         (0..n).map(|k| (smp[k].s, pts[k])).collect()
     };
@@ -377,6 +444,7 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
     }
     let closed = c.is_closed();
     let grid = c.smoothed_grid(sigma);
+    let at_samples = smoothed_samples(c, sigma, grid.as_deref());
     let point = |i: usize, x: f64| {
         let s = c.samples()[i].s + x;
         let s = if closed && s >= 1.0 { s - 1.0 } else { s };
@@ -389,7 +457,8 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
     let mut at = Vec::with_capacity(n);
     for i in 0..n {
         at.push(out.len());
-        out.push(point(i, 0.0));
+        // `point(i, 0.0)`, computed once with the contour.
+        out.push(at_samples[i]);
         if let Some(k) = next_sample(i, n, closed, true).filter(|_| closed || i + 1 < n) {
             let len = c.forward_distance(i, k);
             let parts = (len / (DENSE * sigma)).ceil();

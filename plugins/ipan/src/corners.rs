@@ -54,8 +54,9 @@ pub(crate) fn sharpness(
     let n = q.len();
     let closed = c.is_closed();
     let grid = grid.filter(|g| g.is_closed() && closed && g.points().len() < n);
-    let mut minus: Vec<f64> = Vec::new();
-    let mut plus: Vec<f64> = Vec::new();
+    let mut minus: Vec<Vec2> = Vec::new();
+    let mut plus: Vec<Vec2> = Vec::new();
+    let mut angles: Vec<f64> = Vec::new();
     if let Some(g) = grid {
         // Triangles on the grid (apexes and sides), read at each sample by linear
         // interpolation between the grid points around it.
@@ -69,7 +70,7 @@ pub(crate) fn sharpness(
                 if plus.is_empty() || minus.is_empty() {
                     return None;
                 }
-                let alpha = min_angle(&mut plus, &minus);
+                let alpha = min_angle(&plus, &minus, &mut angles);
                 (alpha <= p.alpha_max).then_some(PI - alpha)
             })
             .collect();
@@ -104,20 +105,20 @@ pub(crate) fn sharpness(
             if minus.is_empty() {
                 return None;
             }
-            let alpha = min_angle(&mut plus, &minus);
+            let alpha = min_angle(&plus, &minus, &mut angles);
             (alpha <= p.alpha_max).then_some(PI - alpha)
         })
         .collect()
 }
 
-/// Directions (angles in `(-π, π]`) from `q[i]` to the admissible samples on one side.
+/// Unit directions from `q[i]` to the admissible samples on one side.
 fn side(
     c: &SampledContour,
     q: &[Point],
     i: usize,
     forward: bool,
     p: &IpanParams,
-    out: &mut Vec<f64>,
+    out: &mut Vec<Vec2>,
 ) {
     out.clear();
     let n = q.len();
@@ -147,35 +148,36 @@ fn side(
 }
 
 /// One side point `at` of the triangle at `apex` (`prev` the point before it on that side):
-/// its direction when it is admissible (between `d_min` and `d_max` away); past `d_max`, the
+/// its unit direction when it is admissible (between `d_min` and `d_max` away); past `d_max`, the
 /// direction where the curve leaves the disc of radius `d_max` (so the widest triangle side
 /// does not depend on how densely the contour is sampled), and `false`: the side ends.
-fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec<f64>) -> bool {
+fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec<Vec2>) -> bool {
     let v: Vec2 = at - apex;
     let d = v.hypot();
     if d > p.d_max {
         if let Some(w) = leave_disc(prev - apex, v, p.d_max) {
-            if w.hypot() >= p.d_min {
-                out.push(w.y.atan2(w.x));
+            let dw = w.hypot();
+            if dw >= p.d_min {
+                out.push(w / dw);
             }
         }
         return false;
     }
     if d >= p.d_min {
-        out.push(v.y.atan2(v.x));
+        out.push(v / d);
     }
     true
 }
 
-/// [`side`] on the grid of a closed contour's smoothed curve: the directions from `apex` (at
-/// arc length `si`) to the grid points on one side.
+/// [`side`] on the grid of a closed contour's smoothed curve: the unit directions from `apex`
+/// (at arc length `si`) to the grid points on one side.
 fn grid_side(
     g: &SmoothedGrid,
     apex: Point,
     si: f64,
     forward: bool,
     p: &IpanParams,
-    out: &mut Vec<f64>,
+    out: &mut Vec<Vec2>,
 ) {
     out.clear();
     let pts = g.points();
@@ -237,25 +239,41 @@ fn angle_between(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The smallest angle between a direction of `a` and one of `b` (both non-empty). Sorts `a`.
-fn min_angle(a: &mut [f64], b: &[f64]) -> f64 {
-    let mut best = PI;
-    if a.len() * b.len() <= 64 {
-        for &x in a.iter() {
+/// Up to this many pairs of directions, [`min_angle`] compares every pair.
+const BRUTE_PAIRS: usize = 256;
+
+/// The smallest angle between a unit direction of `a` and one of `b` (both non-empty).
+///
+/// Few pairs: the pair of largest dot product (smallest angle), whose angle is then taken
+/// once, as `atan2(|a × b|, a · b)`. Many: the directions' angles, `a`'s sorted into
+/// `angles` (scratch), each of `b`'s against its cyclic neighbours there.
+fn min_angle(a: &[Vec2], b: &[Vec2], angles: &mut Vec<f64>) -> f64 {
+    if a.len() * b.len() <= BRUTE_PAIRS {
+        let (mut best, mut pair) = (f64::NEG_INFINITY, (a[0], b[0]));
+        for &x in a {
             for &y in b {
-                best = best.min(angle_between(x, y));
+                let d = x.dot(y);
+                if d > best {
+                    best = d;
+                    pair = (x, y);
+                }
             }
         }
-        return best;
+        let (x, y) = pair;
+        return x.cross(y).abs().atan2(x.dot(y));
     }
     // The nearest direction of `a` to `y` on the circle is a cyclic neighbour of `y`'s
     // insertion point in the sorted angles.
-    a.sort_by(f64::total_cmp);
-    let m = a.len();
-    for &y in b {
-        let k = a.partition_point(|x| *x < y);
-        best = best.min(angle_between(a[k % m], y));
-        best = best.min(angle_between(a[(k + m - 1) % m], y));
+    angles.clear();
+    angles.extend(a.iter().map(|u| u.y.atan2(u.x)));
+    angles.sort_by(f64::total_cmp);
+    let m = angles.len();
+    let mut best = PI;
+    for u in b {
+        let y = u.y.atan2(u.x);
+        let k = angles.partition_point(|x| *x < y);
+        best = best.min(angle_between(angles[k % m], y));
+        best = best.min(angle_between(angles[(k + m - 1) % m], y));
     }
     best
 }
@@ -468,20 +486,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn min_angle_sorted_agrees_with_brute_force() {
+    fn min_angle_agrees_with_brute_force_on_angles() {
         let mut rng = shapemorph_core::fixtures::Lcg(7);
-        for _ in 0..200 {
-            let na = rng.below(1, 30);
-            let nb = rng.below(1, 30);
+        let mut scratch = Vec::new();
+        // Both ways: few pairs (dot products) and many (sorted angles).
+        for _ in 0..400 {
+            let na = rng.below(1, 40);
+            let nb = rng.below(1, 40);
             let a: Vec<f64> = (0..na).map(|_| rng.range(-PI, PI)).collect();
             let b: Vec<f64> = (0..nb).map(|_| rng.range(-PI, PI)).collect();
             let brute = a
                 .iter()
                 .flat_map(|x| b.iter().map(move |y| angle_between(*x, *y)))
                 .fold(PI, f64::min);
-            let mut a2 = a.clone();
-            assert_eq!(min_angle(&mut a2, &b), brute);
+            let unit = |t: &f64| Vec2::new(t.cos(), t.sin());
+            let (ua, ub): (Vec<Vec2>, Vec<Vec2>) =
+                (a.iter().map(unit).collect(), b.iter().map(unit).collect());
+            let got = min_angle(&ua, &ub, &mut scratch);
+            assert!((got - brute).abs() <= 1e-12, "{got} against {brute}");
         }
+        // Opposite and equal directions: the ends of the range, exactly.
+        let x = [Vec2::new(1.0, 0.0)];
+        assert_eq!(min_angle(&x, &[Vec2::new(-1.0, 0.0)], &mut scratch), PI);
+        assert_eq!(min_angle(&x, &x, &mut scratch), 0.0);
     }
 
     #[test]
