@@ -24,14 +24,18 @@ impl Moments {
     /// The exact moments of the straight segment from `p` to `q`.
     #[must_use]
     pub fn segment(p: Point, q: Point) -> Moments {
+        // Multiplications by 1/3 and 1/6 rather than divisions (within an ulp; a division
+        // a term was most of the cost of the moments of a dense polyline).
+        const THIRD: f64 = 1.0 / 3.0;
+        const SIXTH: f64 = 1.0 / 6.0;
         let l = p.distance(q);
         Moments {
             len: l,
-            x: l * (p.x + q.x) / 2.0,
-            y: l * (p.y + q.y) / 2.0,
-            xx: l * (p.x * p.x + p.x * q.x + q.x * q.x) / 3.0,
-            xy: l * (2.0 * p.x * p.y + p.x * q.y + q.x * p.y + 2.0 * q.x * q.y) / 6.0,
-            yy: l * (p.y * p.y + p.y * q.y + q.y * q.y) / 3.0,
+            x: l * (p.x + q.x) * 0.5,
+            y: l * (p.y + q.y) * 0.5,
+            xx: l * (p.x * p.x + p.x * q.x + q.x * q.x) * THIRD,
+            xy: l * (2.0 * p.x * p.y + p.x * q.y + q.x * p.y + 2.0 * q.x * q.y) * SIXTH,
+            yy: l * (p.y * p.y + p.y * q.y + q.y * q.y) * THIRD,
         }
     }
 
@@ -177,7 +181,8 @@ impl PolylineMoments {
         cum.push(0.0);
         prefix.push(acc);
         for k in 0..segs {
-            let m = Moments::segment(points[k], points[(k + 1) % n]);
+            let next = if k + 1 == n { 0 } else { k + 1 };
+            let m = Moments::segment(points[k], points[next]);
             acc = acc + m;
             cum.push(acc.len);
             prefix.push(acc);

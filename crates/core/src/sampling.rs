@@ -190,7 +190,9 @@ impl SampledContour {
         } else {
             0.0
         };
-        let mut all: Vec<(f64, usize, f64, SampleKind)> = inserted.clone();
+        let mut all: Vec<(f64, usize, f64, SampleKind)> =
+            Vec::with_capacity(inserted.len() + uniform_count);
+        all.extend_from_slice(&inserted);
         let mut next_ins = 0usize;
         // The uniform arcs ascend: the segment holding each is found by walking on from the
         // previous one's (the last segment whose start is at or before it, as

@@ -158,13 +158,14 @@ fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec
         if let Some(w) = leave_disc(prev - apex, v, p.d_max) {
             let dw = w.hypot();
             if dw >= p.d_min {
-                out.push(w / dw);
+                out.push(w * (1.0 / dw));
             }
         }
         return false;
     }
     if d >= p.d_min {
-        out.push(v / d);
+        // One division, not two (within an ulp of `v / d`).
+        out.push(v * (1.0 / d));
     }
     true
 }
