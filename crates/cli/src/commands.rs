@@ -456,36 +456,50 @@ fn morph(
         )
     };
     if format == Format::Json {
-        // Streamed: frames computed a chunk at a time (in parallel, in order) and written as
-        // they come, so the output is never held whole.
+        // Streamed: frames computed and formatted a chunk at a time (in parallel, in order)
+        // by a producer thread while this one writes the chunk before, so the output is
+        // never held whole and the writing overlaps the computing.
         let bad = std::cell::Cell::new(false);
         let written = write_atomic_with(out, |w| {
-            let bad = &bad;
-            let frames = times.chunks(FRAME_CHUNK).flat_map(|chunk| {
-                // Computed and written as text on every thread, in order.
-                let texts: Vec<Option<String>> = {
+            std::thread::scope(|scope| {
+                // Two chunks in flight at most: the memory stays bounded.
+                let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Option<String>>>(2);
+                let times = &times;
+                let morph = &morph;
+                scope.spawn(move || {
                     use rayon::prelude::*;
-                    chunk
-                        .par_iter()
-                        .map(|&t| {
-                            let f = morph.frame(t);
-                            f.iter().flatten().all(|p| p.is_finite()).then(|| {
-                                let mut s = String::new();
-                                push_frame_json(&mut s, t, &f);
-                                s
+                    for chunk in times.chunks(FRAME_CHUNK) {
+                        let texts: Vec<Option<String>> = chunk
+                            .par_iter()
+                            .map(|&t| {
+                                let f = morph.frame(t);
+                                f.iter().flatten().all(|p| p.is_finite()).then(|| {
+                                    let points: usize = f.iter().map(Vec::len).sum();
+                                    let mut s = String::with_capacity(64 + 48 * points);
+                                    push_frame_json(&mut s, t, &f);
+                                    s
+                                })
                             })
+                            .collect();
+                        // The writer stopped (an error): nothing more to compute.
+                        if tx.send(texts).is_err() {
+                            break;
+                        }
+                    }
+                });
+                let bad = &bad;
+                let progress = &mut progress;
+                let frames = rx.into_iter().flat_map(|texts| {
+                    progress.inc(texts.len() as u64);
+                    texts.into_iter().map(move |text| {
+                        text.ok_or_else(|| {
+                            bad.set(true);
+                            std::io::Error::other("non-finite frame")
                         })
-                        .collect()
-                };
-                progress.inc(chunk.len() as u64);
-                texts.into_iter().map(move |text| {
-                    text.ok_or_else(|| {
-                        bad.set(true);
-                        std::io::Error::other("non-finite frame")
                     })
-                })
-            });
-            write_frames_json_text(frames, w)
+                });
+                write_frames_json_text(frames, w)
+            })
         });
         progress.finish();
         return if bad.get() {

@@ -207,7 +207,11 @@ pub(crate) fn outline_vertices(c: &Contour, params: &CorrespondenceParams) -> Ve
 fn point_at_arc(c: &Contour, br: &[Break], arc: f64) -> Point {
     let total = c.perimeter();
     let arc = if c.is_closed() {
-        arc.rem_euclid(total)
+        if (0.0..total).contains(&arc) {
+            arc
+        } else {
+            arc.rem_euclid(total)
+        }
     } else {
         arc.clamp(0.0, total)
     };
@@ -493,7 +497,12 @@ fn simplify_jointly(
 
 fn wrap(u: f64, closed: bool) -> f64 {
     if closed {
-        let w = u.rem_euclid(1.0);
+        // `rem_euclid` is a libm call: only where `u` is outside `[0, 1)`.
+        let w = if (0.0..1.0).contains(&u) {
+            u
+        } else {
+            u.rem_euclid(1.0)
+        };
         if w >= 1.0 {
             0.0
         } else {
@@ -519,15 +528,50 @@ fn collect_breaks(
         return;
     }
     let tol = total * 1e-12;
-    for b in br {
+    let inside = |d: f64| d > tol && d < len - tol;
+    // The breaks ascend by arc length: only those about the arc are visited (the test on
+    // each is the exact one), in ascending order, or cyclically from `start` on a closed
+    // contour read forward.
+    let margin = 4.0 * tol;
+    if closed && !backward {
+        let n = br.len();
+        let first = br.partition_point(|b| b.arc < start - margin);
+        for step in 0..n {
+            let (idx, wrapped) = if first + step < n {
+                (first + step, false)
+            } else {
+                (first + step - n, true)
+            };
+            let b = &br[idx];
+            let offset = if wrapped {
+                b.arc + total - start
+            } else {
+                b.arc - start
+            };
+            if offset > len + margin {
+                break;
+            }
+            let d = (b.arc - start).rem_euclid(total);
+            if inside(d) {
+                f(d / len, b.point);
+            }
+        }
+        return;
+    }
+    let (lo, hi) = if backward {
+        (start - len - margin, start + margin)
+    } else {
+        (start - margin, start + len + margin)
+    };
+    let from = br.partition_point(|b| b.arc < lo);
+    let to = br.partition_point(|b| b.arc <= hi);
+    for b in &br[from..to.max(from)] {
         let d = if backward {
             start - b.arc
-        } else if closed {
-            (b.arc - start).rem_euclid(total)
         } else {
             b.arc - start
         };
-        if d > tol && d < len - tol {
+        if inside(d) {
             f(d / len, b.point);
         }
     }
