@@ -150,6 +150,7 @@ impl Grid {
         let dead = |v: f64| bound.is_some() && v >= limit;
         let eps = step_tolerance;
         let mut dead_rows = 0;
+        let offsets: Vec<usize> = self.steps.iter().map(|&(k, l)| k * c + l).collect();
         for (i, &row) in rows.iter().enumerate() {
             let sb = &prep.between_s[row * w..(row + 1) * w];
             let wrow = &prep.weighted[row * prep.n..(row + 1) * prep.n];
@@ -162,19 +163,32 @@ impl Grid {
                 }
                 let tb = &prep.between_t[col * w..(col + 1) * w];
                 let sim = wrow[col];
+                let node = i * c + j;
                 let mut best = f64::INFINITY;
                 let mut best_step = u8::MAX;
-                for (s, &(k, l)) in self.steps.iter().enumerate() {
-                    if k > i || l > j {
-                        continue;
+                if i >= self.k_max && j >= self.k_max {
+                    // Away from the first rows and columns every step is inside the grid:
+                    // the same minimum without the test, the node a step back at a fixed
+                    // offset (`offsets`, this grid's width).
+                    for (s, (&(k, l), &off)) in self.steps.iter().zip(&offsets).enumerate() {
+                        let cand = self.cost[node - off] + ((sb[k] + tb[l]) + sim);
+                        if best_step == u8::MAX || cand < best - eps {
+                            best = cand;
+                            best_step = s as u8;
+                        }
                     }
-                    let cand = self.cost[(i - k) * c + (j - l)] + ((sb[k] + tb[l]) + sim);
-                    if best_step == u8::MAX || cand < best - eps {
-                        best = cand;
-                        best_step = s as u8;
+                } else {
+                    for (s, &(k, l)) in self.steps.iter().enumerate() {
+                        if k > i || l > j {
+                            continue;
+                        }
+                        let cand = self.cost[(i - k) * c + (j - l)] + ((sb[k] + tb[l]) + sim);
+                        if best_step == u8::MAX || cand < best - eps {
+                            best = cand;
+                            best_step = s as u8;
+                        }
                     }
                 }
-                let node = i * c + j;
                 self.from[node] = best_step;
                 self.cost[node] = best;
                 alive |= !dead(best);

@@ -454,35 +454,3 @@ fn late_source_start_found() {
         ));
     }
 }
-
-/// Rough timing of one closed match against the number of features per side (no assertion
-/// on time): `cargo test --release -p shapemorph-skip-dp --test optimality -- --ignored
-/// --nocapture`.
-#[test]
-#[ignore]
-fn timing_by_feature_count() {
-    let mut rng = Lcg(2024);
-    for &size in &[10usize, 25, 50, 100, 150, 200] {
-        let t = random_tables(&mut rng, size, size, Flavour::Continuous);
-        for c in [0usize, 2] {
-            let matcher = SkipDp {
-                max_skip: c,
-                lambda: 1.0,
-            };
-            let problem = MatchProblem {
-                closed: true,
-                forward: &t,
-                reversed: None,
-            };
-            let start = std::time::Instant::now();
-            let r = matcher.match_features(&problem).unwrap();
-            let secs = start.elapsed().as_secs_f64();
-            println!(
-                "closed {size}x{size} C={c}: {:.4} s ({} pairs, cost {:.3})",
-                secs,
-                r.pairs.len(),
-                r.cost
-            );
-        }
-    }
-}
