@@ -638,6 +638,36 @@ mod tests {
         }
     }
 
+    /// IPAN skips the grid points less than `d_min` of arc length from an apex, as nearer
+    /// than `d_min`: that needs neighbouring grid points of a closed contour no farther apart
+    /// than one step of arc length. Jagged and spiky outlines, where cell means move fastest.
+    #[test]
+    fn grid_points_are_at_most_a_step_apart() {
+        let mut rng = fixtures::Lcg(5);
+        let shapes = [
+            fixtures::star(5, 50.0, 20.0),
+            fixtures::star(40, 50.0, 5.0),
+            fixtures::random_polygon(&mut rng, 400, 50.0),
+            fixtures::random_polygon(&mut rng, 3000, 50.0),
+        ];
+        let mut grids = 0;
+        for shape in &shapes {
+            for (samples, sigma) in [(4096, 0.008), (8192, 0.002), (2048, 0.03)] {
+                let c = sampled(shape, true, samples);
+                let Some(g) = c.smoothed_grid(sigma) else {
+                    continue;
+                };
+                grids += 1;
+                let (p, h) = (g.points(), g.step());
+                for j in 0..p.len() {
+                    let d = (p[(j + 1) % p.len()] - p[j]).hypot();
+                    assert!(d <= h * (1.0 + 1e-9), "step {j}: {d} > {h}");
+                }
+            }
+        }
+        assert_eq!(grids, 12);
+    }
+
     #[test]
     fn straight_line_stays_put_and_ends_are_fixed() {
         let line = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];

@@ -203,12 +203,24 @@ fn grid_side(
             break;
         }
         let at = pts[j.rem_euclid(m as isize) as usize];
+        // The grid is 1-Lipschitz in arc length (cell means of the polyline, then weights that
+        // sum to one), and arc length here is at least the distance in the frame: a point less
+        // than `d_min` of arc away is nearer than `d_min`, not a side point, and does not end
+        // the side. (The margin covers rounding.)
+        if arc < NEAR_ARC * p.d_min {
+            prev = at;
+            continue;
+        }
         if !side_point(apex, prev, at, p, out) {
             break;
         }
         prev = at;
     }
 }
+
+/// Below this fraction of `d_min` of arc length, a grid point is surely nearer the apex than
+/// `d_min` (see [`grid_side`]).
+const NEAR_ARC: f64 = 0.999;
 
 /// The point where the segment from `a` (inside the disc of radius `r` about the origin) to
 /// `b` (outside it) crosses the circle.
