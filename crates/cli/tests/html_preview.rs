@@ -112,17 +112,12 @@ fn play_button_moves_the_frames() {
 
 /// A screenshot of `file` after `budget_ms` of virtual time.
 fn screenshot(file: &Path, png: &Path, profile: &Path, budget_ms: u32) -> Vec<u8> {
-    let o = chromium(profile)
-        .arg("--window-size=420,420")
-        .arg(format!("--virtual-time-budget={budget_ms}"))
-        .arg(format!("--screenshot={}", png.display()))
-        .arg(format!("file://{}", file.display()))
-        .output()
-        .expect("chromium runs");
-    assert!(
-        o.status.success(),
-        "chromium failed: {}",
-        String::from_utf8_lossy(&o.stderr)
+    succeed(
+        chromium(profile)
+            .arg("--window-size=420,420")
+            .arg(format!("--virtual-time-budget={budget_ms}"))
+            .arg(format!("--screenshot={}", png.display()))
+            .arg(format!("file://{}", file.display())),
     );
     std::fs::read(png).unwrap()
 }

@@ -136,16 +136,21 @@ pub fn chromium(profile: &Path) -> Command {
 /// `budget_ms` of virtual time when given.
 pub fn dump_dom_after(page: &Path, query: &str, profile: &Path, budget_ms: Option<u32>) -> String {
     let url = format!("file://{}{query}", page.display());
-    let o = chromium(profile)
-        .args(budget_ms.map(|ms| format!("--virtual-time-budget={ms}")))
+    let mut c = chromium(profile);
+    c.args(budget_ms.map(|ms| format!("--virtual-time-budget={ms}")))
         .arg("--dump-dom")
-        .arg(&url)
-        .output()
-        .expect("chromium runs");
+        .arg(&url);
+    String::from_utf8(succeed(&mut c)).unwrap()
+}
+
+/// Runs `c` (Chromium), failing the test with its standard error unless it succeeds; its
+/// standard output.
+pub fn succeed(c: &mut Command) -> Vec<u8> {
+    let o = c.output().expect("chromium runs");
     assert!(
         o.status.success(),
         "chromium failed: {}",
         String::from_utf8_lossy(&o.stderr)
     );
-    String::from_utf8(o.stdout).unwrap()
+    o.stdout
 }
