@@ -343,7 +343,14 @@ fn failure(e: Error) -> Failure {
 
 /// The input as a shape (every contour, or the largest one alone with `--largest`). Any size
 /// is written: JSON exactly, SVG with the decimals the shape's size needs.
-fn shape(path: &Path, input: &Input, common: &Common) -> Result<Shape, Failure> {
+fn shape(
+    path: &Path,
+    (input, whole): (&Input, Option<Shape>),
+    common: &Common,
+) -> Result<Shape, Failure> {
+    if let (false, Some(whole)) = (common.largest, whole) {
+        return Ok(whole);
+    }
     let bad = |e: shapemorph_svg::InputError| {
         Failure::BadInput(format!("{}: {e}", crate::files::shown(path)))
     };
@@ -430,10 +437,10 @@ fn morph(
         ));
     }
     let pipe = pipeline_for(common)?;
-    let a_input = read_input(src, common.open, common.largest)?;
-    let b_input = read_input(tgt, common.open, common.largest)?;
-    let a = shape(src, &a_input, common)?;
-    let b = shape(tgt, &b_input, common)?;
+    let (a_input, a_whole) = read_input(src, common.open, common.largest)?;
+    let (b_input, b_whole) = read_input(tgt, common.open, common.largest)?;
+    let a = shape(src, (&a_input, a_whole), common)?;
+    let b = shape(tgt, (&b_input, b_whole), common)?;
     let morph = pipe.morph_shapes(&a, &b).map_err(failure)?;
     // Every frame is held in memory and written out: bound the total (a 1,048,576-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
@@ -699,10 +706,10 @@ fn match_cmd(
         refuse_overwrite(p, &inputs)?;
     }
     let pipe = pipeline_for(common)?;
-    let a_input = read_input(src, common.open, common.largest)?;
-    let b_input = read_input(tgt, common.open, common.largest)?;
-    let a_shape = shape(src, &a_input, common)?;
-    let b_shape = shape(tgt, &b_input, common)?;
+    let (a_input, a_whole) = read_input(src, common.open, common.largest)?;
+    let (b_input, b_whole) = read_input(tgt, common.open, common.largest)?;
+    let a_shape = shape(src, (&a_input, a_whole), common)?;
+    let b_shape = shape(tgt, (&b_input, b_whole), common)?;
     if a_shape.len() == 1 && b_shape.len() == 1 {
         let (ac, bc) = (
             a_shape.contour(0).is_closed(),
@@ -898,8 +905,8 @@ fn features_cmd(
         refuse_overwrite(p, &inputs)?;
     }
     let pipe = pipeline_for(common)?;
-    let input = read_input(shape_path, common.open, common.largest)?;
-    let s = shape(shape_path, &input, common)?;
+    let (input, whole) = read_input(shape_path, common.open, common.largest)?;
+    let s = shape(shape_path, (&input, whole), common)?;
     let a = pipe.analyze_shape(&s).map_err(failure)?;
     let prec = common.precision.unwrap_or(DEFAULT_PRECISION);
     let samples: usize = a.contours().iter().map(|c| c.sampled.len()).sum();

@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+use shapemorph::Shape;
 use shapemorph_svg::{read_shape, Input, InputKind};
 
 use crate::Failure;
@@ -13,7 +14,14 @@ use crate::Failure;
 /// Reads a shape file (or standard input for `-`): SVG or JSON point list by extension
 /// (`.svg`, `.json`), otherwise by its first character. With `largest`, says on stderr which
 /// subpaths are left out.
-pub fn read_input(path: &Path, open: bool, largest: bool) -> Result<Input, Failure> {
+///
+/// Also the input as a shape of every contour when it is one (not with `largest`), each
+/// subpath validated once for both the note and the shape.
+pub fn read_input(
+    path: &Path,
+    open: bool,
+    largest: bool,
+) -> Result<(Input, Option<Shape>), Failure> {
     let data = read_bytes(path)?;
     let kind = match ext(path).as_deref() {
         Some("json") => Some(InputKind::PointList),
@@ -22,15 +30,19 @@ pub fn read_input(path: &Path, open: bool, largest: bool) -> Result<Input, Failu
     };
     let shape = read_shape(&data, kind, open)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", shown(path))))?;
-    let note = if largest {
-        shape.left_out_note()
+    let (note, whole) = if largest {
+        (shape.left_out_note(), None)
     } else {
-        shape.dropped_note()
+        match shape.shape_and_dropped() {
+            Ok((whole, dropped)) => (shape.note_on(&dropped), Some(whole)),
+            // The error is reported where the shape is asked for.
+            Err(_) => (shape.dropped_note(), None),
+        }
     };
     if let Some(note) = note {
         eprintln!("shapemorph: note: {}: {note}", shown(path));
     }
-    Ok(shape)
+    Ok((shape, whole))
 }
 
 /// Whether `path` is `-`: standard input as an input, standard output as an output.

@@ -495,6 +495,10 @@ fn set_end(s: &mut PathSeg, p: Point) {
 
 /// Arc length of a segment, with relative accuracy [`ARCLEN_ACCURACY`].
 pub(crate) fn seg_len(s: &PathSeg) -> f64 {
+    if let PathSeg::Line(l) = s {
+        // What `seg_arclen` gives a line, without the scale.
+        return dist(l.p0, l.p1);
+    }
     let scale = chord_scale(&seg_points(s));
     seg_arclen(s, scale * ARCLEN_ACCURACY)
 }

@@ -91,25 +91,38 @@ impl Input {
     /// assert_eq!(shape.fill_rule(), shapemorph::FillRule::EvenOdd);
     /// ```
     pub fn shape(&self) -> Result<Shape, InputError> {
+        self.shape_and_dropped().map(|(shape, _)| shape)
+    }
+
+    /// [`Input::shape`] and [`Input::dropped`] at once (each subpath validated once).
+    ///
+    /// ```
+    /// let text = "[[[0, 0], [4, 0], [0, 3]], [[1, 1], [1, 1], [1, 1]]]";
+    /// let input = shapemorph_svg::read_point_list(text, true).unwrap();
+    /// let (shape, dropped) = input.shape_and_dropped().unwrap();
+    /// assert_eq!(shape.len(), 1);
+    /// assert_eq!(dropped.len(), 1);
+    /// assert_eq!(dropped[0].0, 1);
+    /// ```
+    pub fn shape_and_dropped(&self) -> Result<(Shape, Vec<(usize, ContourError)>), InputError> {
         let mut contours = Vec::new();
-        let mut first_degenerate: Option<ContourError> = None;
+        let mut dropped = Vec::new();
         for k in 0..self.subpaths.len() {
             match self.contour_of(k) {
                 Ok(c) => contours.push(c),
-                Err(e) if is_degenerate(&e) => {
-                    first_degenerate.get_or_insert(e);
-                }
+                Err(e) if is_degenerate(&e) => dropped.push((k, e)),
                 Err(error) => {
                     return Err(InputError::Shape(ShapeError::Contour { index: k, error }))
                 }
             }
         }
         if contours.is_empty() {
-            return Err(InputError::Contour(
-                first_degenerate.unwrap_or(ContourError::Empty),
-            ));
+            let first = dropped.into_iter().next().map(|(_, e)| e);
+            return Err(InputError::Contour(first.unwrap_or(ContourError::Empty)));
         }
-        Shape::from_contours_with_rule(contours, self.fill_rule).map_err(InputError::Shape)
+        let shape =
+            Shape::from_contours_with_rule(contours, self.fill_rule).map_err(InputError::Shape)?;
+        Ok((shape, dropped))
     }
 
     /// The degenerate subpaths [`Input::shape`] leaves out, by index, with why.
@@ -126,7 +139,12 @@ impl Input {
     /// A one-line note on the degenerate subpaths left out of [`Input::shape`], if any.
     #[must_use]
     pub fn dropped_note(&self) -> Option<String> {
-        let d = self.dropped();
+        self.note_on(&self.dropped())
+    }
+
+    /// The note of [`Input::dropped_note`] on `d`, the dropped subpaths.
+    #[must_use]
+    pub fn note_on(&self, d: &[(usize, ContourError)]) -> Option<String> {
         if d.is_empty() {
             return None;
         }
@@ -611,6 +629,42 @@ pub fn read_point_list(text: &str, closed: bool) -> Result<Input, InputError> {
     choose(subpaths, Some(lists), FillRule::NonZero)
 }
 
+/// Whether `tok` is a number by JSON's grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
+fn is_json_number(tok: &str) -> bool {
+    let b = tok.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i - start
+    };
+    match b.get(i) {
+        Some(b'0') => i += 1,
+        Some(b'1'..=b'9') => {
+            digits(&mut i);
+        }
+        _ => return false,
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if digits(&mut i) == 0 {
+            return false;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if digits(&mut i) == 0 {
+            return false;
+        }
+    }
+    i == b.len()
+}
+
 struct PointParser<'a> {
     text: &'a str,
     pos: usize,
@@ -789,6 +843,13 @@ impl<'a> PointParser<'a> {
     }
 
     fn point(&mut self, index: usize) -> Result<Point, InputError> {
+        // The common case, a well-formed `[x, y]`, read directly; anything else is read again
+        // by the general reader below, which also words the errors.
+        let start = self.pos;
+        if let Some(p) = self.plain_point() {
+            return Ok(p);
+        }
+        self.pos = start;
         if self.peek() != Some('[') {
             return Err(self.err(
                 Some(index),
@@ -826,6 +887,43 @@ impl<'a> PointParser<'a> {
         Ok(Point::new(coords[0], coords[1]))
     }
 
+    /// `[x, y]` of two finite JSON numbers at the cursor, or `None` (the cursor then anywhere).
+    fn plain_point(&mut self) -> Option<Point> {
+        let b = self.text.as_bytes();
+        if b.get(self.pos) != Some(&b'[') {
+            return None;
+        }
+        self.pos += 1;
+        self.skip_ws();
+        let x = self.plain_number()?;
+        self.skip_ws();
+        if b.get(self.pos) != Some(&b',') {
+            return None;
+        }
+        self.pos += 1;
+        self.skip_ws();
+        let y = self.plain_number()?;
+        self.skip_ws();
+        if b.get(self.pos) != Some(&b']') {
+            return None;
+        }
+        self.pos += 1;
+        Some(Point::new(x, y))
+    }
+
+    /// A finite JSON number at the cursor, or `None`.
+    fn plain_number(&mut self) -> Option<f64> {
+        let rest = &self.text.as_bytes()[self.pos..];
+        let len = rest
+            .iter()
+            .position(|c| !(c.is_ascii_alphanumeric() || matches!(c, b'-' | b'+' | b'.')))
+            .unwrap_or(rest.len());
+        let tok = std::str::from_utf8(&rest[..len]).ok()?;
+        let v = is_json_number(tok).then(|| tok.parse::<f64>().ok())??;
+        self.pos += len;
+        v.is_finite().then_some(v)
+    }
+
     fn number(&mut self, index: usize, coordinate: &'static str) -> Result<f64, InputError> {
         let rest = &self.text[self.pos..];
         let len = rest
@@ -854,13 +952,19 @@ impl<'a> PointParser<'a> {
                 token: tok.to_owned(),
             });
         }
-        // serde_json holds the exact JSON number grammar.
-        match serde_json::from_str::<f64>(tok) {
-            Ok(v) if v.is_finite() => {
+        // The JSON number grammar, then std's correctly rounded parse (serde_json's default
+        // parse is best-effort: it may be an ulp off).
+        let parsed = if is_json_number(tok) {
+            tok.parse::<f64>().ok()
+        } else {
+            None
+        };
+        match parsed {
+            Some(v) if v.is_finite() => {
                 self.pos += len;
                 Ok(v)
             }
-            Ok(_) => Err(InputError::NonFinite {
+            Some(_) => Err(InputError::NonFinite {
                 contour: self.contour,
                 point: index,
                 coordinate: if coordinate == "extra" {
@@ -870,20 +974,50 @@ impl<'a> PointParser<'a> {
                 },
                 token: tok.to_owned(),
             }),
-            Err(e) if e.to_string().contains("out of range") => Err(InputError::NonFinite {
-                contour: self.contour,
-                point: index,
-                coordinate: if coordinate == "extra" {
-                    "y"
-                } else {
-                    coordinate
-                },
-                token: tok.to_owned(),
-            }),
-            Err(_) => Err(self.err(
+            None => Err(self.err(
                 Some(index),
                 format!("`{tok}` is not a number (for {coordinate})"),
             )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_number_grammar() {
+        for ok in ["0", "-0", "12", "-3.25", "1e5", "1E+5", "2.5e-300", "0.0"] {
+            assert!(is_json_number(ok), "{ok}");
+        }
+        for bad in [
+            "", "-", "01", "1.", ".5", "+1", "1e", "1e+", "0x10", "1.2.3", "inf", "NaN",
+        ] {
+            assert!(!is_json_number(bad), "{bad}");
+        }
+    }
+
+    /// Numbers read correctly rounded (std's parse), also where a best-effort parse is an ulp
+    /// off, and the same through the direct `[x, y]` path and the general one.
+    #[test]
+    fn coordinates_read_exactly() {
+        let xs = [
+            "1e-298",
+            "0.1",
+            "2.2250738585072014e-308",
+            "1.7976931348623157e308",
+        ];
+        for x in xs {
+            let expected: f64 = x.parse().unwrap();
+            for text in [
+                format!("[[{x}, 0], [1, 0], [0, 1]]"),
+                format!("[[ {x} ,0 ] ,[1,0],[0,1]]"),
+            ] {
+                let input = read_point_list(&text, true).unwrap();
+                let p = &input.points.as_ref().unwrap()[0];
+                assert_eq!(p[0].x.to_bits(), expected.to_bits(), "{text}");
+            }
         }
     }
 }
