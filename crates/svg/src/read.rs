@@ -889,26 +889,22 @@ impl<'a> PointParser<'a> {
 
     /// `[x, y]` of two finite JSON numbers at the cursor, or `None` (the cursor then anywhere).
     fn plain_point(&mut self) -> Option<Point> {
-        let b = self.text.as_bytes();
-        if b.get(self.pos) != Some(&b'[') {
-            return None;
-        }
-        self.pos += 1;
-        self.skip_ws();
+        self.byte_then_ws(b'[')?;
         let x = self.plain_number()?;
         self.skip_ws();
-        if b.get(self.pos) != Some(&b',') {
-            return None;
-        }
-        self.pos += 1;
-        self.skip_ws();
+        self.byte_then_ws(b',')?;
         let y = self.plain_number()?;
         self.skip_ws();
-        if b.get(self.pos) != Some(&b']') {
-            return None;
-        }
-        self.pos += 1;
+        self.byte_then_ws(b']')?;
         Some(Point::new(x, y))
+    }
+
+    /// Steps over `byte` at the cursor and the white space after it, or `None`.
+    fn byte_then_ws(&mut self, byte: u8) -> Option<()> {
+        (self.text.as_bytes().get(self.pos) == Some(&byte)).then(|| {
+            self.pos += 1;
+            self.skip_ws();
+        })
     }
 
     /// A finite JSON number at the cursor, or `None`.
