@@ -348,7 +348,8 @@ fn shape(
     (input, whole): (&Input, Option<Shape>),
     common: &Common,
 ) -> Result<Shape, Failure> {
-    if let (false, Some(whole)) = (common.largest, whole) {
+    // `read_input` gives the whole shape only without `--largest`.
+    if let Some(whole) = whole {
         return Ok(whole);
     }
     let bad = |e: shapemorph_svg::InputError| {

@@ -62,12 +62,30 @@ fn smoothed_samples(
 ) -> Arc<Vec<Point>> {
     c.grid_cache().samples(sigma, || {
         (0..c.len())
-            .map(|i| match grid {
-                Some(g) if g.covers(c.samples()[i].s) => g.at(c.samples()[i].s),
-                _ => smooth_at(c, sigma, i, 0.0),
-            })
+            .map(|i| smoothed_at(c, sigma, grid, i, 0.0))
             .collect()
     })
+}
+
+/// The smoothed point at arc offset `x` past sample `i`: read from the grid where it covers
+/// that arc length, else the exact integral ([`smooth_at`]).
+fn smoothed_at(
+    c: &SampledContour,
+    sigma: f64,
+    grid: Option<&SmoothedGrid>,
+    i: usize,
+    x: f64,
+) -> Point {
+    let s = c.samples()[i].s + x;
+    let s = if c.is_closed() && s >= 1.0 {
+        s - 1.0
+    } else {
+        s
+    };
+    match grid {
+        Some(g) if g.covers(s) => g.at(s),
+        _ => smooth_at(c, sigma, i, x),
+    }
 }
 
 /// The grid step, in standard deviations.
@@ -445,19 +463,11 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
     let closed = c.is_closed();
     let grid = c.smoothed_grid(sigma);
     let at_samples = smoothed_samples(c, sigma, grid.as_deref());
-    let point = |i: usize, x: f64| {
-        let s = c.samples()[i].s + x;
-        let s = if closed && s >= 1.0 { s - 1.0 } else { s };
-        match &grid {
-            Some(g) if g.covers(s) => g.at(s),
-            _ => smooth_at(c, sigma, i, x),
-        }
-    };
     let mut out = Vec::with_capacity(2 * n);
     let mut at = Vec::with_capacity(n);
     for i in 0..n {
         at.push(out.len());
-        // `point(i, 0.0)`, computed once with the contour.
+        // `smoothed_at(.., i, 0.0)`, computed once with the contour.
         out.push(at_samples[i]);
         if let Some(k) = next_sample(i, n, closed, true).filter(|_| closed || i + 1 < n) {
             let len = c.forward_distance(i, k);
@@ -465,7 +475,8 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
             if parts > 1.0 && parts.is_finite() {
                 let parts = parts as usize;
                 for q in 1..parts {
-                    out.push(point(i, len * q as f64 / parts as f64));
+                    let x = len * q as f64 / parts as f64;
+                    out.push(smoothed_at(c, sigma, grid.as_deref(), i, x));
                 }
             }
         }

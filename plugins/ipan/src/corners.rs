@@ -67,11 +67,7 @@ pub(crate) fn sharpness(
                 let (apex, s) = (pts[j], j as f64 * h);
                 grid_side(g, apex, s, true, p, &mut plus);
                 grid_side(g, apex, s, false, p, &mut minus);
-                if plus.is_empty() || minus.is_empty() {
-                    return None;
-                }
-                let alpha = min_angle(&plus, &minus, &mut angles);
-                (alpha <= p.alpha_max).then_some(PI - alpha)
+                opening(&plus, &minus, &mut angles, p)
             })
             .collect();
         return c
@@ -102,13 +98,20 @@ pub(crate) fn sharpness(
                 return None;
             }
             side(c, q, i, false, p, &mut minus);
-            if minus.is_empty() {
-                return None;
-            }
-            let alpha = min_angle(&plus, &minus, &mut angles);
-            (alpha <= p.alpha_max).then_some(PI - alpha)
+            opening(&plus, &minus, &mut angles, p)
         })
         .collect()
+}
+
+/// The sharpness `π - α` of the triangles with side points `plus` and `minus` (unit
+/// directions from the apex), `α` their smallest opening angle; `None` where a side has no
+/// point or `α > α_max`. `angles` is scratch for [`min_angle`].
+fn opening(plus: &[Vec2], minus: &[Vec2], angles: &mut Vec<f64>, p: &IpanParams) -> Option<f64> {
+    if plus.is_empty() || minus.is_empty() {
+        return None;
+    }
+    let alpha = min_angle(plus, minus, angles);
+    (alpha <= p.alpha_max).then_some(PI - alpha)
 }
 
 /// Unit directions from `q[i]` to the admissible samples on one side.
