@@ -589,6 +589,10 @@ impl IntrinsicInterpolation {
     /// Pass 1: writes the unit vector of every heading into `out` (scratch) and gathers the
     /// closing sums (none for an open polygon).
     fn first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
+        let h = &self.headings;
+        if self.closed && h.max_a + t.abs() * h.max_b < sincos::REDUCTION_BOUND {
+            return self.closed_first_pass(t, out);
+        }
         self.headings.units_into(t, out);
         let mut s = Sums::default();
         if self.closed {
@@ -600,6 +604,42 @@ impl IntrinsicInterpolation {
             }
         }
         s
+    }
+
+    /// [`Self::first_pass`] of a closed polygon whose headings are all in the fast
+    /// `sin_cos`'s range: the unit headings (a loop without a branch), then the sums two edges
+    /// a step, each gathered in two lanes (even and odd edges) added at the end, so that no
+    /// chain of dependent additions is longer than half the edges.
+    fn closed_first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
+        self.headings.units_into(t, out);
+        let m = out.len().min(self.edges.len());
+        // Lanes of Σ L cos, Σ L sin, E, F, G.
+        let mut acc = [[0.0f64; 2]; 5];
+        let mut edge = |k: usize, u: Point, e: &Edge| {
+            let (cos, sin) = (u.x, u.y);
+            let l = e.l + t * e.dl;
+            let (wc, ws) = (e.w2 * cos, e.w2 * sin);
+            acc[0][k] += l * cos;
+            acc[1][k] += l * sin;
+            acc[2][k] += wc * cos;
+            acc[3][k] += ws * cos;
+            acc[4][k] += ws * sin;
+        };
+        for (u, e) in out[..m].chunks_exact(2).zip(self.edges.chunks_exact(2)) {
+            edge(0, u[0], &e[0]);
+            edge(1, u[1], &e[1]);
+        }
+        if m % 2 == 1 {
+            edge(0, out[m - 1], &self.edges[m - 1]);
+        }
+        let sum = |k: usize| acc[k][0] + acc[k][1];
+        Sums {
+            lc: sum(0),
+            ls: sum(1),
+            e: sum(2),
+            f: sum(3),
+            g: sum(4),
+        }
     }
 
     /// The closing multipliers of the frame (zero for an open polygon), or `None` when the
@@ -652,26 +692,41 @@ impl IntrinsicInterpolation {
         let mut pos = [Vec2::ZERO; CHAINS];
         let mut sum = [Vec2::ZERO; CHAINS];
         let mut least = f64::INFINITY;
-        let mut step = |i: usize, c: usize, out: &mut [Point]| {
-            let u = out[i];
-            let e = &self.edges[i];
+        let mut step = |p: &mut Point, e: &Edge, c: usize| {
+            let u = *p;
             let l = match s.pin {
                 None => e.l + t * e.dl - 0.5 * e.w2 * (s.lambda1 * u.x + s.lambda2 * u.y),
                 Some(_) => self.length(e, t, s, u.x, u.y),
             };
             // Not `f64::min`: a NaN length (overflow) need not be carried.
             least = if l < least { l } else { least };
-            out[i] = pos[c].to_point();
+            *p = pos[c].to_point();
             sum[c] += pos[c];
             pos[c] += Vec2::new(l * u.x, l * u.y);
         };
-        for j in 0..q {
-            for c in 0..CHAINS {
-                step(c * q + j, c, out);
-            }
+        // The runs as slices walked in step (no index arithmetic, no bounds checks).
+        let (o0, rest) = out[..m].split_at_mut(q);
+        let (o1, rest) = rest.split_at_mut(q);
+        let (o2, o3) = rest.split_at_mut(q);
+        let (e0, rest) = self.edges[..m].split_at(q);
+        let (e1, rest) = rest.split_at(q);
+        let (e2, e3) = rest.split_at(q);
+        let (o3, tail) = o3.split_at_mut(q);
+        let (e3, tail_edges) = e3.split_at(q);
+        let runs = o0
+            .iter_mut()
+            .zip(o1.iter_mut())
+            .zip(o2.iter_mut())
+            .zip(o3.iter_mut())
+            .zip(e0.iter().zip(e1).zip(e2).zip(e3));
+        for ((((p0, p1), p2), p3), (((f0, f1), f2), f3)) in runs {
+            step(p0, f0, 0);
+            step(p1, f1, 1);
+            step(p2, f2, 2);
+            step(p3, f3, 3);
         }
-        for i in CHAINS * q..m {
-            step(i, CHAINS - 1, out);
+        for (p, e) in tail.iter_mut().zip(tail_edges) {
+            step(p, e, CHAINS - 1);
         }
         let mut shift = [Vec2::ZERO; CHAINS];
         for c in 1..CHAINS {

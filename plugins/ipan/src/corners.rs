@@ -154,6 +154,7 @@ fn side(
 /// its unit direction when it is admissible (between `d_min` and `d_max` away); past `d_max`, the
 /// direction where the curve leaves the disc of radius `d_max` (so the widest triangle side
 /// does not depend on how densely the contour is sampled), and `false`: the side ends.
+#[inline(always)]
 fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec<Vec2>) -> bool {
     let v: Vec2 = at - apex;
     let d = v.hypot();
@@ -183,41 +184,97 @@ fn grid_side(
     p: &IpanParams,
     out: &mut Vec<Vec2>,
 ) {
+    if forward {
+        grid_walk::<true>(g, apex, si, p, out);
+    } else {
+        grid_walk::<false>(g, apex, si, p, out);
+    }
+}
+
+/// [`grid_side`] in one direction (`FORWARD`: increasing arc length).
+fn grid_walk<const FORWARD: bool>(
+    g: &SmoothedGrid,
+    apex: Point,
+    si: f64,
+    p: &IpanParams,
+    out: &mut Vec<Vec2>,
+) {
     out.clear();
     let pts = g.points();
     let m = pts.len();
+    if m == 0 {
+        return;
+    }
     let h = g.step();
     let x = si / h;
-    // The first grid point strictly after (or before) the apex.
-    let first = if forward {
-        x.floor() as isize + 1
+    // The first grid point strictly after (or before) the apex: `floor(x) + 1` or
+    // `ceil(x) - 1` (`x >= 0`, so the cast is the floor, without libm).
+    let floor = x as isize;
+    let first = if FORWARD {
+        floor + 1
+    } else if (floor as f64) < x {
+        floor
     } else {
-        x.ceil() as isize - 1
+        floor - 1
     };
-    let mut prev = apex;
-    for step in 0..m as isize {
-        let j = if forward { first + step } else { first - step };
-        let arc = if forward {
+    let dir: isize = if FORWARD { 1 } else { -1 };
+    let arc_of = |j: isize| {
+        if FORWARD {
             j as f64 * h - si
         } else {
             si - j as f64 * h
+        }
+    };
+    // The grid is 1-Lipschitz in arc length (cell means of the polyline, then weights that
+    // sum to one), and arc length here is at least the distance in the frame: a point less
+    // than `d_min` of arc away is nearer than `d_min`, not a side point, and does not end
+    // the side. (The margin covers rounding.) Those points are stepped over at once: the
+    // first point at or past that arc, from an estimate moved by whole steps.
+    let near = NEAR_ARC * p.d_min;
+    let limit = m as isize;
+    let mut step = ((near / h) as isize - 1).clamp(0, limit);
+    while step > 0 && arc_of(first + dir * (step - 1)) >= near {
+        step -= 1;
+    }
+    while step < limit && arc_of(first + dir * step) < near {
+        step += 1;
+    }
+    // `j` stays within half a turn of the apex, so one period either way wraps it (the
+    // final `min` only guards the index).
+    let wrap = |j: isize| {
+        let k = if j < 0 {
+            j + limit
+        } else if j >= limit {
+            j - limit
+        } else {
+            j
         };
-        if arc >= HALF_TURN {
+        (k.max(0) as usize).min(m - 1)
+    };
+    let mut j = first + dir * step;
+    let mut prev = if step == 0 { apex } else { pts[wrap(j - dir)] };
+    let mut idx = wrap(j);
+    for _ in step..limit {
+        if arc_of(j) >= HALF_TURN {
             break;
         }
-        let at = pts[j.rem_euclid(m as isize) as usize];
-        // The grid is 1-Lipschitz in arc length (cell means of the polyline, then weights that
-        // sum to one), and arc length here is at least the distance in the frame: a point less
-        // than `d_min` of arc away is nearer than `d_min`, not a side point, and does not end
-        // the side. (The margin covers rounding.)
-        if arc < NEAR_ARC * p.d_min {
-            prev = at;
-            continue;
-        }
+        let at = pts[idx];
         if !side_point(apex, prev, at, p, out) {
             break;
         }
         prev = at;
+        j += dir;
+        idx = if FORWARD {
+            if idx + 1 == m {
+                0
+            } else {
+                idx + 1
+            }
+        } else if idx == 0 {
+            m - 1
+        } else {
+            idx - 1
+        };
     }
 }
 
@@ -265,17 +322,24 @@ const BRUTE_PAIRS: usize = 256;
 /// `angles` (scratch), each of `b`'s against its cyclic neighbours there.
 fn min_angle(a: &[Vec2], b: &[Vec2], angles: &mut Vec<f64>) -> f64 {
     if a.len() * b.len() <= BRUTE_PAIRS {
-        let (mut best, mut pair) = (f64::NEG_INFINITY, (a[0], b[0]));
-        for &x in a {
-            for &y in b {
+        // The first pair of the largest dot product in row-major order: each row's first
+        // largest, then the first row whose largest is strictly above the rows before.
+        let (mut best, mut pair) = (f64::NEG_INFINITY, (0, 0));
+        for (i, &x) in a.iter().enumerate() {
+            let (mut row_best, mut row_at) = (f64::NEG_INFINITY, 0);
+            for (j, &y) in b.iter().enumerate() {
                 let d = x.dot(y);
-                if d > best {
-                    best = d;
-                    pair = (x, y);
+                if d > row_best {
+                    row_best = d;
+                    row_at = j;
                 }
             }
+            if row_best > best {
+                best = row_best;
+                pair = (i, row_at);
+            }
         }
-        let (x, y) = pair;
+        let (x, y) = (a[pair.0], b[pair.1]);
         return x.cross(y).abs().atan2(x.dot(y));
     }
     // The nearest direction of `a` to `y` on the circle is a cyclic neighbour of `y`'s
