@@ -1,6 +1,6 @@
 //! Dense semi-uniform sampling by arc length (paper §2).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use kurbo::{ParamCurve, PathSeg, Point, Rect};
 use serde::{Deserialize, Serialize};
@@ -116,15 +116,34 @@ impl NormalFrame {
 
 /// A contour sampled densely and semi-uniformly, with the prefix moments of the polyline
 /// through its samples.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct SampledContour {
     samples: Vec<Sample>,
     points: Vec<Point>,
     closed: bool,
     reversed: bool,
     frame: NormalFrame,
-    moments: PolylineMoments,
+    /// Length of the polyline through the samples (normalised frame).
+    polyline_len: f64,
+    /// Prefix moments of that polyline, built on first use (the default pipeline's stages
+    /// measure a smoothed copy instead). Equality ignores it: it follows from the points.
+    moments: OnceLock<PolylineMoments>,
+    /// The samples where the polyline may bend, ascending, where that is not all of them:
+    /// the uniform samples inside a straight segment are left out (the polyline runs
+    /// straight through them).
+    bends: Option<Vec<usize>>,
     grids: GridCache,
+}
+
+impl PartialEq for SampledContour {
+    fn eq(&self, o: &Self) -> bool {
+        self.samples == o.samples
+            && self.points == o.points
+            && self.closed == o.closed
+            && self.reversed == o.reversed
+            && self.frame == o.frame
+            && self.polyline_len.to_bits() == o.polyline_len.to_bits()
+    }
 }
 
 impl SampledContour {
@@ -190,9 +209,7 @@ impl SampledContour {
         } else {
             0.0
         };
-        let mut all: Vec<(f64, usize, f64, SampleKind)> =
-            Vec::with_capacity(inserted.len() + uniform_count);
-        all.extend_from_slice(&inserted);
+        let mut uniform: Vec<(f64, usize, f64, SampleKind)> = Vec::with_capacity(uniform_count);
         let mut next_ins = 0usize;
         // The uniform arcs ascend: the segment holding each is found by walking on from the
         // previous one's (the last segment whose start is at or before it, as
@@ -223,22 +240,40 @@ impl SampledContour {
                 seg += 1;
             }
             let t = contour.locate_in(seg, a_in);
-            all.push((a, seg, t, SampleKind::Uniform));
+            uniform.push((a, seg, t, SampleKind::Uniform));
         }
-        all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.3.cmp(&b.3).reverse()));
-        let raw: Vec<(Point, f64, SampleKind)> = all
-            .iter()
-            .map(|&(a, i, t, kind)| {
-                let p = if t == 0.0 {
-                    segs[i].start()
-                } else if t == 1.0 {
-                    segs[i].end()
-                } else {
-                    segs[i].eval(t)
-                };
-                (p, a / total, kind)
-            })
-            .collect();
+        // Both lists ascend by arc length: merged in the order of a stable sort of the
+        // inserted points followed by the uniform ones by (arc, kind descending).
+        let before = |x: &(f64, usize, f64, SampleKind), y: &(f64, usize, f64, SampleKind)| {
+            x.0.total_cmp(&y.0).then(x.3.cmp(&y.3).reverse()) != std::cmp::Ordering::Greater
+        };
+        let mut raw: Vec<(Point, f64, SampleKind)> =
+            Vec::with_capacity(inserted.len() + uniform.len());
+        let mut bends = Vec::new();
+        let (mut i, mut u) = (0usize, 0usize);
+        while i < inserted.len() || u < uniform.len() {
+            let take_inserted =
+                u == uniform.len() || (i < inserted.len() && before(&inserted[i], &uniform[u]));
+            let (a, seg, t, kind) = if take_inserted {
+                i += 1;
+                inserted[i - 1]
+            } else {
+                u += 1;
+                uniform[u - 1]
+            };
+            let p = if t == 0.0 {
+                segs[seg].start()
+            } else if t == 1.0 {
+                segs[seg].end()
+            } else {
+                segs[seg].eval(t)
+            };
+            if kind != SampleKind::Uniform || !matches!(segs[seg], PathSeg::Line(_)) {
+                bends.push(raw.len());
+            }
+            raw.push((p, a / total, kind));
+        }
+        let bends = (bends.len() < raw.len()).then_some(bends);
 
         let bbox = raw
             .iter()
@@ -250,19 +285,26 @@ impl SampledContour {
             scale: total,
         };
         let points: Vec<Point> = raw.iter().map(|r| frame.to_normal(r.0)).collect();
-        let moments = PolylineMoments::new(&points, closed);
-        let plen = moments.total_len();
+        // Cumulative lengths of the polyline, summed as its prefix moments sum them.
+        let mut cum = Vec::with_capacity(points.len());
+        let mut acc = 0.0;
+        for (k, p) in points.iter().enumerate() {
+            cum.push(acc);
+            if let Some(q) = points.get(k + 1) {
+                acc += p.distance(*q);
+            }
+        }
+        if closed && points.len() > 1 {
+            acc += points[points.len() - 1].distance(points[0]);
+        }
+        let plen = acc;
         let samples = raw
             .iter()
             .zip(&points)
-            .enumerate()
-            .map(|(k, (r, p))| Sample {
+            .zip(&cum)
+            .map(|((r, p), &arc)| Sample {
                 pos: *p,
-                s: if plen > 0.0 {
-                    moments.arc_at(k) / plen
-                } else {
-                    0.0
-                },
+                s: if plen > 0.0 { arc / plen } else { 0.0 },
                 u: r.1,
                 kind: r.2,
             })
@@ -273,7 +315,9 @@ impl SampledContour {
             closed,
             reversed: contour.is_reversed(),
             frame,
-            moments,
+            polyline_len: plen,
+            moments: OnceLock::new(),
+            bends,
             grids: GridCache::default(),
         })
     }
@@ -299,6 +343,12 @@ impl SampledContour {
             return None;
         }
         self.grids.grid(sigma, || SmoothedGrid::new(self, sigma))
+    }
+
+    /// The samples where the polyline through the samples may bend, ascending (`None`: all
+    /// of them); the others lie inside straight segments.
+    pub(crate) fn bends(&self) -> Option<&[usize]> {
+        self.bends.as_deref()
     }
 
     /// What is kept of this contour's smoothings.
@@ -352,14 +402,15 @@ impl SampledContour {
     /// units: multiply a window fraction by [`SampledContour::polyline_len`].
     #[must_use]
     pub fn moments(&self) -> &PolylineMoments {
-        &self.moments
+        self.moments
+            .get_or_init(|| PolylineMoments::new(&self.points, self.closed))
     }
 
     /// Length of the polyline through the samples in the normalised frame (1 for polygons,
     /// slightly less for curves).
     #[must_use]
     pub fn polyline_len(&self) -> f64 {
-        self.moments.total_len()
+        self.polyline_len
     }
 
     /// Sample `k`'s position in input coordinates.

@@ -280,17 +280,35 @@ fn cell_means(c: &SampledContour, h: f64, count: usize, total: f64) -> Vec<Point
     // (from -h/2 to 1 - h/2) lies on it: the vertices of the period before from the last
     // one at or before 1 - h/2, the period itself, and the next period's first vertex (the
     // segments outside the span add nothing).
+    // Only the samples where the polyline bends: it runs straight through the others.
+    let all: Vec<usize>;
+    let bends = match c.bends() {
+        Some(b) if !b.is_empty() => b,
+        _ => {
+            all = (0..n).collect();
+            &all
+        }
+    };
+    let nb = bends.len();
     let verts: Vec<(f64, Point)> = if closed {
-        let from = smp
-            .partition_point(|x| x.s <= 1.0 - 0.5 * h)
+        let from = bends
+            .partition_point(|&k| smp[k].s <= 1.0 - 0.5 * h)
             .saturating_sub(1);
-        let mut v = Vec::with_capacity(2 * n + 1 - from);
-        v.extend((from..n).map(|k| (smp[k].s - 1.0, pts[k])));
-        v.extend((0..n).map(|k| (smp[k].s, pts[k])));
-        v.push((smp[0].s + 1.0, pts[0]));
+        let mut v = Vec::with_capacity(2 * nb + 1 - from);
+        v.extend(bends[from..].iter().map(|&k| (smp[k].s - 1.0, pts[k])));
+        v.extend(bends.iter().map(|&k| (smp[k].s, pts[k])));
+        v.push((smp[bends[0]].s + 1.0, pts[bends[0]]));
         v
     } else {
-        (0..n).map(|k| (smp[k].s, pts[k])).collect()
+        let mut v: Vec<(f64, Point)> = bends.iter().map(|&k| (smp[k].s, pts[k])).collect();
+        // An open polyline's ends are samples 0 and n - 1 (always inserted points).
+        if bends[0] != 0 {
+            v.insert(0, (smp[0].s, pts[0]));
+        }
+        if bends[nb - 1] != n - 1 {
+            v.push((smp[n - 1].s, pts[n - 1]));
+        }
+        v
     };
     let (start, end) = if closed {
         (-0.5 * h, 1.0 - 0.5 * h)

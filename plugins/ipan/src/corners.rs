@@ -408,6 +408,26 @@ pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) ->
     let closed = c.is_closed();
     for (i, s) in sharp.iter().enumerate() {
         let Some(sharpness) = *s else { continue };
+        // Most candidates lie on a slope and an adjacent sample beats them: checked first,
+        // without the walk (the window test as in the walk below).
+        let beaten_next = step(i, n, closed, true).is_some_and(|j| {
+            j != i && {
+                let d = c.forward_distance(i, j);
+                d <= d_max && !(closed && d >= HALF_TURN) && beats(c, sharp, j, i)
+            }
+        });
+        if beaten_next {
+            continue;
+        }
+        let beaten_prev = step(i, n, closed, false).is_some_and(|j| {
+            j != i && {
+                let d = c.forward_distance(j, i);
+                d <= d_max && !(closed && d >= HALF_TURN) && beats(c, sharp, j, i)
+            }
+        });
+        if beaten_prev {
+            continue;
+        }
         // Both sides in step, out to d_max, until one beats `i`: a candidate on a slope meets
         // the sharper neighbour at once, so only the peaks (at least d_max apart) walk the
         // whole window and the pass is linear in the samples.

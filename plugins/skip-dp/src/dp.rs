@@ -166,7 +166,35 @@ impl Grid {
                 let node = i * c + j;
                 let mut best = f64::INFINITY;
                 let mut best_step = u8::MAX;
-                if i >= self.k_max && j >= self.k_max {
+                if self.k_max == 3 && i >= 3 && j >= 3 {
+                    // The default `max_skip = 2`: the same as the loop below with the steps
+                    // of `step_order(3)` written out in its order, so that the candidates need
+                    // no step table (the tests compare the two).
+                    let sb: &[f64; 4] = sb.try_into().unwrap_or(&[f64::INFINITY; 4]);
+                    let tb: &[f64; 4] = tb.try_into().unwrap_or(&[f64::INFINITY; 4]);
+                    let back = &self.cost[node - (3 * c + 3)..node];
+                    let cand = |k: usize, l: usize| {
+                        back[3 * c + 3 - (k * c + l)] + ((sb[k] + tb[l]) + sim)
+                    };
+                    // Written out step by step (the loop over `STEPS_3`, unrolled).
+                    let (mut b, mut at) = (cand(1, 1), 0u8);
+                    macro_rules! try_steps {
+                        ($($s:literal: ($k:literal, $l:literal)),*) => {$(
+                            let x = cand($k, $l);
+                            if x < b - eps {
+                                b = x;
+                                at = $s;
+                            }
+                        )*};
+                    }
+                    try_steps!(
+                        1: (0, 1), 2: (1, 0), 3: (1, 2), 4: (2, 1), 5: (0, 2), 6: (2, 0),
+                        7: (1, 3), 8: (2, 2), 9: (3, 1), 10: (0, 3), 11: (3, 0), 12: (2, 3),
+                        13: (3, 2), 14: (3, 3)
+                    );
+                    best = b;
+                    best_step = at;
+                } else if i >= self.k_max && j >= self.k_max {
                     // Away from the first rows and columns every step is inside the grid:
                     // the same minimum without the test, the node a step back at a fixed
                     // offset (`offsets`, this grid's width).
@@ -224,6 +252,72 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The DP of [`Grid::run`] as its docs state it, over `step_order(k_max)` with every
+    /// step tested against the grid's edges: the end cost and the step into every node.
+    fn reference(prep: &Prepared, k_max: usize, eps: f64) -> (f64, Vec<u8>) {
+        let (r, c) = (prep.m + 1, prep.n + 1);
+        let w = k_max + 1;
+        let steps = step_order(k_max);
+        let mut cost = vec![f64::INFINITY; r * c];
+        let mut from = vec![u8::MAX; r * c];
+        cost[0] = 0.0;
+        for i in 0..r {
+            for j in 0..c {
+                if (i, j) == (0, 0) {
+                    continue;
+                }
+                let (row, col) = (i % prep.m, j % prep.n);
+                let (mut best, mut at) = (f64::INFINITY, u8::MAX);
+                for (s, &(k, l)) in steps.iter().enumerate() {
+                    if k > i || l > j {
+                        continue;
+                    }
+                    let cand = cost[(i - k) * c + (j - l)]
+                        + ((prep.between_s[row * w + k] + prep.between_t[col * w + l])
+                            + prep.weighted_at(row, col));
+                    if at == u8::MAX || cand < best - eps {
+                        best = cand;
+                        at = s as u8;
+                    }
+                }
+                cost[i * c + j] = best;
+                from[i * c + j] = at;
+            }
+        }
+        (cost[r * c - 1], from)
+    }
+
+    #[test]
+    fn the_written_out_steps_agree_with_the_step_order() {
+        // Costs on a coarse lattice, so that many candidates tie and the tie rule decides.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 5) as f64 * 0.25
+        };
+        for (m, n) in [(4, 4), (7, 5), (9, 12), (13, 8)] {
+            let t = CostTables {
+                similarity: shapemorph_core::CostMatrix::from_fn(m, n, |_, _| next()),
+                discard_source: (0..m).map(|_| next()).collect(),
+                discard_target: (0..n).map(|_| next()).collect(),
+            };
+            for k_max in [2, 3, 4] {
+                let prep = Prepared::new(&t, 1.5, k_max);
+                let rows: Vec<usize> = (0..=m).map(|i| i % m).collect();
+                let cols: Vec<usize> = (0..=n).map(|j| j % n).collect();
+                for eps in [0.0, 1e-9] {
+                    let mut g = Grid::new(k_max);
+                    let end = g.run(&prep, &rows, &cols, 0.0, None, eps);
+                    let (want, from) = reference(&prep, k_max, eps);
+                    assert_eq!(end, Some(want), "{m} x {n}, k_max {k_max}");
+                    assert_eq!(g.from, from, "{m} x {n}, k_max {k_max}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn steps_cover_the_square_once_diagonal_first() {
