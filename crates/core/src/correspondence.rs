@@ -203,28 +203,80 @@ pub(crate) fn outline_vertices(c: &Contour, params: &CorrespondenceParams) -> Ve
     v
 }
 
-/// The point at arc length `arc`, exact when a break is there.
+/// The point at arc length `arc`, exact when a break is there: [`ArcLookup`] for one query.
 fn point_at_arc(c: &Contour, br: &[Break], arc: f64) -> Point {
-    let total = c.perimeter();
-    let arc = if c.is_closed() {
-        if (0.0..total).contains(&arc) {
-            arc
-        } else {
-            arc.rem_euclid(total)
+    ArcLookup::new(c, br).at(arc)
+}
+
+/// Points at arc lengths of one contour, exact at its breaks. Queries whose arc lengths
+/// ascend resume both searches (the break, the segment) where the last one ended, so a
+/// walk along the contour costs a pass, not a search a point; any other query searches.
+struct ArcLookup<'a> {
+    c: &'a Contour,
+    br: &'a [Break],
+    /// The last query's arc length (`+∞` before the first: that one searches).
+    last: f64,
+    /// The first break at or past `last - tol`.
+    k: usize,
+    /// The last segment starting at or before `last`.
+    seg: usize,
+}
+
+impl<'a> ArcLookup<'a> {
+    fn new(c: &'a Contour, br: &'a [Break]) -> Self {
+        ArcLookup {
+            c,
+            br,
+            last: f64::INFINITY,
+            k: 0,
+            seg: 0,
         }
-    } else {
-        arc.clamp(0.0, total)
-    };
-    let tol = total * 1e-12;
-    let k = br.partition_point(|b| b.arc < arc - tol);
-    if k < br.len() && (br[k].arc - arc).abs() <= tol {
-        return br[k].point;
     }
-    if c.is_closed() && k == br.len() && (total - arc) <= tol {
-        return br[0].point;
+
+    fn at(&mut self, arc: f64) -> Point {
+        let (c, br) = (self.c, self.br);
+        let total = c.perimeter();
+        let arc = if c.is_closed() {
+            if (0.0..total).contains(&arc) {
+                arc
+            } else {
+                arc.rem_euclid(total)
+            }
+        } else {
+            arc.clamp(0.0, total)
+        };
+        let tol = total * 1e-12;
+        let ascending = arc >= self.last;
+        // `br.partition_point(|b| b.arc < arc - tol)`, resumed when ascending.
+        let k = if ascending {
+            let mut k = self.k;
+            while k < br.len() && br[k].arc < arc - tol {
+                k += 1;
+            }
+            k
+        } else {
+            br.partition_point(|b| b.arc < arc - tol)
+        };
+        // The last segment whose start is at or before `arc` (as `Contour::locate` finds).
+        let n = c.segments().len();
+        let seg = if ascending {
+            let mut i = self.seg;
+            while i + 1 < n && c.segment_start(i + 1) <= arc {
+                i += 1;
+            }
+            i
+        } else {
+            c.locate(arc).0
+        };
+        (self.last, self.k, self.seg) = (arc, k, seg);
+        if k < br.len() && (br[k].arc - arc).abs() <= tol {
+            return br[k].point;
+        }
+        if c.is_closed() && k == br.len() && (total - arc) <= tol {
+            return br[0].point;
+        }
+        c.segments()[seg].eval(c.locate_in(seg, arc))
     }
-    let (i, t) = c.locate(arc);
-    c.segments()[i].eval(t)
 }
 
 /// One vertex of the output before evaluation: its fraction along the current arc pair and
@@ -357,6 +409,8 @@ pub fn correspond(
                 _ => merged.push(*s),
             }
         }
+        let mut source_at = ArcLookup::new(source, &sb);
+        let mut target_at = ArcLookup::new(target, &tb);
         for s in &merged {
             let sa = s_start + s.f * s_len;
             let ta = if target_reversed {
@@ -364,8 +418,8 @@ pub fn correspond(
             } else {
                 t_start + s.f * t_len
             };
-            out_s.push(s.source.unwrap_or_else(|| point_at_arc(source, &sb, sa)));
-            out_t.push(s.target.unwrap_or_else(|| point_at_arc(target, &tb, ta)));
+            out_s.push(s.source.unwrap_or_else(|| source_at.at(sa)));
+            out_t.push(s.target.unwrap_or_else(|| target_at.at(ta)));
             out_su.push(wrap(sa / sp, closed));
             out_tu.push(wrap(ta / tp, closed));
         }

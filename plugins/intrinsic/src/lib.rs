@@ -203,23 +203,11 @@ fn shorter_arc(x: f64) -> f64 {
     }
 }
 
-/// The signed angle from unit vector `u` to unit vector `v`, in `(-π, π]`.
-fn turn(u: Vec2, v: Vec2) -> f64 {
-    let a = u.cross(v).atan2(u.dot(v));
-    if a <= -PI {
-        PI
-    } else {
-        a
-    }
-}
-
 fn intrinsics(points: &[Point], closed: bool) -> Intrinsics {
     let n = points.len();
     let m = if closed { n } else { n - 1 };
     let vec: Vec<Vec2> = (0..m).map(|i| points[(i + 1) % n] - points[i]).collect();
-    // `f64::hypot`, not kurbo's `Vec2::hypot` (the root of the squares): edges of 1e300 or
-    // 1e-300 would overflow to infinity or underflow to zero.
-    let len: Vec<f64> = vec.iter().map(|d| d.x.hypot(d.y)).collect();
+    let len: Vec<f64> = vec.iter().map(|d| edge_length(*d)).collect();
     let longest = len.iter().copied().fold(0.0, f64::max);
     let has_dir = |i: usize| len[i] > ZERO_EDGE * longest && len[i] > 0.0;
     let mut dir: Vec<Option<Vec2>> = (0..m)
@@ -249,15 +237,34 @@ fn intrinsics(points: &[Point], closed: bool) -> Intrinsics {
         .into_iter()
         .map(|d| d.unwrap_or(Vec2::new(1.0, 0.0)))
         .collect();
-    let heading = dir.iter().map(|u| u.y.atan2(u.x)).collect();
+    let heading: Vec<f64> = dir.iter().map(|u| u.y.atan2(u.x)).collect();
+    // The turns from the headings (one `atan2` an edge, not two): within a few ulps of
+    // `turn(dir[i - 1], dir[i])`, and the headings only take their branch from them.
     let turn = (0..m)
         .map(|i| match i {
-            0 if closed => turn(dir[m - 1], dir[0]),
+            0 if closed => heading_turn(heading[m - 1], heading[0]),
             0 => 0.0,
-            _ => turn(dir[i - 1], dir[i]),
+            _ => heading_turn(heading[i - 1], heading[i]),
         })
         .collect();
     Intrinsics { len, heading, turn }
+}
+
+/// The turn from heading `a` to heading `b` (both in `[-π, π]`), in `(-π, π]`.
+fn heading_turn(a: f64, b: f64) -> f64 {
+    shorter_arc(b - a)
+}
+
+/// The length of edge vector `d`: the root of the squares where that can neither overflow
+/// nor underflow, else `f64::hypot` (edges of 1e300 or 1e-300 would overflow to infinity or
+/// underflow to zero; the library call is several times slower).
+fn edge_length(d: Vec2) -> f64 {
+    let big = d.x.abs().max(d.y.abs());
+    if (1e-140..=1e140).contains(&big) {
+        (d.x * d.x + d.y * d.y).sqrt()
+    } else {
+        d.x.hypot(d.y)
+    }
 }
 
 /// Shifts target turning angles by `±2π` until the totals agree (closed polygons, module
@@ -803,11 +810,23 @@ mod tests {
 
     #[test]
     fn turn_is_signed_and_half_open() {
-        let x = Vec2::new(1.0, 0.0);
-        assert!((turn(x, Vec2::new(0.0, 1.0)) - PI / 2.0).abs() < 1e-15);
-        assert!((turn(x, Vec2::new(0.0, -1.0)) + PI / 2.0).abs() < 1e-15);
-        assert_eq!(turn(x, Vec2::new(-1.0, 0.0)), PI);
-        assert_eq!(turn(x, Vec2::new(-1.0, -0.0)), PI);
+        let h = PI / 2.0;
+        assert_eq!(heading_turn(0.0, h), h);
+        assert_eq!(heading_turn(0.0, -h), -h);
+        assert_eq!(heading_turn(0.0, PI), PI);
+        assert_eq!(heading_turn(0.0, -PI), PI);
+        // Across the branch cut: from 170° to -170° is a turn of +20°.
+        let d = PI / 180.0;
+        assert!((heading_turn(170.0 * d, -170.0 * d) - 20.0 * d).abs() < 1e-15);
+        assert!((heading_turn(-170.0 * d, 170.0 * d) + 20.0 * d).abs() < 1e-15);
+    }
+
+    #[test]
+    fn edge_lengths_neither_overflow_nor_underflow() {
+        assert_eq!(edge_length(Vec2::new(3.0, 4.0)), 5.0);
+        assert_eq!(edge_length(Vec2::new(3e300, 4e300)), 5e300);
+        assert!((edge_length(Vec2::new(3e-300, 4e-300)) / 5e-300 - 1.0).abs() < 1e-15);
+        assert_eq!(edge_length(Vec2::ZERO), 0.0);
     }
 
     #[test]
