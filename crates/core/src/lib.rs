@@ -47,7 +47,9 @@ pub use pipeline::{
 pub use registry::{stages, unlisted_stages, StageInfo, StageKind, UNLISTED};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};
 #[doc(hidden)]
-pub use smoothing::{next_sample, smooth_dense, smooth_points, smooth_with_grid, SmoothedGrid};
+pub use smoothing::{
+    next_sample, smooth_dense, smooth_marked, smooth_points, smooth_with_grid, SmoothedGrid,
+};
 pub use stage::{
     Alignment, CostMatrix, CostTables, Descriptor, Descriptors, Feature, FeatureDetector,
     FeatureKind, FeaturePair, Interpolation, MatchProblem, Matcher, Matching, PathInterpolator,

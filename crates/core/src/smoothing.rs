@@ -502,6 +502,56 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
     (out, at)
 }
 
+/// The same smoothed curve as [`smooth_dense`], as a polyline whose points do not depend on
+/// how densely the contour is sampled, with the samples `marks` (ascending indices) among its
+/// vertices. Returns the points and each mark's vertex index.
+///
+/// On a closed contour with a grid ([`SampledContour::smoothed_grid`]) the points are the grid
+/// points (one every `sigma / 8` of arc length), each mark's smoothed point inserted at its
+/// arc length: a fixed number of points for a given `sigma` however many samples there are,
+/// so what is measured on it does not change with the sampling density, and costs no more at
+/// 8192 samples than at 512. Elsewhere (open contours, where the grid does not reach the ends;
+/// too few samples for a grid) it is [`smooth_dense`]'s polyline.
+///
+/// ```
+/// use shapemorph_core::{fixtures, smooth_marked, Contour, SampledContour, SamplingParams};
+/// let c = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+/// for samples in [512, 4096] {
+///     let s = SampledContour::new(&c, &SamplingParams { samples }).unwrap();
+///     let (points, at) = smooth_marked(&s, 0.008, &[0, 7]);
+///     assert_eq!(points.len(), 1000 + 2); // the grid and the two marks
+///     assert_eq!(at.len(), 2);
+/// }
+/// ```
+#[must_use]
+pub fn smooth_marked(c: &SampledContour, sigma: f64, marks: &[usize]) -> (Vec<Point>, Vec<usize>) {
+    let grid = if c.is_closed() && sigma > 0.0 && c.len() >= 3 {
+        c.smoothed_grid(sigma)
+    } else {
+        None
+    };
+    let Some(g) = grid.filter(|g| g.is_closed()) else {
+        let (pts, at) = smooth_dense(c, sigma);
+        return (pts, marks.iter().map(|&k| at[k]).collect());
+    };
+    let (grid_pts, h) = (g.points(), g.step());
+    let smp = c.samples();
+    let mut out = Vec::with_capacity(grid_pts.len() + marks.len());
+    let mut at = Vec::with_capacity(marks.len());
+    let mut j = 0;
+    for &k in marks {
+        let s = smp[k].s;
+        while j < grid_pts.len() && (j as f64) * h < s {
+            out.push(grid_pts[j]);
+            j += 1;
+        }
+        at.push(out.len());
+        out.push(smoothed_at(c, sigma, Some(&g), k, 0.0));
+    }
+    out.extend_from_slice(&grid_pts[j..]);
+    (out, at)
+}
+
 /// The longest step, in standard deviations, between two points of the smoothed polyline.
 const DENSE: f64 = 0.25;
 

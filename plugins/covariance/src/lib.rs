@@ -16,10 +16,13 @@
 //!
 //! **On a smoothed copy (the default; a measured change from the paper, which describes
 //! the raw samples).** The covariances, windows and
-//! lengths are taken on the polyline through the samples smoothed by an arc-length Gaussian
-//! (standard deviation `smoothing`, 0.8% of the perimeter, as the detector's; integrated
-//! exactly along the polyline and evaluated densely enough to follow the smoothed curve, so
-//! the values do not depend on the sampling density), lengths measured along that polyline.
+//! lengths are taken on the polyline smoothed by an arc-length Gaussian (standard deviation
+//! `smoothing`, 0.8% of the perimeter, as the detector's), lengths measured along it. On a
+//! closed contour that is the smoothed curve on a grid of its own (a point every eighth of
+//! the deviation, the features' points inserted: `shapemorph_core::smooth_marked`), so a
+//! polygon's values do not depend on the sampling density to within rounding, and describing
+//! costs the same at 8192 samples as at 512; on an open one, the smoothed samples with points
+//! added between those far apart.
 //! On the raw samples, boundary noise adds its variance to `λ_N` and its zig-zag to the
 //! element lengths. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter
 //! against resampled noisy copies, with the `ipan` detector measuring in the smoothed unit): raw descriptors
@@ -166,17 +169,20 @@ impl CovarianceDescriptor {
             )));
         }
         let closed = contour.is_closed();
-        // The polyline the descriptors are measured on: the raw samples, or the smoothed copy
-        // (`at[k]` is sample `k`'s vertex on it); lengths are measured along it.
+        // The polyline the descriptors are measured on: the raw samples, or the smoothed
+        // curve at a resolution of its own (`smooth_marked`: the same at any sampling
+        // density); `at[t]` is feature `t`'s vertex on it, and lengths are measured along it.
         let smoothed;
         let own;
         let (pm, pts, at, total) = if self.smoothing > 0.0 {
-            smoothed = shapemorph_core::smooth_dense(contour, self.smoothing);
+            let marks: Vec<usize> = features.iter().map(|f| f.index).collect();
+            smoothed = shapemorph_core::smooth_marked(contour, self.smoothing, &marks);
             own = PolylineMoments::new(&smoothed.0, closed);
             let t = own.total_len();
             (&own, &smoothed.0[..], smoothed.1, t)
         } else {
-            (contour.moments(), contour.points(), (0..n).collect(), total)
+            let at = features.iter().map(|f| f.index).collect();
+            (contour.moments(), contour.points(), at, total)
         };
         let k = features.len();
         // gaps[t]: the element from feature t forward to the next one (ROR of t, ROL of t + 1);
@@ -184,18 +190,13 @@ impl CovarianceDescriptor {
         let gap_count = if closed { k } else { k.saturating_sub(1) };
         let mut gaps = Vec::with_capacity(gap_count);
         for t in 0..gap_count {
-            let e = FeatureElement::on(
-                pm,
-                pts,
-                at[features[t].index],
-                at[features[(t + 1) % k].index],
-            )
-            .ok_or_else(|| stage_error("feature outside the contour"))?;
+            let e = FeatureElement::on(pm, pts, at[t], at[(t + 1) % k])
+                .ok_or_else(|| stage_error("feature outside the contour"))?;
             gaps.push((e.variation(), e.size(total)));
         }
         let mut rows = Vec::with_capacity(k);
         for t in 0..k {
-            let ros = RegionOfSupport::on(pm, pts, closed, at[features[t].index], self.support)
+            let ros = RegionOfSupport::on(pm, pts, closed, at[t], self.support)
                 .ok_or_else(|| stage_error("feature outside the contour"))?;
             let left = if closed {
                 gaps[(t + k - 1) % k]

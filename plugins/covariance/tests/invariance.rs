@@ -162,6 +162,25 @@ fn invariant_under_sampling_density() {
     }
 }
 
+/// On the default smoothed copy a polygon's descriptors are measured on the smoothed curve at
+/// a resolution of its own (`smooth_marked`), so the sample count changes them only by
+/// rounding, not by the 1e-3 allowed above.
+#[test]
+fn smoothed_polygon_descriptors_do_not_depend_on_the_sampling_density() {
+    let d = CovarianceDescriptor::default();
+    let mut worst = 0.0_f64;
+    for (name, pts) in polygons() {
+        let base = rows_at(&d, &sampled_points(&pts, true, 512), &pts);
+        for n in [300, 2048, 8192] {
+            let rows = rows_at(&d, &sampled_points(&pts, true, n), &pts);
+            let e = max_diff(&base, &rows);
+            assert!(e < 1e-8, "{name} at {n} samples: {e}");
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("smoothed, 300 to 8192 samples: worst polygon difference {worst:e}");
+}
+
 #[test]
 fn invariant_under_unevenly_spaced_vertices() {
     for d in descriptors() {
