@@ -175,13 +175,7 @@ impl Contour {
         distinct: usize,
     ) -> Result<Contour, ContourError> {
         let needed = if closed { 3 } else { 2 };
-        let drawn = segs
-            .iter()
-            .filter(|s| {
-                let p = seg_points(s);
-                p.iter().any(|q| *q != p[0])
-            })
-            .count();
+        let drawn = segs.iter().filter(|s| !seg_is_point(s)).count();
         if drawn > MAX_SEGMENTS {
             return Err(ContourError::TooManySegments {
                 found: drawn,
@@ -197,13 +191,7 @@ impl Contour {
         }
         // Drop segments whose points all coincide, then any whose length vanishes next to
         // the perimeter.
-        let segs: Vec<PathSeg> = segs
-            .into_iter()
-            .filter(|s| {
-                let p = seg_points(s);
-                p.iter().any(|q| *q != p[0])
-            })
-            .collect();
+        let segs: Vec<PathSeg> = segs.into_iter().filter(|s| !seg_is_point(s)).collect();
         let lens: Vec<f64> = segs.iter().map(seg_len).collect();
         let total: f64 = lens.iter().sum();
         if !total.is_finite() {
@@ -218,12 +206,18 @@ impl Contour {
         }
         let keep_tol = total * 1e-13;
         let mut kept: Vec<PathSeg> = Vec::with_capacity(segs.len());
+        // Each kept segment's length, while it is still the one measured above.
+        let mut kept_len: Vec<Option<f64>> = Vec::with_capacity(segs.len());
         for (s, l) in segs.into_iter().zip(lens) {
             if l > keep_tol {
                 kept.push(s);
+                kept_len.push(Some(l));
             } else if let Some(prev) = kept.last_mut() {
                 // Keep the chain connected: the previous segment ends where this one ended.
                 set_end(prev, s.end());
+                if let Some(l) = kept_len.last_mut() {
+                    *l = None;
+                }
             }
         }
         if kept.is_empty() {
@@ -234,6 +228,7 @@ impl Contour {
             let start = kept[0].start();
             let n = kept.len();
             set_end(&mut kept[n - 1], start);
+            kept_len[n - 1] = None;
         }
         // The orientation comes from the area of the contour moved to its start point and
         // divided by the perimeter (at most 1/(4π)), so that neither 1e300 nor 1e-300
@@ -254,15 +249,21 @@ impl Contour {
         let mut segs = kept;
         if reversed {
             segs.reverse();
-            for s in &mut segs {
+            kept_len.reverse();
+            for (s, l) in segs.iter_mut().zip(&mut kept_len) {
                 *s = s.reverse();
+                // A line's length is the same either way round (its coordinate differences
+                // only change sign); a curve's is measured again.
+                if !matches!(s, PathSeg::Line(_)) {
+                    *l = None;
+                }
             }
         }
         let mut seg_start = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
-        for s in &segs {
+        for (s, l) in segs.iter().zip(&kept_len) {
             seg_start.push(acc);
-            acc += seg_len(s);
+            acc += l.unwrap_or_else(|| seg_len(s));
         }
         seg_start.push(acc);
         if !acc.is_finite() || acc <= 0.0 {
@@ -552,6 +553,15 @@ fn scaled(p: Point, o: Point, k: f64) -> Point {
 }
 
 /// Distance without overflow or underflow of the squares (kurbo's `distance` squares).
+/// Whether every point of `s` (ends and control points) is its start.
+fn seg_is_point(s: &PathSeg) -> bool {
+    match *s {
+        PathSeg::Line(l) => l.p1 == l.p0,
+        PathSeg::Quad(q) => q.p1 == q.p0 && q.p2 == q.p0,
+        PathSeg::Cubic(c) => c.p1 == c.p0 && c.p2 == c.p0 && c.p3 == c.p0,
+    }
+}
+
 fn dist(a: Point, b: Point) -> f64 {
     (a.x - b.x).hypot(a.y - b.y)
 }
@@ -560,12 +570,26 @@ fn chord_scale(p: &[Point]) -> f64 {
     p.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>()
 }
 
+/// The number of distinct points, counted up to [`DISTINCT_ENOUGH`] (every contour needs at
+/// most that many; past it the count stops): one pass, at most that many comparisons a point.
 fn distinct_count(points: impl Iterator<Item = Point>) -> usize {
-    let mut v: Vec<(f64, f64)> = points.map(|p| (p.x, p.y)).collect();
-    v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    v.dedup();
-    v.len()
+    let mut seen: [Point; DISTINCT_ENOUGH] = [Point::ZERO; DISTINCT_ENOUGH];
+    let mut count = 0;
+    for p in points {
+        // `==` as the sort and dedup this replaces compared (bitwise but for ±0).
+        if !seen[..count].contains(&p) {
+            seen[count] = p;
+            count += 1;
+            if count == DISTINCT_ENOUGH {
+                break;
+            }
+        }
+    }
+    count
 }
+
+/// The most distinct points any contour needs (a closed one: 3).
+const DISTINCT_ENOUGH: usize = 3;
 
 /// Parameters of a cubic's inflections and cusps in (0, 1), sorted.
 pub(crate) fn cubic_special_params(c: &CubicBez) -> Vec<f64> {

@@ -1,7 +1,7 @@
 //! From feature pairs to a vertex correspondence (paper §4): one-to-one pairs, then the
 //! proportional-length principle between consecutive pairs.
 
-use kurbo::{ParamCurve, PathSeg, Point};
+use kurbo::{ParamCurve, PathSeg, Point, Vec2};
 use serde::{Deserialize, Serialize};
 
 use crate::contour::Contour;
@@ -511,12 +511,9 @@ fn simplify_jointly(
     for &k in &ends {
         keep[k] = true;
     }
-    let off = |v: &[Point], i: usize, j: usize, k: usize| {
-        let l = kurbo::Line::new(v[i % n], v[j % n]);
-        kurbo::ParamCurveNearest::nearest(&l, v[k % n], 0.0)
-            .distance_sq
-            .sqrt()
-    };
+    // Squared distances over squared tolerances: the same order as the distances over the
+    // tolerances, without a root or a division a vertex.
+    let (wa, wb) = (1.0 / (ta * ta), 1.0 / (tb * tb));
     let spans: Vec<(usize, usize)> = if closed {
         let m = ends.len();
         (0..m)
@@ -533,20 +530,57 @@ fn simplify_jointly(
         if j <= i + 1 {
             continue;
         }
+        // Spans run at most once round (`j < i + n`): one subtraction wraps an index.
+        let at = |k: usize| if k >= n { k - n } else { k };
+        let (ca, cb) = (
+            Chord::new(a[at(i)], a[at(j)]),
+            Chord::new(b[at(i)], b[at(j)]),
+        );
         let mut best = (0usize, 1.0f64);
         for k in i + 1..j {
-            let e = (off(a, i, j, k) / ta).max(off(b, i, j, k) / tb);
+            let w = at(k);
+            let (ea, eb) = (ca.distance_sq(a[w]) * wa, cb.distance_sq(b[w]) * wb);
+            // A plain select, not `f64::max` (no NaN here: the points are finite).
+            let e = if ea > eb { ea } else { eb };
             if e > best.1 {
                 best = (k, e);
             }
         }
         if best.1 > 1.0 {
-            keep[best.0 % n] = true;
+            keep[at(best.0)] = true;
             stack.push((i, best.0));
             stack.push((best.0, j));
         }
     }
     keep
+}
+
+/// A segment, for the squared distances of many points from it.
+struct Chord {
+    start: Point,
+    dir: Vec2,
+    /// `1 / |dir|²`, 0 for a point.
+    inv_len2: f64,
+}
+
+impl Chord {
+    fn new(start: Point, end: Point) -> Chord {
+        let dir = end - start;
+        let len2 = dir.hypot2();
+        Chord {
+            start,
+            dir,
+            inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+        }
+    }
+
+    /// The squared distance from `p` to the segment.
+    #[inline]
+    fn distance_sq(&self, p: Point) -> f64 {
+        let v = p - self.start;
+        let t = (v.dot(self.dir) * self.inv_len2).clamp(0.0, 1.0);
+        (v - self.dir * t).hypot2()
+    }
 }
 
 fn wrap(u: f64, closed: bool) -> f64 {

@@ -364,6 +364,10 @@ pub(crate) fn split_subpaths(path: &BezPath) -> Result<Vec<BezPath>, ShapeError>
 /// The parent of every contour: the closed contour of least area that encloses it.
 fn nesting(contours: &[Contour]) -> Vec<Option<usize>> {
     let n = contours.len();
+    if n < 2 {
+        // Nothing to be inside of (and no paths to build for a single big outline).
+        return vec![None; n];
+    }
     let paths: Vec<BezPath> = contours.iter().map(Contour::to_bezpath).collect();
     let boxes: Vec<Rect> = paths.iter().map(|p| p.bounding_box()).collect();
     let areas: Vec<f64> = contours.iter().map(Contour::size).collect();

@@ -631,7 +631,13 @@ pub fn read_point_list(text: &str, closed: bool) -> Result<Input, InputError> {
 
 /// Whether `tok` is a number by JSON's grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
 fn is_json_number(tok: &str) -> bool {
-    let b = tok.as_bytes();
+    json_number_len(tok.as_bytes()) == Some(tok.len())
+}
+
+/// The length of the number by JSON's grammar at the start of `b`, read greedily (the
+/// longest match), or `None` where `b` does not start with one or a fraction or exponent is
+/// left without digits.
+fn json_number_len(b: &[u8]) -> Option<usize> {
     let mut i = usize::from(b.first() == Some(&b'-'));
     let digits = |i: &mut usize| {
         let start = *i;
@@ -645,12 +651,12 @@ fn is_json_number(tok: &str) -> bool {
         Some(b'1'..=b'9') => {
             digits(&mut i);
         }
-        _ => return false,
+        _ => return None,
     }
     if b.get(i) == Some(&b'.') {
         i += 1;
         if digits(&mut i) == 0 {
-            return false;
+            return None;
         }
     }
     if matches!(b.get(i), Some(b'e' | b'E')) {
@@ -659,10 +665,15 @@ fn is_json_number(tok: &str) -> bool {
             i += 1;
         }
         if digits(&mut i) == 0 {
-            return false;
+            return None;
         }
     }
-    i == b.len()
+    Some(i)
+}
+
+/// Whether `c` may be part of a number token (the readers take the longest run of these).
+fn number_byte(c: u8) -> bool {
+    c.is_ascii_alphanumeric() || matches!(c, b'-' | b'+' | b'.')
 }
 
 struct PointParser<'a> {
@@ -909,13 +920,19 @@ impl<'a> PointParser<'a> {
 
     /// A finite JSON number at the cursor, or `None`.
     fn plain_number(&mut self) -> Option<f64> {
+        // The token (the longest run of number bytes) is a JSON number exactly when the
+        // grammar's greedy match is followed by no number byte: one pass over the bytes.
         let rest = &self.text.as_bytes()[self.pos..];
-        let len = rest
-            .iter()
-            .position(|c| !(c.is_ascii_alphanumeric() || matches!(c, b'-' | b'+' | b'.')))
-            .unwrap_or(rest.len());
-        let tok = std::str::from_utf8(&rest[..len]).ok()?;
-        let v = is_json_number(tok).then(|| tok.parse::<f64>().ok())??;
+        let len = json_number_len(rest)?;
+        if rest.get(len).copied().is_some_and(number_byte) {
+            return None;
+        }
+        // ASCII throughout, so `len` is a character boundary.
+        let v = self
+            .text
+            .get(self.pos..self.pos + len)?
+            .parse::<f64>()
+            .ok()?;
         self.pos += len;
         v.is_finite().then_some(v)
     }
