@@ -408,24 +408,23 @@ pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) ->
     let closed = c.is_closed();
     for (i, s) in sharp.iter().enumerate() {
         let Some(sharpness) = *s else { continue };
+        // Sample `j`, a step on from `at` (forward or back), if it is within the window.
+        let next_in_window = |at: usize, forward: bool| {
+            step(at, n, closed, forward).filter(|&j| {
+                let d = if forward {
+                    c.forward_distance(i, j)
+                } else {
+                    c.forward_distance(j, i)
+                };
+                j != i && d <= d_max && !(closed && d >= HALF_TURN)
+            })
+        };
         // Most candidates lie on a slope and an adjacent sample beats them: checked first,
-        // without the walk (the window test as in the walk below).
-        let beaten_next = step(i, n, closed, true).is_some_and(|j| {
-            j != i && {
-                let d = c.forward_distance(i, j);
-                d <= d_max && !(closed && d >= HALF_TURN) && beats(c, sharp, j, i)
-            }
-        });
-        if beaten_next {
-            continue;
-        }
-        let beaten_prev = step(i, n, closed, false).is_some_and(|j| {
-            j != i && {
-                let d = c.forward_distance(j, i);
-                d <= d_max && !(closed && d >= HALF_TURN) && beats(c, sharp, j, i)
-            }
-        });
-        if beaten_prev {
+        // without the walk.
+        if [true, false]
+            .into_iter()
+            .any(|forward| next_in_window(i, forward).is_some_and(|j| beats(c, sharp, j, i)))
+        {
             continue;
         }
         // Both sides in step, out to d_max, until one beats `i`: a candidate on a slope meets
@@ -436,14 +435,7 @@ pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) ->
         while keep && (fwd.is_some() || back.is_some()) {
             for (side, forward) in [(&mut fwd, true), (&mut back, false)] {
                 let Some(at) = *side else { continue };
-                *side = step(at, n, closed, forward).filter(|&j| {
-                    let d = if forward {
-                        c.forward_distance(i, j)
-                    } else {
-                        c.forward_distance(j, i)
-                    };
-                    j != i && d <= d_max && !(closed && d >= HALF_TURN)
-                });
+                *side = next_in_window(at, forward);
                 if let Some(j) = *side {
                     if beats(c, sharp, j, i) {
                         keep = false;
