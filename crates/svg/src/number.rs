@@ -108,7 +108,9 @@ pub fn push_exact(out: &mut String, x: f64) {
     let text = buf.format_finite(x);
     let plain = (1e-5..1e16).contains(&x.abs());
     // The common case: zmij's own layout is std's but for a trailing `.0` on whole numbers.
-    let has_exp = text.bytes().any(|b| b == b'e');
+    // An exponent is at most `e-324`, so only the last five bytes can hold its `e`.
+    let tail = &text.as_bytes()[text.len().saturating_sub(5)..];
+    let has_exp = tail.contains(&b'e');
     if plain && !has_exp {
         out.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
