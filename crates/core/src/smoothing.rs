@@ -60,10 +60,17 @@ fn smoothed_samples(
     sigma: f64,
     grid: Option<&SmoothedGrid>,
 ) -> Arc<Vec<Point>> {
-    c.grid_cache().samples(sigma, || {
-        (0..c.len())
+    c.grid_cache().samples(sigma, || match grid {
+        // On a closed grid every sample reads the grid (`smoothed_at` at offset 0, without
+        // its per-sample tests).
+        Some(g) if g.is_closed() && c.is_closed() => c
+            .samples()
+            .iter()
+            .map(|smp| g.at(if smp.s >= 1.0 { smp.s - 1.0 } else { smp.s }))
+            .collect(),
+        _ => (0..c.len())
             .map(|i| smoothed_at(c, sigma, grid, i, 0.0))
-            .collect()
+            .collect(),
     })
 }
 
@@ -433,6 +440,7 @@ impl SmoothedGrid {
     /// The smoothed point at arc length `s`: Catmull-Rom between the grid points around it
     /// (the smoothed curve varies on the scale of `sigma`, eight grid steps, so the cubic
     /// follows it to about `1e-4 sigma`).
+    #[inline]
     fn at(&self, s: f64) -> Point {
         let m = self.pts.len();
         let x = (s / self.h).max(0.0);
