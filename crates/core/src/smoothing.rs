@@ -511,8 +511,9 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
 }
 
 /// The same smoothed curve as [`smooth_dense`], as a polyline whose points do not depend on
-/// how densely the contour is sampled, with the samples `marks` (ascending indices) among its
-/// vertices. Returns the points and each mark's vertex index.
+/// how densely the contour is sampled, with the samples `marks` among its vertices. Returns
+/// the points and each mark's vertex index. Marks past the last sample stand for the last
+/// sample; marks that do not ascend get [`smooth_dense`]'s polyline.
 ///
 /// On a closed contour with a grid ([`SampledContour::smoothed_grid`]) the points are the grid
 /// points (one every `sigma / 8` of arc length), each mark's smoothed point inserted at its
@@ -533,7 +534,10 @@ pub fn smooth_dense(c: &SampledContour, sigma: f64) -> (Vec<Point>, Vec<usize>) 
 /// ```
 #[must_use]
 pub fn smooth_marked(c: &SampledContour, sigma: f64, marks: &[usize]) -> (Vec<Point>, Vec<usize>) {
-    let grid = if c.is_closed() && sigma > 0.0 && c.len() >= 3 {
+    let last = c.len().saturating_sub(1);
+    let marks: Vec<usize> = marks.iter().map(|&k| k.min(last)).collect();
+    let ascending = marks.windows(2).all(|w| w[0] < w[1]);
+    let grid = if ascending && c.is_closed() && sigma > 0.0 && c.len() >= 3 {
         c.smoothed_grid(sigma)
     } else {
         None
@@ -547,7 +551,7 @@ pub fn smooth_marked(c: &SampledContour, sigma: f64, marks: &[usize]) -> (Vec<Po
     let mut out = Vec::with_capacity(grid_pts.len() + marks.len());
     let mut at = Vec::with_capacity(marks.len());
     let mut j = 0;
-    for &k in marks {
+    for &k in &marks {
         let s = smp[k].s;
         while j < grid_pts.len() && (j as f64) * h < s {
             out.push(grid_pts[j]);
@@ -768,6 +772,49 @@ mod tests {
         }
         assert_eq!(q[0], s.points()[0]);
         assert_eq!(q[q.len() - 1], s.points()[s.len() - 1]);
+    }
+
+    #[test]
+    fn marked_polylines_hold_the_marks_and_not_the_density() {
+        let star = fixtures::star(5, 50.0, 20.0);
+        let polylines: Vec<(Vec<Point>, Vec<usize>, SampledContour)> = [300, 1024, 8192]
+            .into_iter()
+            .map(|n| {
+                let c = sampled(&star, true, n);
+                // The star's tips and notches: inserted samples.
+                let marks: Vec<usize> = (0..c.len())
+                    .filter(|&k| c.samples()[k].kind.is_inserted())
+                    .collect();
+                let (pts, at) = smooth_marked(&c, 0.008, &marks);
+                for (&k, &v) in marks.iter().zip(&at) {
+                    let want = smoothed_samples(&c, 0.008, c.smoothed_grid(0.008).as_deref())[k];
+                    assert!((pts[v] - want).hypot() < 1e-15, "mark {k} at {n} samples");
+                }
+                (pts, at, c)
+            })
+            .collect();
+        // The same grid and the same marks at every density, to rounding (a mark that falls
+        // on a grid point may land on either side of it: the two points coincide).
+        let length = |p: &[Point]| {
+            (0..p.len())
+                .map(|k| (p[(k + 1) % p.len()] - p[k]).hypot())
+                .sum::<f64>()
+        };
+        let (base, base_at, _) = &polylines[0];
+        for (pts, at, _) in &polylines[1..] {
+            assert_eq!(pts.len(), base.len());
+            assert!(at.iter().zip(base_at).all(|(a, b)| a.abs_diff(*b) <= 1));
+            for (&a, &b) in at.iter().zip(base_at) {
+                assert!((pts[a] - base[b]).hypot() < 1e-12);
+            }
+            assert!((length(pts) - length(base)).abs() < 1e-12);
+        }
+        // Marks out of order, or past the end: the dense polyline, every mark a vertex.
+        let c = &polylines[1].2;
+        let (pts, at) = smooth_marked(c, 0.008, &[9, 3, c.len() + 5]);
+        assert_eq!(at.len(), 3);
+        assert!(at.iter().all(|&v| v < pts.len()));
+        assert!(at[0] > at[1] && at[2] == *at.iter().max().unwrap());
     }
 
     #[test]
