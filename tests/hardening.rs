@@ -1024,3 +1024,44 @@ fn fuzz_points_shape_of_extreme_parts() {
         }
     }
 }
+
+/// Found by the `points` fuzz target (shapes): two open strokes of two points, one with
+/// coordinates up to 1.3e190, one near -8e307, morphed against the "B" and an open stroke.
+/// `frame(0.37)` had NaN x coordinates: the intrinsic interpolator's vertex centroid summed
+/// four x coordinates near -8e307 to -inf (and the blend of the two centroids then made NaN).
+/// Now the centroid and the blend fall back to forms that cannot overflow.
+#[test]
+fn fuzz_points_strokes_near_the_largest_double() {
+    let p = |x: f64, y: f64| Point::new(x, y);
+    let parts = [
+        [
+            p(1.3014087569582827e190, 4.561312170302991e-67),
+            p(5.562744312411473e88, 1.4065291702431676e189),
+        ],
+        [
+            p(-8.107394148863312e307, 2.6250723985705404e-260),
+            p(-5.851314896833278e307, -4.556343470615394e100),
+        ],
+    ];
+    let contours: Vec<Contour> = parts
+        .iter()
+        .map(|q| Contour::polyline(q).unwrap())
+        .collect();
+    let s = shapemorph::Shape::from_contours(contours).unwrap();
+    let mut other: Vec<Contour> = fixtures::letter_b()
+        .iter()
+        .map(|q| Contour::polygon(q).unwrap())
+        .collect();
+    other.push(
+        Contour::polyline(&[p(0.0, 0.0), p(40.0, 10.0), p(60.0, -20.0), p(100.0, 0.0)]).unwrap(),
+    );
+    let other = shapemorph::Shape::from_contours(other).unwrap();
+    let pipe = shapemorph::default_pipeline();
+    for (a, b) in [(&s, &other), (&other, &s)] {
+        let m = pipe.morph_shapes(a, b).unwrap();
+        for t in [0.0, 0.2, 0.37, 0.5, 0.8, 1.0] {
+            let f = m.frame(t);
+            assert!(f.iter().flatten().all(|q| q.is_finite()), "t = {t}");
+        }
+    }
+}

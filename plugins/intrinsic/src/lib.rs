@@ -293,9 +293,26 @@ fn unwrap_near(h: f64, near: f64) -> f64 {
     h + TAU * ((near - h) / TAU).round()
 }
 
+/// The vertex centroid. Where the plain sum overflows (coordinates near the largest double,
+/// many of them), the mean of the coordinates each divided by the count.
 fn centroid(points: &[Point]) -> Point {
+    let n = points.len() as f64;
     let sum = points.iter().fold(Vec2::ZERO, |s, p| s + p.to_vec2());
-    (sum / points.len() as f64).to_point()
+    let mean = (sum / n).to_point();
+    if mean.x.is_finite() && mean.y.is_finite() {
+        return mean;
+    }
+    points.iter().fold(Point::ZERO, |m, p| m + p.to_vec2() / n)
+}
+
+/// `a` blended into `b` at `t` (kurbo's `lerp`); where `b - a` overflows (the two on opposite
+/// sides near the largest double), `(1 - t) a + t b`.
+fn blend(a: Point, b: Point, t: f64) -> Point {
+    let p = a.lerp(b, t);
+    if p.x.is_finite() && p.y.is_finite() {
+        return p;
+    }
+    Point::new((1.0 - t) * a.x + t * b.x, (1.0 - t) * a.y + t * b.y)
 }
 
 /// Sums over the edges of one frame, gathered in the first pass: `E, F, G` and the length
@@ -750,9 +767,9 @@ impl IntrinsicInterpolation {
             total += last;
         }
         let origin = match self.anchor {
-            Anchor::FirstVertex => self.source[0].lerp(self.target[0], t).to_vec2(),
+            Anchor::FirstVertex => blend(self.source[0], self.target[0], t).to_vec2(),
             Anchor::Centroid => {
-                self.centroid_source.lerp(self.centroid_target, t).to_vec2()
+                blend(self.centroid_source, self.centroid_target, t).to_vec2()
                     - total / out.len() as f64
             }
         };

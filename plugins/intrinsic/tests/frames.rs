@@ -758,3 +758,42 @@ fn flipped_edges_are_pinned() {
     );
     assert!(fixed * 3 >= flipping, "{fixed} of {flipping}");
 }
+
+/// Vertices near the largest double: the plain vertex centroid (their sum) would overflow,
+/// and so would the blend of two centroids far apart; frames stay finite and between.
+#[test]
+fn frames_stay_finite_near_the_largest_double() {
+    let p = |x: f64, y: f64| Point::new(x, y);
+    let a = [
+        p(-8.1e307, 0.0),
+        p(-7.3e307, -1.5e100),
+        p(-6.7e307, -2.9e100),
+        p(-5.9e307, -4.6e100),
+    ];
+    let b = [p(0.0, 0.0), p(40.0, 10.0), p(60.0, -20.0), p(100.0, 0.0)];
+    let far = [
+        p(1.6e308, 0.0),
+        p(1.65e308, 1.0),
+        p(1.7e308, 0.0),
+        p(1.75e308, 1.0),
+    ];
+    for anchor in ANCHORS {
+        for (x, y) in [(&a, &b), (&b, &a), (&a, &far)] {
+            let i = prepare(x, y, false, anchor);
+            for t in [0.2, 0.37, 0.5, 0.8] {
+                let f = frame(&i, t);
+                assert!(f.iter().all(|q| q.is_finite()), "{anchor:?} t = {t}: {f:?}");
+                let lo = x.iter().chain(y).map(|q| q.x).fold(f64::INFINITY, f64::min);
+                let hi = x
+                    .iter()
+                    .chain(y)
+                    .map(|q| q.x)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let span = hi - lo;
+                assert!(f
+                    .iter()
+                    .all(|q| q.x >= lo - 0.5 * span && q.x <= hi + 0.5 * span));
+            }
+        }
+    }
+}
