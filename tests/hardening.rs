@@ -1000,7 +1000,12 @@ fn fuzz_points_shape_of_extreme_parts() {
         .map(|q| Contour::polygon(q).unwrap())
         .collect();
     assert_eq!(parts.len(), 2);
-    let s = shapemorph::Shape::from_contours(parts).unwrap();
+    frames_against_the_fuzz_partner_are_finite(shapemorph::Shape::from_contours(parts).unwrap());
+}
+
+/// The fuzz targets' partner shape (the "B" and an open stroke) morphed with `s` both ways:
+/// every frame finite.
+fn frames_against_the_fuzz_partner_are_finite(s: shapemorph::Shape) {
     let mut other: Vec<Contour> = fixtures::letter_b()
         .iter()
         .map(|q| Contour::polygon(q).unwrap())
@@ -1047,21 +1052,5 @@ fn fuzz_points_strokes_near_the_largest_double() {
         .iter()
         .map(|q| Contour::polyline(q).unwrap())
         .collect();
-    let s = shapemorph::Shape::from_contours(contours).unwrap();
-    let mut other: Vec<Contour> = fixtures::letter_b()
-        .iter()
-        .map(|q| Contour::polygon(q).unwrap())
-        .collect();
-    other.push(
-        Contour::polyline(&[p(0.0, 0.0), p(40.0, 10.0), p(60.0, -20.0), p(100.0, 0.0)]).unwrap(),
-    );
-    let other = shapemorph::Shape::from_contours(other).unwrap();
-    let pipe = shapemorph::default_pipeline();
-    for (a, b) in [(&s, &other), (&other, &s)] {
-        let m = pipe.morph_shapes(a, b).unwrap();
-        for t in [0.0, 0.2, 0.37, 0.5, 0.8, 1.0] {
-            let f = m.frame(t);
-            assert!(f.iter().flatten().all(|q| q.is_finite()), "t = {t}");
-        }
-    }
+    frames_against_the_fuzz_partner_are_finite(shapemorph::Shape::from_contours(contours).unwrap());
 }
