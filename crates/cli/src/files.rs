@@ -155,10 +155,14 @@ fn write_temp(
         .open(tmp)?;
     let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
     write(&mut w)?;
-    let f = w
-        .into_inner()
-        .map_err(std::io::IntoInnerError::into_error)?;
-    f.sync_all()
+    // Flushed, not synced: the rename that follows is what keeps a partial file from ever
+    // standing at `path` (an error or a killed process leaves only the temporary file, which
+    // the caller removes). Waiting for the disk (`sync_all`) would make a 165 MB output take
+    // 0.2 s longer for a guarantee against power loss only, which compilers and the usual
+    // command-line tools leave to the file system too.
+    w.into_inner()
+        .map(drop)
+        .map_err(std::io::IntoInnerError::into_error)
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename; to

@@ -759,7 +759,8 @@ fn whole(args: &Args) -> Res<()> {
         md,
         "Two closed polygons of 2000 vertices (`wavy_polygon(2000, 4)` and `spiky_polygon(2000, 9)`, \
          written as JSON point lists) to {frames} frames of JSON (`{{\"frames\": [{{\"t\", \"contours\"}}]}}`), \
-         whole process, from reading the inputs to the written file: `shapemorph morph A B \
+         whole process, from reading the inputs to the written file (neither waits for the disk: \
+         no fsync): `shapemorph morph A B \
          --format json --frames {frames}` (release build; exact numbers) and flubber 0.4.2 in node \
          (`interpolate(a, b, {{string: false}})`, its default resampling; `JSON.stringify`). The two \
          run alternately, {runs} times each on the shared 2-core machine; medians. Peak memory is \
