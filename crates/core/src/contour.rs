@@ -5,6 +5,8 @@ use kurbo::{
     PathSeg, Point, QuadBez,
 };
 
+use std::sync::Arc;
+
 use crate::error::ContourError;
 
 /// One closed or open planar curve of lines, quadratics and cubics, validated.
@@ -14,12 +16,15 @@ use crate::error::ContourError;
 /// in the input's own coordinates), so a clockwise input is walked backwards. Positions are
 /// reported back as arc-length fractions `s` in `[0, 1)` (open: `[0, 1]`) measured from the
 /// input's own start point in the input's own direction.
+///
+/// Cloning is cheap: the segments are shared (an [`Arc`]), not copied, so analyses, shapes
+/// and morphs that keep their contour do not each hold a copy of a big one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contour {
     /// Segments in processing order, zero-length ones dropped.
-    segs: Vec<PathSeg>,
+    segs: Arc<[PathSeg]>,
     /// Arc length at the start of each processing segment; one more entry: the perimeter.
-    seg_start: Vec<f64>,
+    seg_start: Arc<[f64]>,
     closed: bool,
     reversed: bool,
     polygon: bool,
@@ -60,10 +65,13 @@ impl Contour {
         for (index, p) in points.iter().enumerate() {
             check_point(index, *p)?;
         }
-        let mut segs: Vec<PathSeg> = points
-            .windows(2)
-            .map(|w| PathSeg::Line(Line::new(w[0], w[1])))
-            .collect();
+        // The closing edge too, without growing the vector.
+        let mut segs: Vec<PathSeg> = Vec::with_capacity(points.len());
+        segs.extend(
+            points
+                .windows(2)
+                .map(|w| PathSeg::Line(Line::new(w[0], w[1]))),
+        );
         if closed && points.len() > 1 {
             segs.push(PathSeg::Line(Line::new(
                 points[points.len() - 1],
@@ -271,8 +279,8 @@ impl Contour {
         }
         let polygon = segs.iter().all(|s| matches!(s, PathSeg::Line(_)));
         Ok(Contour {
-            segs,
-            seg_start,
+            segs: segs.into(),
+            seg_start: seg_start.into(),
             closed,
             reversed,
             polygon,
@@ -348,26 +356,36 @@ impl Contour {
     /// The contour as a kurbo path in the input's direction.
     #[must_use]
     pub fn to_bezpath(&self) -> BezPath {
-        let mut segs = self.segs.clone();
-        if self.reversed {
-            segs.reverse();
-            for s in &mut segs {
-                *s = s.reverse();
+        let mut els = Vec::with_capacity(self.segs.len() + 2);
+        let mut push = |s: PathSeg| {
+            if els.is_empty() {
+                els.push(PathEl::MoveTo(s.start()));
             }
-        }
-        let mut path = BezPath::new();
-        path.move_to(segs[0].start());
-        for s in &segs {
-            match s {
-                PathSeg::Line(l) => path.line_to(l.p1),
-                PathSeg::Quad(q) => path.quad_to(q.p1, q.p2),
-                PathSeg::Cubic(c) => path.curve_to(c.p1, c.p2, c.p3),
-            }
-        }
+            els.push(match s {
+                PathSeg::Line(l) => PathEl::LineTo(l.p1),
+                PathSeg::Quad(q) => PathEl::QuadTo(q.p1, q.p2),
+                PathSeg::Cubic(c) => PathEl::CurveTo(c.p1, c.p2, c.p3),
+            });
+        };
+        self.input_segments().for_each(&mut push);
         if self.closed {
-            path.close_path();
+            els.push(PathEl::ClosePath);
         }
-        path
+        BezPath::from_vec(els)
+    }
+
+    /// The segments in the input's direction (the processing order walked backwards, each
+    /// segment reversed, for a reversed contour).
+    pub(crate) fn input_segments(&self) -> impl Iterator<Item = PathSeg> + '_ {
+        let reversed = self.reversed;
+        let n = self.segs.len();
+        (0..n).map(move |i| {
+            if reversed {
+                self.segs[n - 1 - i].reverse()
+            } else {
+                self.segs[i]
+            }
+        })
     }
 
     /// Converts a processing-order arc-length fraction to the input's own fraction.

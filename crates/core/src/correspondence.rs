@@ -133,7 +133,7 @@ fn breaks(c: &Contour, params: &CorrespondenceParams) -> Vec<Break> {
     let total = c.perimeter();
     let step = params.curve_resolution * total;
     let finest = 1e-6 * total;
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(c.segments().len() + 1);
     for (i, seg) in c.segments().iter().enumerate() {
         let a0 = c.segment_start(i);
         let a1 = c.segment_start(i + 1);
@@ -344,15 +344,18 @@ pub fn correspond(
     let sb = breaks(source, params);
     let tb = breaks(target, params);
 
-    let mut out_s: Vec<Point> = Vec::new();
-    let mut out_t: Vec<Point> = Vec::new();
-    let mut out_su: Vec<f64> = Vec::new();
-    let mut out_tu: Vec<f64> = Vec::new();
     let arcs = if closed {
         anchors.len()
     } else {
         anchors.len() - 1
     };
+    // Every output vertex is a break of one side, an arc's start or the end: room for all
+    // of them, so the vectors never grow (big inputs: no copies, no fresh pages twice).
+    let room = sb.len() + tb.len() + arcs + 1;
+    let mut out_s: Vec<Point> = Vec::with_capacity(room);
+    let mut out_t: Vec<Point> = Vec::with_capacity(room);
+    let mut out_su: Vec<f64> = Vec::with_capacity(room);
+    let mut out_tu: Vec<f64> = Vec::with_capacity(room);
     let mut slots: Vec<Slot> = Vec::new();
     // The output vertices that sit on a feature pair (each arc's first vertex) or an end.
     let mut anchor_at: Vec<usize> = Vec::with_capacity(arcs + 1);

@@ -1,7 +1,7 @@
 //! The morph of one contour into another: the analyses, the matching, the vertex
 //! correspondence and the prepared interpolation.
 
-use kurbo::{BezPath, Point};
+use kurbo::{BezPath, PathEl, Point};
 use serde::Serialize;
 
 use crate::analysis::{Analysis, FeaturePoint};
@@ -143,15 +143,13 @@ impl Morph {
 /// A polygon or polyline as a kurbo path.
 #[must_use]
 pub fn polygon_path(points: &[Point], closed: bool) -> BezPath {
-    let mut path = BezPath::new();
+    let mut els = Vec::with_capacity(points.len() + 1);
     if let Some((first, rest)) = points.split_first() {
-        path.move_to(*first);
-        for p in rest {
-            path.line_to(*p);
-        }
+        els.push(PathEl::MoveTo(*first));
+        els.extend(rest.iter().map(|p| PathEl::LineTo(*p)));
         if closed {
-            path.close_path();
+            els.push(PathEl::ClosePath);
         }
     }
-    path
+    BezPath::from_vec(els)
 }

@@ -156,7 +156,8 @@ impl SampledContour {
         let total = contour.perimeter();
         let closed = contour.is_closed();
         // (arc, segment, t, kind) of every sample.
-        let mut inserted: Vec<(f64, usize, f64, SampleKind)> = Vec::new();
+        // Room for every join (a polygon inserts nothing else).
+        let mut inserted: Vec<(f64, usize, f64, SampleKind)> = Vec::with_capacity(segs.len() + 1);
         for (i, seg) in segs.iter().enumerate() {
             let a0 = contour.segment_start(i);
             inserted.push((a0, i, 0.0, SampleKind::Vertex));

@@ -264,7 +264,14 @@ impl Shape {
     pub fn bounding_box(&self) -> Rect {
         self.contours
             .iter()
-            .map(|c| c.to_bezpath().bounding_box())
+            .map(|c| {
+                // As `c.to_bezpath().bounding_box()` (the union of the segments' boxes, the
+                // segments in the input's direction), without building the path.
+                c.input_segments()
+                    .map(|s| kurbo::ParamCurveExtrema::bounding_box(&s))
+                    .reduce(|a, b| a.union(b))
+                    .unwrap_or_default()
+            })
             .reduce(|a, b| a.union(b))
             .unwrap_or_default()
     }

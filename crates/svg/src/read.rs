@@ -404,11 +404,13 @@ fn check_arcs(text: &str) -> Result<(), InputError> {
 
 /// Signed area of a subpath, closing it with a line when its end is not its start.
 fn closed_area(p: &BezPath) -> f64 {
-    let mut q = p.clone();
-    if !matches!(q.elements().last(), Some(PathEl::ClosePath)) {
-        q.close_path();
-    }
-    q.area()
+    // As `area()` of the path with a `ClosePath` pushed (the same sum in the same order),
+    // without copying the path.
+    let els = p.elements();
+    let close = (!matches!(els.last(), Some(PathEl::ClosePath))).then_some(PathEl::ClosePath);
+    kurbo::segments(els.iter().copied().chain(close))
+        .map(|s| kurbo::ParamCurveArea::signed_area(&s))
+        .sum()
 }
 
 /// An affine map `[a, b, c, d, e, f]`: `x' = a x + c y + e`, `y' = b x + d y + f`.
