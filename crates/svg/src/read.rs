@@ -673,6 +673,102 @@ fn json_number_len(b: &[u8]) -> Option<usize> {
     Some(i)
 }
 
+/// Exact powers of ten as doubles: `10^k` for `k <= 22` is exact (`5^22 < 2^53`).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// [`json_number_len`] and, where it is exact without std's parse, the number's value.
+///
+/// The digits are gathered as an integer `w` with a decimal exponent `e` on the way. Where
+/// `w <= 2^53` and `|e| <= 22`, both `w` and `10^|e|` are exact doubles, so `w * 10^e` (or
+/// `w / 10^-e`) is one correctly rounded operation: the correctly rounded value (Clinger's
+/// fast path, as std's parse takes it too). Otherwise the value is `None` and the caller
+/// parses the token with std. Coordinates of a few decimals, the usual kind, take the fast
+/// path.
+fn scan_json_number(b: &[u8]) -> Option<(usize, Option<f64>)> {
+    let negative = b.first() == Some(&b'-');
+    let mut i = usize::from(negative);
+    // The digits as an integer while they fit (19 digits, leading zeros included), and how
+    // many there were.
+    let mut w: u64 = 0;
+    let mut digits = 0usize;
+    match b.get(i) {
+        Some(b'0') => {
+            i += 1;
+            digits = 1;
+        }
+        Some(b'1'..=b'9') => {
+            while let Some(&c) = b.get(i) {
+                if !c.is_ascii_digit() {
+                    break;
+                }
+                if digits < 19 {
+                    w = w * 10 + u64::from(c - b'0');
+                }
+                digits += 1;
+                i += 1;
+            }
+        }
+        _ => return None,
+    }
+    let mut exp: i64 = 0;
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        let start = i;
+        while let Some(&c) = b.get(i) {
+            if !c.is_ascii_digit() {
+                break;
+            }
+            if digits < 19 {
+                w = w * 10 + u64::from(c - b'0');
+            }
+            digits += 1;
+            i += 1;
+        }
+        if i == start {
+            return None;
+        }
+        exp -= (i - start) as i64;
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        let negative_exp = b.get(i) == Some(&b'-');
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        let start = i;
+        let mut e: i64 = 0;
+        while let Some(&c) = b.get(i) {
+            if !c.is_ascii_digit() {
+                break;
+            }
+            // Saturated: an exponent this large is far outside the fast path anyway.
+            e = (e * 10 + i64::from(c - b'0')).min(1 << 40);
+            i += 1;
+        }
+        if i == start {
+            return None;
+        }
+        exp += if negative_exp { -e } else { e };
+    }
+    let fast = (digits <= 19 && w <= 1 << 53 && (-22..=22).contains(&exp)).then(|| {
+        let m = w as f64;
+        let v = if exp >= 0 {
+            m * POW10[exp as usize]
+        } else {
+            m / POW10[(-exp) as usize]
+        };
+        if negative {
+            -v
+        } else {
+            v
+        }
+    });
+    Some((i, fast))
+}
+
 /// Whether `c` may be part of a number token (the readers take the longest run of these).
 fn number_byte(c: u8) -> bool {
     c.is_ascii_alphanumeric() || matches!(c, b'-' | b'+' | b'.')
@@ -721,6 +817,13 @@ impl<'a> PointParser<'a> {
     }
 
     fn skip_ws(&mut self) {
+        // Most often there is none.
+        if !matches!(
+            self.text.as_bytes().get(self.pos),
+            Some(b' ' | b'\t' | b'\n' | b'\r')
+        ) {
+            return;
+        }
         let rest = &self.text[self.pos..];
         let trimmed = rest.trim_start_matches([' ', '\t', '\n', '\r']);
         self.pos += rest.len() - trimmed.len();
@@ -925,16 +1028,19 @@ impl<'a> PointParser<'a> {
         // The token (the longest run of number bytes) is a JSON number exactly when the
         // grammar's greedy match is followed by no number byte: one pass over the bytes.
         let rest = &self.text.as_bytes()[self.pos..];
-        let len = json_number_len(rest)?;
+        let (len, fast) = scan_json_number(rest)?;
         if rest.get(len).copied().is_some_and(number_byte) {
             return None;
         }
-        // ASCII throughout, so `len` is a character boundary.
-        let v = self
-            .text
-            .get(self.pos..self.pos + len)?
-            .parse::<f64>()
-            .ok()?;
+        let v = match fast {
+            Some(v) => v,
+            // ASCII throughout, so `len` is a character boundary.
+            None => self
+                .text
+                .get(self.pos..self.pos + len)?
+                .parse::<f64>()
+                .ok()?,
+        };
         self.pos += len;
         v.is_finite().then_some(v)
     }
@@ -1011,6 +1117,98 @@ mod tests {
         ] {
             assert!(!is_json_number(bad), "{bad}");
         }
+    }
+
+    /// The scanner's length is the grammar's, and its fast value, where it gives one, is
+    /// std's correctly rounded parse: on numbers of every shape the fast path can take
+    /// (short and long significands, leading and trailing zeros, exponents at and past
+    /// ±22, 2^53 and its neighbours) and on random ones.
+    #[test]
+    fn the_fast_number_path_is_std_exactly() {
+        let mut toks: Vec<String> = [
+            "0",
+            "-0",
+            "0.0",
+            "-0.000",
+            "1",
+            "-1",
+            "9007199254740992",
+            "9007199254740993",
+            "9007199254740991",
+            "900719925474099.3",
+            "0.9007199254740993",
+            "1e22",
+            "1e23",
+            "1e-22",
+            "1e-23",
+            "123456789012345678",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.1",
+            "0.2",
+            "0.3",
+            "2.5e-3",
+            "1.5E+2",
+            "3e0",
+            "00",
+            "1.",
+            "-",
+            "1e",
+            "1e+",
+            "0.000000000000000000000000001",
+            "100000000000000000000000",
+            "4.35",
+            "-121.75312",
+            "7e22",
+            "7e-22",
+            "1.7976931348623157e308",
+            "5e-324",
+            "1e400",
+            "1e-400",
+        ]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+        let mut st: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st
+        };
+        for _ in 0..200_000 {
+            let r = next();
+            let int = r % 100_000;
+            let frac_digits = (r >> 20) % 12;
+            let frac = (r >> 24) % 10u64.pow(frac_digits as u32).max(1);
+            let sign = if r >> 63 == 1 { "-" } else { "" };
+            let exp = match (r >> 40) % 4 {
+                0 => String::new(),
+                1 => format!("e{}", (r >> 44) % 30),
+                2 => format!("e-{}", (r >> 44) % 30),
+                _ => format!("E+{}", (r >> 44) % 5),
+            };
+            let t = if frac_digits == 0 {
+                format!("{sign}{int}{exp}")
+            } else {
+                format!("{sign}{int}.{frac:0w$}{exp}", w = frac_digits as usize)
+            };
+            toks.push(t);
+            toks.push(f64::from_bits(next() >> 2).to_string());
+        }
+        let mut fast = 0;
+        for t in &toks {
+            let b = t.as_bytes();
+            let scanned = scan_json_number(b);
+            assert_eq!(scanned.map(|s| s.0), json_number_len(b), "{t}");
+            if let Some((len, Some(v))) = scanned {
+                let expected: f64 = t[..len].parse().unwrap();
+                assert_eq!(v.to_bits(), expected.to_bits(), "{t}");
+                fast += 1;
+            }
+        }
+        // The check means something: most of the short decimals took the fast path.
+        assert!(fast > 150_000, "{fast} of {} fast", toks.len());
     }
 
     /// Numbers read correctly rounded (std's parse), also where a best-effort parse is an ulp
