@@ -37,7 +37,7 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole|scaling> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
          DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
          --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
@@ -86,6 +86,7 @@ fn main() {
         "multi" => multi(&args),
         "curves" => curves(&args),
         "whole" => whole(&args),
+        "scaling" => scaling(&args),
         "all" => accuracy(&args)
             .and_then(|_| timing(&args))
             .and_then(|_| throughput(&args))
@@ -670,6 +671,134 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// A point list as JSON text, numbers written exactly (shortest round trip).
+fn json_point_list(p: &[Point]) -> String {
+    let items: Vec<String> = p
+        .iter()
+        .map(|q| {
+            format!(
+                "[{},{}]",
+                shapemorph_svg::fmt_exact(q.x),
+                shapemorph_svg::fmt_exact(q.y)
+            )
+        })
+        .collect();
+    format!("[{}]", items.join(","))
+}
+
+/// `shapemorph match` as a whole process (reading the JSON inputs, analysing, matching,
+/// the vertex correspondence, printing the pairs) at growing vertex counts: a wavy blob
+/// against a star of N vertices each, every size run in turn, best and median of several.
+fn scaling(args: &Args) -> Res<()> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let bin = exe.with_file_name("shapemorph");
+    if !bin.exists() {
+        return Err(format!(
+            "{} is missing: build it first (`cargo build --release -p shapemorph-cli`)",
+            bin.display()
+        ));
+    }
+    let dir = std::env::temp_dir().join(format!("shapemorph-scaling-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let sizes: &[usize] = if args.quick {
+        &[2048, 8192]
+    } else {
+        &[2048, 8192, 32_768]
+    };
+    let mut files = Vec::new();
+    for &n in sizes {
+        let (a, b) = (
+            dir.join(format!("a{n}.json")),
+            dir.join(format!("b{n}.json")),
+        );
+        std::fs::write(&a, json_point_list(&shapemorph_bench::wavy_polygon(n, 4)))
+            .map_err(|e| e.to_string())?;
+        std::fs::write(&b, json_point_list(&shapemorph_bench::spiky_polygon(n, 9)))
+            .map_err(|e| e.to_string())?;
+        files.push((a, b));
+    }
+    let runs = if args.quick { 3 } else { 15 };
+    let rss = dir.join("rss");
+    let mut times = vec![Vec::new(); sizes.len()];
+    let mut peaks: Vec<Option<f64>> = vec![None; sizes.len()];
+    let mut bar = shapemorph_svg::Progress::new(runs as u64, "scaling");
+    // Peak memory from one run under GNU time; the timed runs start the binary directly
+    // (GNU time's own start-up would add milliseconds to every row).
+    for (k, (a, b)) in files.iter().enumerate() {
+        let cmd: Vec<&std::ffi::OsStr> = vec![
+            bin.as_os_str(),
+            "match".as_ref(),
+            a.as_os_str(),
+            b.as_os_str(),
+        ];
+        peaks[k] = timed_run(&cmd, &rss)?.1;
+    }
+    for _ in 0..runs {
+        bar.inc(1);
+        for (k, (a, b)) in files.iter().enumerate() {
+            let t0 = Instant::now();
+            let out = std::process::Command::new(&bin)
+                .arg("match")
+                .arg(a)
+                .arg(b)
+                .output()
+                .map_err(|e| format!("cannot run {}: {e}", bin.display()))?;
+            times[k].push(t0.elapsed().as_secs_f64());
+            if !out.status.success() {
+                return Err(format!(
+                    "shapemorph match failed: {}",
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ));
+            }
+        }
+    }
+    bar.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut md = String::new();
+    let _ = writeln!(md, "# Whole-process scaling of `shapemorph match`\n");
+    let _ = writeln!(
+        md,
+        "`shapemorph match A B` on two closed polygons of N vertices each \
+         (`wavy_polygon(N, 4)` and `spiky_polygon(N, 9)`, written as JSON point lists with \
+         exact numbers), from reading the inputs to the printed pairs (release build). Every \
+         size runs in turn, {runs} times; best and median wall time, and the ratio to N = {}. \
+         Peak memory is GNU time's maximum resident set. Process start-up and the fixed work \
+         (the grids of fixed resolution) are in every row.\n",
+        sizes[0]
+    );
+    let _ = writeln!(
+        md,
+        "| N | best (ms) | median (ms) | best / best at {} | median / median at {} | peak memory (MiB) |",
+        sizes[0], sizes[0]
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    let stats: Vec<(f64, f64)> = times
+        .iter_mut()
+        .map(|v| {
+            let best = v.iter().copied().fold(f64::INFINITY, f64::min);
+            (best, median(v))
+        })
+        .collect();
+    for (k, &n) in sizes.iter().enumerate() {
+        let (best, med) = stats[k];
+        let _ = writeln!(
+            md,
+            "| {n} | {:.1} | {:.1} | {:.2}x | {:.2}x | {} |",
+            best * 1e3,
+            med * 1e3,
+            best / stats[0].0,
+            med / stats[0].1,
+            peaks[k].map_or("-".into(), |m| format!("{m:.0}"))
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nRegenerate: `cargo build --release -p shapemorph-cli && cargo run --release -p shapemorph-bench --bin eval -- scaling`"
+    );
+    println!("{md}");
+    write(args, "match-scaling.md", &md)
+}
+
 /// The whole process against flubber: two 2000-vertex polygons (a wavy blob and a star) to
 /// 1000 JSON frames, `shapemorph morph` and flubber in node, alternately, median of several.
 fn whole(args: &Args) -> Res<()> {
@@ -683,19 +812,7 @@ fn whole(args: &Args) -> Res<()> {
     }
     let dir = std::env::temp_dir().join(format!("shapemorph-whole-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let list = |p: &[Point]| {
-        let items: Vec<String> = p
-            .iter()
-            .map(|q| {
-                format!(
-                    "[{},{}]",
-                    shapemorph_svg::fmt_exact(q.x),
-                    shapemorph_svg::fmt_exact(q.y)
-                )
-            })
-            .collect();
-        format!("[{}]", items.join(","))
-    };
+    let list = json_point_list;
     let (a, b) = (dir.join("a.json"), dir.join("b.json"));
     std::fs::write(&a, list(&shapemorph_bench::wavy_polygon(2000, 4)))
         .map_err(|e| e.to_string())?;
