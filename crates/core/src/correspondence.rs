@@ -529,6 +529,8 @@ fn simplify_jointly(
         ends.windows(2).map(|w| (w[0], w[1])).collect()
     };
     let mut stack: Vec<(usize, usize)> = spans;
+    // The span's errors, computed in one loop without a branch (it vectorises), then searched.
+    let mut errors: Vec<f64> = Vec::new();
     while let Some((i, j)) = stack.pop() {
         if j <= i + 1 {
             continue;
@@ -539,14 +541,26 @@ fn simplify_jointly(
             Chord::new(a[at(i)], a[at(j)]),
             Chord::new(b[at(i)], b[at(j)]),
         );
+        // The interior `i + 1 .. j` as at most two runs of the arrays, in order.
+        errors.clear();
+        let first = (i + 1).min(n)..j.min(n);
+        let second = (i + 1).max(n) - n..j.saturating_sub(n);
+        for run in [first, second] {
+            errors.extend(a[run.clone()].iter().zip(&b[run]).map(|(&pa, &pb)| {
+                let (ea, eb) = (ca.distance_sq(pa) * wa, cb.distance_sq(pb) * wb);
+                // A plain select, not `f64::max` (no NaN here: the points are finite).
+                if ea > eb {
+                    ea
+                } else {
+                    eb
+                }
+            }));
+        }
+        // The first largest error over 1 (the same vertex the step-by-step search chose).
         let mut best = (0usize, 1.0f64);
-        for k in i + 1..j {
-            let w = at(k);
-            let (ea, eb) = (ca.distance_sq(a[w]) * wa, cb.distance_sq(b[w]) * wb);
-            // A plain select, not `f64::max` (no NaN here: the points are finite).
-            let e = if ea > eb { ea } else { eb };
+        for (x, &e) in errors.iter().enumerate() {
             if e > best.1 {
-                best = (k, e);
+                best = (i + 1 + x, e);
             }
         }
         if best.1 > 1.0 {
