@@ -118,8 +118,9 @@ impl NormalFrame {
 /// through its samples.
 #[derive(Clone, Debug)]
 pub struct SampledContour {
-    samples: Vec<Sample>,
-    points: Vec<Point>,
+    // Shared (cloning a sampled contour, as analyses and morphs do, copies no samples).
+    samples: Arc<[Sample]>,
+    points: Arc<[Point]>,
     closed: bool,
     reversed: bool,
     frame: NormalFrame,
@@ -131,7 +132,7 @@ pub struct SampledContour {
     /// The samples where the polyline may bend, ascending, where that is not all of them:
     /// the uniform samples inside a straight segment are left out (the polyline runs
     /// straight through them).
-    bends: Option<Vec<usize>>,
+    bends: Option<Arc<[usize]>>,
     grids: GridCache,
 }
 
@@ -309,16 +310,16 @@ impl SampledContour {
                 u: r.1,
                 kind: r.2,
             })
-            .collect();
+            .collect::<Arc<[Sample]>>();
         Ok(SampledContour {
             samples,
-            points,
+            points: points.into(),
             closed,
             reversed: contour.is_reversed(),
             frame,
             polyline_len: plen,
             moments: OnceLock::new(),
-            bends,
+            bends: bends.map(Arc::from),
             grids: GridCache::default(),
         })
     }
