@@ -213,21 +213,26 @@ impl Contour {
             return Err(ContourError::Underflow { perimeter: total });
         }
         let keep_tol = total * 1e-13;
-        let mut kept: Vec<PathSeg> = Vec::with_capacity(segs.len());
+        // The kept segments, compacted in place (the first `w` of `kept`).
+        let mut kept = segs;
         // Each kept segment's length, while it is still the one measured above.
-        let mut kept_len: Vec<Option<f64>> = Vec::with_capacity(segs.len());
-        for (s, l) in segs.into_iter().zip(lens) {
+        let mut kept_len: Vec<Option<f64>> = Vec::with_capacity(kept.len());
+        let mut w = 0usize;
+        for (r, l) in lens.into_iter().enumerate() {
+            let s = kept[r];
             if l > keep_tol {
-                kept.push(s);
+                kept[w] = s;
+                w += 1;
                 kept_len.push(Some(l));
-            } else if let Some(prev) = kept.last_mut() {
+            } else if w > 0 {
                 // Keep the chain connected: the previous segment ends where this one ended.
-                set_end(prev, s.end());
+                set_end(&mut kept[w - 1], s.end());
                 if let Some(l) = kept_len.last_mut() {
                     *l = None;
                 }
             }
         }
+        kept.truncate(w);
         if kept.is_empty() {
             return Err(ContourError::ZeroLength);
         }
