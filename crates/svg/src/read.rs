@@ -699,34 +699,14 @@ fn scan_json_number(b: &[u8]) -> Option<(usize, Option<f64>)> {
             i += 1;
             digits = 1;
         }
-        Some(b'1'..=b'9') => {
-            while let Some(&c) = b.get(i) {
-                if !c.is_ascii_digit() {
-                    break;
-                }
-                if digits < 19 {
-                    w = w * 10 + u64::from(c - b'0');
-                }
-                digits += 1;
-                i += 1;
-            }
-        }
+        Some(b'1'..=b'9') => gather_digits(b, &mut i, &mut w, &mut digits),
         _ => return None,
     }
     let mut exp: i64 = 0;
     if b.get(i) == Some(&b'.') {
         i += 1;
         let start = i;
-        while let Some(&c) = b.get(i) {
-            if !c.is_ascii_digit() {
-                break;
-            }
-            if digits < 19 {
-                w = w * 10 + u64::from(c - b'0');
-            }
-            digits += 1;
-            i += 1;
-        }
+        gather_digits(b, &mut i, &mut w, &mut digits);
         if i == start {
             return None;
         }
@@ -767,6 +747,22 @@ fn scan_json_number(b: &[u8]) -> Option<(usize, Option<f64>)> {
         }
     });
     Some((i, fast))
+}
+
+/// Steps `i` over the digits there, gathering them into `w` while 19 fit and counting them
+/// all in `digits`.
+#[inline(always)]
+fn gather_digits(b: &[u8], i: &mut usize, w: &mut u64, digits: &mut usize) {
+    while let Some(&c) = b.get(*i) {
+        if !c.is_ascii_digit() {
+            break;
+        }
+        if *digits < 19 {
+            *w = *w * 10 + u64::from(c - b'0');
+        }
+        *digits += 1;
+        *i += 1;
+    }
 }
 
 /// Whether `c` may be part of a number token (the readers take the longest run of these).

@@ -671,6 +671,20 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// The `shapemorph` binary beside this one (the same build profile), or an error saying to
+/// build it.
+fn cli_binary() -> Res<PathBuf> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let bin = exe.with_file_name("shapemorph");
+    if !bin.exists() {
+        return Err(format!(
+            "{} is missing: build it first (`cargo build --release -p shapemorph-cli`)",
+            bin.display()
+        ));
+    }
+    Ok(bin)
+}
+
 /// A point list as JSON text, numbers written exactly (shortest round trip).
 fn json_point_list(p: &[Point]) -> String {
     let items: Vec<String> = p
@@ -690,14 +704,7 @@ fn json_point_list(p: &[Point]) -> String {
 /// the vertex correspondence, printing the pairs) at growing vertex counts: a wavy blob
 /// against a star of N vertices each, every size run in turn, best and median of several.
 fn scaling(args: &Args) -> Res<()> {
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let bin = exe.with_file_name("shapemorph");
-    if !bin.exists() {
-        return Err(format!(
-            "{} is missing: build it first (`cargo build --release -p shapemorph-cli`)",
-            bin.display()
-        ));
-    }
+    let bin = cli_binary()?;
     let dir = std::env::temp_dir().join(format!("shapemorph-scaling-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let sizes: &[usize] = if args.quick {
@@ -802,14 +809,7 @@ fn scaling(args: &Args) -> Res<()> {
 /// The whole process against flubber: two 2000-vertex polygons (a wavy blob and a star) to
 /// 1000 JSON frames, `shapemorph morph` and flubber in node, alternately, median of several.
 fn whole(args: &Args) -> Res<()> {
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let bin = exe.with_file_name("shapemorph");
-    if !bin.exists() {
-        return Err(format!(
-            "{} is missing: build it first (`cargo build --release -p shapemorph-cli`)",
-            bin.display()
-        ));
-    }
+    let bin = cli_binary()?;
     let dir = std::env::temp_dir().join(format!("shapemorph-whole-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let list = json_point_list;
