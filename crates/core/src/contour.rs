@@ -362,17 +362,15 @@ impl Contour {
     #[must_use]
     pub fn to_bezpath(&self) -> BezPath {
         let mut els = Vec::with_capacity(self.segs.len() + 2);
-        let mut push = |s: PathSeg| {
-            if els.is_empty() {
-                els.push(PathEl::MoveTo(s.start()));
-            }
-            els.push(match s {
-                PathSeg::Line(l) => PathEl::LineTo(l.p1),
-                PathSeg::Quad(q) => PathEl::QuadTo(q.p1, q.p2),
-                PathSeg::Cubic(c) => PathEl::CurveTo(c.p1, c.p2, c.p3),
-            });
-        };
-        self.input_segments().for_each(&mut push);
+        // A validated contour has a segment; its input-order start is the path's start.
+        if let Some(first) = self.input_segments().next() {
+            els.push(PathEl::MoveTo(first.start()));
+        }
+        els.extend(self.input_segments().map(|s| match s {
+            PathSeg::Line(l) => PathEl::LineTo(l.p1),
+            PathSeg::Quad(q) => PathEl::QuadTo(q.p1, q.p2),
+            PathSeg::Cubic(c) => PathEl::CurveTo(c.p1, c.p2, c.p3),
+        }));
         if self.closed {
             els.push(PathEl::ClosePath);
         }

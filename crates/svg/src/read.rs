@@ -633,44 +633,7 @@ pub fn read_point_list(text: &str, closed: bool) -> Result<Input, InputError> {
 
 /// Whether `tok` is a number by JSON's grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
 fn is_json_number(tok: &str) -> bool {
-    json_number_len(tok.as_bytes()) == Some(tok.len())
-}
-
-/// The length of the number by JSON's grammar at the start of `b`, read greedily (the
-/// longest match), or `None` where `b` does not start with one or a fraction or exponent is
-/// left without digits.
-fn json_number_len(b: &[u8]) -> Option<usize> {
-    let mut i = usize::from(b.first() == Some(&b'-'));
-    let digits = |i: &mut usize| {
-        let start = *i;
-        while b.get(*i).is_some_and(u8::is_ascii_digit) {
-            *i += 1;
-        }
-        *i - start
-    };
-    match b.get(i) {
-        Some(b'0') => i += 1,
-        Some(b'1'..=b'9') => {
-            digits(&mut i);
-        }
-        _ => return None,
-    }
-    if b.get(i) == Some(&b'.') {
-        i += 1;
-        if digits(&mut i) == 0 {
-            return None;
-        }
-    }
-    if matches!(b.get(i), Some(b'e' | b'E')) {
-        i += 1;
-        if matches!(b.get(i), Some(b'+' | b'-')) {
-            i += 1;
-        }
-        if digits(&mut i) == 0 {
-            return None;
-        }
-    }
-    Some(i)
+    scan_json_number(tok.as_bytes()).map(|(len, _)| len) == Some(tok.len())
 }
 
 /// Exact powers of ten as doubles: `10^k` for `k <= 22` is exact (`5^22 < 2^53`).
@@ -679,7 +642,9 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
-/// [`json_number_len`] and, where it is exact without std's parse, the number's value.
+/// The length of the number by JSON's grammar at the start of `b`, read greedily (the
+/// longest match), or `None` where `b` does not start with one or a fraction or exponent is
+/// left without digits; and, where it is exact without std's parse, the number's value.
 ///
 /// The digits are gathered as an integer `w` with a decimal exponent `e` on the way. Where
 /// `w <= 2^53` and `|e| <= 22`, both `w` and `10^|e|` are exact doubles, so `w * 10^e` (or
@@ -1115,6 +1080,42 @@ mod tests {
         }
     }
 
+    /// JSON's number grammar written out on its own (the scanner's first form): the
+    /// reference the scanner's lengths are checked against.
+    fn reference_len(b: &[u8]) -> Option<usize> {
+        let mut i = usize::from(b.first() == Some(&b'-'));
+        let digits = |i: &mut usize| {
+            let start = *i;
+            while b.get(*i).is_some_and(u8::is_ascii_digit) {
+                *i += 1;
+            }
+            *i - start
+        };
+        match b.get(i) {
+            Some(b'0') => i += 1,
+            Some(b'1'..=b'9') => {
+                digits(&mut i);
+            }
+            _ => return None,
+        }
+        if b.get(i) == Some(&b'.') {
+            i += 1;
+            if digits(&mut i) == 0 {
+                return None;
+            }
+        }
+        if matches!(b.get(i), Some(b'e' | b'E')) {
+            i += 1;
+            if matches!(b.get(i), Some(b'+' | b'-')) {
+                i += 1;
+            }
+            if digits(&mut i) == 0 {
+                return None;
+            }
+        }
+        Some(i)
+    }
+
     /// The scanner's length is the grammar's, and its fast value, where it gives one, is
     /// std's correctly rounded parse: on numbers of every shape the fast path can take
     /// (short and long significands, leading and trailing zeros, exponents at and past
@@ -1196,7 +1197,7 @@ mod tests {
         for t in &toks {
             let b = t.as_bytes();
             let scanned = scan_json_number(b);
-            assert_eq!(scanned.map(|s| s.0), json_number_len(b), "{t}");
+            assert_eq!(scanned.map(|s| s.0), reference_len(b), "{t}");
             if let Some((len, Some(v))) = scanned {
                 let expected: f64 = t[..len].parse().unwrap();
                 assert_eq!(v.to_bits(), expected.to_bits(), "{t}");

@@ -634,11 +634,12 @@ fn run_flubber(inputs: &[(Vec<Point>, Vec<Point>)]) -> Res<Vec<f64>> {
     Ok(v)
 }
 
-/// One timed run of a command: wall seconds and peak resident memory (MiB, through GNU
-/// time where it is installed).
-fn timed_run(cmd: &[&std::ffi::OsStr], rss_file: &Path) -> Res<(f64, Option<f64>)> {
+/// One timed run of a command: wall seconds and, given a file for it, peak resident memory
+/// (MiB, through GNU time where it is installed). Without the file the command starts
+/// directly (GNU time's own start-up would add milliseconds to the time).
+fn timed_run(cmd: &[&std::ffi::OsStr], rss_file: Option<&Path>) -> Res<(f64, Option<f64>)> {
     let gnu_time = Path::new("/usr/bin/time");
-    let mut c = if gnu_time.exists() {
+    let mut c = if let Some(rss_file) = rss_file.filter(|_| gnu_time.exists()) {
         let mut c = std::process::Command::new(gnu_time);
         c.arg("-f").arg("%M").arg("-o").arg(rss_file).args(cmd);
         c
@@ -659,8 +660,8 @@ fn timed_run(cmd: &[&std::ffi::OsStr], rss_file: &Path) -> Res<(f64, Option<f64>
             String::from_utf8_lossy(&out.stderr).trim()
         ));
     }
-    let rss = std::fs::read_to_string(rss_file)
-        .ok()
+    let rss = rss_file
+        .and_then(|f| std::fs::read_to_string(f).ok())
         .and_then(|t| t.trim().lines().last()?.trim().parse::<f64>().ok())
         .map(|kib| kib / 1024.0);
     Ok((secs, rss))
@@ -729,34 +730,25 @@ fn scaling(args: &Args) -> Res<()> {
     let mut times = vec![Vec::new(); sizes.len()];
     let mut peaks: Vec<Option<f64>> = vec![None; sizes.len()];
     let mut bar = shapemorph_svg::Progress::new(runs as u64, "scaling");
-    // Peak memory from one run under GNU time; the timed runs start the binary directly
-    // (GNU time's own start-up would add milliseconds to every row).
-    for (k, (a, b)) in files.iter().enumerate() {
-        let cmd: Vec<&std::ffi::OsStr> = vec![
-            bin.as_os_str(),
-            "match".as_ref(),
-            a.as_os_str(),
-            b.as_os_str(),
-        ];
-        peaks[k] = timed_run(&cmd, &rss)?.1;
+    let cmds: Vec<Vec<&std::ffi::OsStr>> = files
+        .iter()
+        .map(|(a, b)| {
+            vec![
+                bin.as_os_str(),
+                "match".as_ref(),
+                a.as_os_str(),
+                b.as_os_str(),
+            ]
+        })
+        .collect();
+    // Peak memory from one run under GNU time; the timed runs start the binary directly.
+    for (k, cmd) in cmds.iter().enumerate() {
+        peaks[k] = timed_run(cmd, Some(&rss))?.1;
     }
     for _ in 0..runs {
         bar.inc(1);
-        for (k, (a, b)) in files.iter().enumerate() {
-            let t0 = Instant::now();
-            let out = std::process::Command::new(&bin)
-                .arg("match")
-                .arg(a)
-                .arg(b)
-                .output()
-                .map_err(|e| format!("cannot run {}: {e}", bin.display()))?;
-            times[k].push(t0.elapsed().as_secs_f64());
-            if !out.status.success() {
-                return Err(format!(
-                    "shapemorph match failed: {}",
-                    String::from_utf8_lossy(&out.stderr).trim()
-                ));
-            }
+        for (k, cmd) in cmds.iter().enumerate() {
+            times[k].push(timed_run(cmd, None)?.0);
         }
     }
     bar.finish();
@@ -812,12 +804,17 @@ fn whole(args: &Args) -> Res<()> {
     let bin = cli_binary()?;
     let dir = std::env::temp_dir().join(format!("shapemorph-whole-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let list = json_point_list;
     let (a, b) = (dir.join("a.json"), dir.join("b.json"));
-    std::fs::write(&a, list(&shapemorph_bench::wavy_polygon(2000, 4)))
-        .map_err(|e| e.to_string())?;
-    std::fs::write(&b, list(&shapemorph_bench::spiky_polygon(2000, 9)))
-        .map_err(|e| e.to_string())?;
+    std::fs::write(
+        &a,
+        json_point_list(&shapemorph_bench::wavy_polygon(2000, 4)),
+    )
+    .map_err(|e| e.to_string())?;
+    std::fs::write(
+        &b,
+        json_point_list(&shapemorph_bench::spiky_polygon(2000, 9)),
+    )
+    .map_err(|e| e.to_string())?;
     let frames = "1000";
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("flubber/whole.sh");
     let (ours_out, flub_out, rss) = (
@@ -848,19 +845,19 @@ fn whole(args: &Args) -> Res<()> {
         flub_out.as_os_str(),
     ];
     // A first flubber run installs it (untimed); the output must replace ours each time.
-    let flubber_ok = timed_run(&flub, &rss);
+    let flubber_ok = timed_run(&flub, Some(&rss));
     let runs = if args.quick { 2 } else { 5 };
     let (mut to, mut tf, mut mo, mut mf) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut bar = shapemorph_svg::Progress::new(runs as u64, "whole");
     for _ in 0..runs {
         bar.inc(1);
         let _ = std::fs::remove_file(&ours_out);
-        let (t, m) = timed_run(&ours, &rss)?;
+        let (t, m) = timed_run(&ours, Some(&rss))?;
         to.push(t);
         mo.extend(m);
         if flubber_ok.is_ok() {
             let _ = std::fs::remove_file(&flub_out);
-            let (t, m) = timed_run(&flub, &rss)?;
+            let (t, m) = timed_run(&flub, Some(&rss))?;
             tf.push(t);
             mf.extend(m);
         }
