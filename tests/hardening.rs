@@ -1054,3 +1054,55 @@ fn fuzz_points_strokes_near_the_largest_double() {
         .collect();
     frames_against_the_fuzz_partner_are_finite(shapemorph::Shape::from_contours(contours).unwrap());
 }
+
+/// Found by the `points` fuzz target (shapes) at the end of a session, and already there at
+/// 29caddc: two open strokes whose coordinates reach ±5.2e245 (and touch 1e-314), morphed
+/// against the "B" and an open stroke. The frames are finite, but the curve frames that
+/// `frames_bezpath` fits at t = 0 and t = 0.5 are not: the fit's squared distances overflow.
+/// The CLI falls back to polylines then, the library API does not. Open: fitting in
+/// coordinates rescaled by a power of two (exact, and leaves ordinary inputs bit-identical)
+/// looks like the fix. Run with `--ignored`.
+#[test]
+#[ignore = "open bug: curve frames of shapes near 1e245 are not finite"]
+fn fuzz_points_curve_frames_of_shapes_near_1e245_are_finite() {
+    use shapemorph::kurbo::Shape as _;
+    let p = |x: f64, y: f64| Point::new(x, y);
+    let parts = [
+        vec![
+            p(5.9755401473828e-310, -5.1745373527367e245),
+            p(2.014009813e-314, 1.836510639776372e-245),
+            p(1.31990147126055e-309, 7.161168618860058e-246),
+            p(3.783292525771922e233, 3.6714296700146284e228),
+        ],
+        vec![
+            p(1.918472568363824e-71, 9.730415951366742e-72),
+            p(1.4964616470646926e-133, 6.4910695029e-311),
+            p(-5.174379208054433e245, 5.985792156392118e-154),
+        ],
+    ];
+    let contours: Vec<Contour> = parts
+        .iter()
+        .map(|q| Contour::polyline(q).unwrap())
+        .collect();
+    let s = shapemorph::Shape::from_contours(contours).unwrap();
+    let mut other: Vec<Contour> = fixtures::letter_b()
+        .iter()
+        .map(|q| Contour::polygon(q).unwrap())
+        .collect();
+    other.push(
+        Contour::polyline(&[p(0.0, 0.0), p(40.0, 10.0), p(60.0, -20.0), p(100.0, 0.0)]).unwrap(),
+    );
+    let other = shapemorph::Shape::from_contours(other).unwrap();
+    let m = shapemorph::default_pipeline()
+        .morph_shapes(&s, &other)
+        .unwrap();
+    let b = m.frame_path(0.5).bounding_box();
+    let tol = 1e-3 * b.width().hypot(b.height());
+    for (c, t) in m
+        .frames_bezpath(&[0.0, 0.5, 1.0], tol)
+        .iter()
+        .zip([0.0, 0.5, 1.0])
+    {
+        assert!(c.is_finite(), "curve frame {t} is not finite");
+    }
+}
