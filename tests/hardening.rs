@@ -1055,15 +1055,12 @@ fn fuzz_points_strokes_near_the_largest_double() {
     frames_against_the_fuzz_partner_are_finite(shapemorph::Shape::from_contours(contours).unwrap());
 }
 
-/// Found by the `points` fuzz target (shapes) at the end of a session, and already there at
-/// 29caddc: two open strokes whose coordinates reach ±5.2e245 (and touch 1e-314), morphed
-/// against the "B" and an open stroke. The frames are finite, but the curve frames that
-/// `frames_bezpath` fits at t = 0 and t = 0.5 are not: the fit's squared distances overflow.
-/// The CLI falls back to polylines then, the library API does not. Open: fitting in
-/// coordinates rescaled by a power of two (exact, and leaves ordinary inputs bit-identical)
-/// looks like the fix. Run with `--ignored`.
+/// Found by the `points` fuzz target (shapes): two open strokes whose coordinates reach
+/// ±5.2e245 (and touch 1e-314), morphed against the "B" and an open stroke. The frames were
+/// finite, but the curve frames that `frames_bezpath` fitted at t = 0 and t = 0.5 were not:
+/// the fit's squared distances overflowed. The fit now runs on coordinates scaled by a power
+/// of two when they are that far from 1.
 #[test]
-#[ignore = "open bug: curve frames of shapes near 1e245 are not finite"]
 fn fuzz_points_curve_frames_of_shapes_near_1e245_are_finite() {
     use shapemorph::kurbo::Shape as _;
     let p = |x: f64, y: f64| Point::new(x, y);

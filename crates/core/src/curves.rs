@@ -182,6 +182,72 @@ pub fn fit_compatible<F: AsRef<[Point]>>(
             }
         })
         .fold(f64::INFINITY, f64::min);
+    // The fit squares coordinates (Newton steps, distances), which overflow beyond about
+    // 1e154 and underflow below 1e-154: far from 1, it runs on the frames scaled by a power of
+    // two (exact, and the fit scales with its input), its control points scaled back and its
+    // on-curve points the frames' own.
+    let extent = frames
+        .iter()
+        .flat_map(|f| f.iter())
+        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+    let exp = binary_exponent(extent);
+    if extent == 0.0 || !extent.is_finite() || exp.abs() <= FIT_EXPONENT_RANGE {
+        return fit_structure(frames, frames, closed, tol, 0);
+    }
+    let scaled: Vec<Vec<Point>> = frames
+        .iter()
+        .map(|f| {
+            f.iter()
+                .map(|&p| Point::new(scale_pow2(p.x, -exp), scale_pow2(p.y, -exp)))
+                .collect()
+        })
+        .collect();
+    let scaled: Vec<&[Point]> = scaled.iter().map(Vec::as_slice).collect();
+    let tol = scale_pow2(tol, -exp).max(f64::MIN_POSITIVE);
+    fit_structure(&scaled, frames, closed, tol, exp)
+}
+
+/// Coordinates whose largest magnitude has a binary exponent within this of 0 are fitted as
+/// they are (their squares neither overflow nor lose precision to underflow).
+const FIT_EXPONENT_RANGE: i32 = 256;
+
+/// The binary exponent `e` of a positive finite `x` (`2^e <= x < 2^(e+1)`), subnormals
+/// included; 0 for 0.
+fn binary_exponent(x: f64) -> i32 {
+    if x == 0.0 || !x.is_finite() {
+        return 0;
+    }
+    let bits = x.abs().to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        // Subnormal: the exponent of its leading bit.
+        let mantissa = bits & ((1u64 << 52) - 1);
+        -1022 - (mantissa.leading_zeros() as i32 - 11)
+    } else {
+        biased - 1023
+    }
+}
+
+/// `x * 2^e`, in two exactly representable steps (each factor a normal power of two), so
+/// exact whenever the result is normal; `e` within ±2044.
+fn scale_pow2(x: f64, e: i32) -> f64 {
+    let pow2 = |k: i32| f64::from_bits(((k + 1023) as u64) << 52);
+    let half = e / 2;
+    x * pow2(half) * pow2(e - half)
+}
+
+/// The fit of [`fit_compatible`] (same-length frames of at least 3 vertices): the structure
+/// and control points found on `fit` (the frames scaled by `2^-exp`), the on-curve points
+/// taken from `frames`, the control points scaled back by `2^exp` (an endpoint where that
+/// overflows).
+fn fit_structure(
+    fit: &[&[Point]],
+    frames: &[&[Point]],
+    closed: bool,
+    tol: f64,
+    exp: i32,
+) -> Vec<BezPath> {
+    let n = fit[0].len();
     // Corners of any frame.
     let turn = |f: &[Point], k: usize| -> f64 {
         let (a, b, c) = (f[(k + n - 1) % n], f[k], f[(k + 1) % n]);
@@ -193,35 +259,46 @@ pub fn fit_compatible<F: AsRef<[Point]>>(
     };
     let inner = if closed { 0..n } else { 1..n - 1 };
     let corner: Vec<bool> = (0..n)
-        .map(|k| inner.contains(&k) && frames.iter().any(|f| turn(f, k) > CORNER_TURN))
+        .map(|k| inner.contains(&k) && fit.iter().any(|f| turn(f, k) > CORNER_TURN))
         .collect();
     let mut breaks: Vec<usize> = (0..n).filter(|&k| k == 0 || corner[k]).collect();
     breaks.push(if closed { n } else { n - 1 });
     // Runs of vertex indices (the last one of a closed frame ends at n, which is vertex 0).
-    let arcs: Vec<Vec<f64>> = frames.iter().map(|f| prefix_arc(f)).collect();
+    let arcs: Vec<Vec<f64>> = fit.iter().map(|f| prefix_arc(f)).collect();
     let mut runs: Vec<(usize, usize)> = Vec::new();
-    let fit = FitFrames {
-        frames,
+    let fitted = FitFrames {
+        frames: fit,
         arcs: &arcs,
         closed,
         corner: &corner,
     };
     for w in breaks.windows(2) {
-        split_run(&fit, w[0], w[1], tol, &mut runs);
+        split_run(&fitted, w[0], w[1], tol, &mut runs);
     }
-    frames
-        .iter()
+    let unscale = |p: Point, or: Point| {
+        if exp == 0 {
+            return p;
+        }
+        let q = Point::new(scale_pow2(p.x, exp), scale_pow2(p.y, exp));
+        if q.is_finite() {
+            q
+        } else {
+            or
+        }
+    };
+    fit.iter()
+        .zip(frames)
         .zip(&arcs)
-        .map(|(f, arc)| {
+        .map(|((f, out), arc)| {
             let mut path = BezPath::new();
-            path.move_to(f[0]);
+            path.move_to(out[0]);
             for &(a, b) in &runs {
-                let end = f[b % n];
+                let end = out[b % n];
                 if b - a == 1 {
                     path.line_to(end);
                 } else {
                     let (p1, p2) = fit_cubic(f, arc, closed, &corner, a, b, 1);
-                    path.curve_to(p1, p2, end);
+                    path.curve_to(unscale(p1, out[a % n]), unscale(p2, end), end);
                 }
             }
             if closed {
@@ -707,6 +784,72 @@ mod tests {
         assert!(fit_polyline(&[], true, 0.1).elements().is_empty());
         let line = fit_polyline(&[p, Point::new(3.0, 2.0)], false, f64::NAN);
         assert_eq!(line.elements().len(), 2);
+    }
+
+    #[test]
+    fn fits_far_from_unit_scale_are_the_unit_fit_scaled_exactly() {
+        // The fit scales with its input: at 2^±600 (where squares of coordinates overflow or
+        // underflow) it is the fit at unit scale with every point scaled by the same power of
+        // two, bit for bit.
+        let wavy: Vec<Point> = (0..300)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 300.0;
+                let r = 1.0 + 0.2 * (5.0 * a).sin();
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let square =
+            [(0.0, 0.0), (1.5, 0.0), (1.5, 1.5), (0.0, 1.5)].map(|(x, y)| Point::new(x, y));
+        for closed in [true, false] {
+            let frames = vec![
+                wavy.clone(),
+                wavy.iter().map(|p| Point::new(p.x * 1.3, p.y)).collect(),
+            ];
+            let unit = fit_compatible(&frames, closed, 1e-3);
+            for e in [600, -600, 1000, -1060] {
+                let s = |p: Point| Point::new(scale_pow2(p.x, e), scale_pow2(p.y, e));
+                let big: Vec<Vec<Point>> = frames
+                    .iter()
+                    .map(|f| f.iter().map(|&p| s(p)).collect())
+                    .collect();
+                let fitted = fit_compatible(&big, closed, scale_pow2(1e-3, e));
+                assert_eq!(fitted.len(), unit.len());
+                for (f, u) in fitted.iter().zip(&unit) {
+                    assert!(f.is_finite(), "{e}");
+                    if e > -1000 {
+                        let want: Vec<PathEl> = u
+                            .elements()
+                            .iter()
+                            .map(|&el| match el {
+                                PathEl::MoveTo(p) => PathEl::MoveTo(s(p)),
+                                PathEl::LineTo(p) => PathEl::LineTo(s(p)),
+                                PathEl::CurveTo(a, b, c) => PathEl::CurveTo(s(a), s(b), s(c)),
+                                other => other,
+                            })
+                            .collect();
+                        assert_eq!(f.elements(), &want[..], "{e} {closed}");
+                    } else {
+                        // Near the smallest doubles, points are rounded to subnormals: the
+                        // same structure, the control points near the scaled ones.
+                        assert_eq!(f.elements().len(), u.elements().len(), "{e}");
+                    }
+                }
+            }
+            let polyline = fit_polyline(
+                &square.map(|p| (p.to_vec2() * 1e300).to_point()),
+                closed,
+                1e290,
+            );
+            assert!(polyline.is_finite());
+            assert_eq!(polyline.elements()[0], PathEl::MoveTo(Point::ZERO));
+        }
+        assert_eq!(binary_exponent(1.0), 0);
+        assert_eq!(binary_exponent(f64::MAX), 1023);
+        assert_eq!(binary_exponent(f64::MIN_POSITIVE), -1022);
+        assert_eq!(binary_exponent(f64::from_bits(1)), -1074);
+        assert_eq!(binary_exponent(f64::from_bits(3)), -1073);
+        assert_eq!(scale_pow2(f64::from_bits(1), 1074), 1.0);
+        assert_eq!(scale_pow2(1.0, 1023), f64::MAX / (2.0 - f64::EPSILON));
     }
 
     #[test]
