@@ -375,7 +375,7 @@ fn pipeline_for(common: &Common) -> Result<Pipeline, Failure> {
 /// The drawn outline of an input: every subpath, or the largest with `--largest`.
 fn outline(input: &Input, common: &Common) -> shapemorph::kurbo::BezPath {
     if common.largest {
-        input.path.clone()
+        input.path().clone()
     } else {
         input.all_paths()
     }
@@ -707,10 +707,15 @@ fn match_cmd(
         refuse_overwrite(p, &inputs)?;
     }
     let pipe = pipeline_for(common)?;
-    let (a_input, a_whole) = read_input(src, common.open, common.largest)?;
-    let (b_input, b_whole) = read_input(tgt, common.open, common.largest)?;
-    let a_shape = shape(src, (&a_input, a_whole), common)?;
-    let b_shape = shape(tgt, (&b_input, b_whole), common)?;
+    // Each input is dropped once its shape (and, for a plot, its outline) is built: a big
+    // input's point lists and paths would otherwise stay in memory through the analysis.
+    let read = |path: &Path| -> Result<(Shape, Option<BezPath>), Failure> {
+        let (input, whole) = read_input(path, common.open, common.largest)?;
+        let outline = plot.map(|_| outline(&input, common));
+        Ok((shape(path, (&input, whole), common)?, outline))
+    };
+    let (a_shape, a_outline) = read(src)?;
+    let (b_shape, b_outline) = read(tgt)?;
     if a_shape.len() == 1 && b_shape.len() == 1 {
         let (ac, bc) = (
             a_shape.contour(0).is_closed(),
@@ -844,8 +849,7 @@ fn match_cmd(
         ));
         s
     };
-    if let Some(p) = plot {
-        let (a_path, b_path) = (outline(&a_input, common), outline(&b_input, common));
+    if let (Some(p), Some(a_path), Some(b_path)) = (plot, a_outline, b_outline) {
         let svg = correspondence_plot(
             &PlotShape {
                 path: &a_path,

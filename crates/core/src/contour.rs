@@ -21,10 +21,12 @@ use crate::error::ContourError;
 /// and morphs that keep their contour do not each hold a copy of a big one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contour {
-    /// Segments in processing order, zero-length ones dropped.
-    segs: Arc<[PathSeg]>,
+    /// Segments in processing order, zero-length ones dropped. Shared by the contour's
+    /// clones; a `Vec` rather than a slice so that building a contour moves the vector it
+    /// built in instead of copying it (for a big input, megabytes of fresh pages).
+    segs: Arc<Vec<PathSeg>>,
     /// Arc length at the start of each processing segment; one more entry: the perimeter.
-    seg_start: Arc<[f64]>,
+    seg_start: Arc<Vec<f64>>,
     closed: bool,
     reversed: bool,
     polygon: bool,
@@ -284,8 +286,8 @@ impl Contour {
         }
         let polygon = segs.iter().all(|s| matches!(s, PathSeg::Line(_)));
         Ok(Contour {
-            segs: segs.into(),
-            seg_start: seg_start.into(),
+            segs: Arc::new(segs),
+            seg_start: Arc::new(seg_start),
             closed,
             reversed,
             polygon,

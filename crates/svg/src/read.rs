@@ -46,12 +46,10 @@ pub struct Input {
     /// The colour of the first filled element, when it is a solid colour (`None` for point
     /// lists, and for gradients and patterns).
     pub fill: Option<Color>,
-    /// The largest subpath: the closed one of largest area, or when none is closed the
-    /// longest open one (ties: the earlier).
-    pub path: BezPath,
-    /// Whether the largest subpath is closed.
+    /// Whether the largest subpath ([`Input::path`]) is closed.
     pub closed: bool,
-    /// Summary of the largest subpath.
+    /// Summary of the largest subpath ([`Input::path`]; `taken.index` is its index in
+    /// `subpaths`).
     pub taken: Subpath,
     /// Every other subpath, in document order.
     pub left_out: Vec<Subpath>,
@@ -163,6 +161,20 @@ impl Input {
         Ok(self.contour_of(self.taken.index)?)
     }
 
+    /// The largest subpath: the closed one of largest area, or when none is closed the
+    /// longest open one (ties: the earlier). It is `subpaths[taken.index]`, not a copy.
+    ///
+    /// ```
+    /// let text = "[[[0, 0], [1, 0], [0, 1]], [[0, 0], [4, 0], [0, 3]]]";
+    /// let input = shapemorph_svg::read_point_list(text, true).unwrap();
+    /// assert_eq!(input.taken.index, 1);
+    /// assert_eq!(shapemorph::kurbo::Shape::bounding_box(input.path()).x1, 4.0);
+    /// ```
+    #[must_use]
+    pub fn path(&self) -> &BezPath {
+        &self.subpaths[self.taken.index].0
+    }
+
     /// How many subpaths the input had in all.
     #[must_use]
     pub fn subpath_count(&self) -> usize {
@@ -266,7 +278,7 @@ fn utf8(data: &[u8]) -> Result<&str, InputError> {
 /// assert_eq!(shape.taken.area, 600.0);
 /// assert_eq!(shape.left_out.len(), 1);
 /// use shapemorph::kurbo::Shape as _;
-/// assert_eq!(shape.path.bounding_box().x0, 10.0);
+/// assert_eq!(shape.path().bounding_box().x0, 10.0);
 /// ```
 pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let text = utf8(data)?;
@@ -321,7 +333,7 @@ fn choose(
     let Some(b) = best else {
         return Err(InputError::NoShape);
     };
-    let (path, closed) = subpaths[b].clone();
+    let closed = subpaths[b].1;
     let taken = infos[b].clone();
     let left_out = infos.into_iter().filter(|s| s.index != b).collect();
     Ok(Input {
@@ -329,7 +341,6 @@ fn choose(
         points,
         fill_rule,
         fill: None,
-        path,
         closed,
         taken,
         left_out,

@@ -9,7 +9,7 @@ fn svg(body: &str) -> String {
 
 fn bbox(body: &str) -> (f64, f64, f64, f64) {
     let s = read_svg(svg(body).as_bytes()).unwrap();
-    let r = s.path.bounding_box();
+    let r = s.path().bounding_box();
     (r.x0, r.y0, r.x1, r.y1)
 }
 
@@ -96,20 +96,20 @@ fn coordinates_stay_in_the_view_box_user_space() {
     // The view box is drawn at twice its size; the coordinates read back are the file's.
     let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"400\" height=\"300\" viewBox=\"10 20 200 150\"><rect x=\"30\" y=\"40\" width=\"50\" height=\"60\"/></svg>";
     let s = read_svg(text.as_bytes()).unwrap();
-    let r = s.path.bounding_box();
+    let r = s.path().bounding_box();
     assert!(
         close((r.x0, r.y0, r.x1, r.y1), (30.0, 40.0, 80.0, 100.0), 1e-4),
         "{r:?}"
     );
     // Non-uniform viewport with the default xMidYMid meet: still the file's coordinates.
     let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"500\" height=\"100\" viewBox=\"0 0 100 100\"><rect x=\"30\" y=\"40\" width=\"50\" height=\"60\"/></svg>";
-    let r = read_svg(text.as_bytes()).unwrap().path.bounding_box();
+    let r = read_svg(text.as_bytes()).unwrap().path().bounding_box();
     assert!(
         close((r.x0, r.y0, r.x1, r.y1), (30.0, 40.0, 80.0, 100.0), 1e-4),
         "{r:?}"
     );
     let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"500\" height=\"100\" viewBox=\"0 0 100 100\" preserveAspectRatio=\"none\"><rect x=\"30\" y=\"40\" width=\"50\" height=\"60\"/></svg>";
-    let r = read_svg(text.as_bytes()).unwrap().path.bounding_box();
+    let r = read_svg(text.as_bytes()).unwrap().path().bounding_box();
     assert!(
         close((r.x0, r.y0, r.x1, r.y1), (30.0, 40.0, 80.0, 100.0), 1e-4),
         "{r:?}"
@@ -120,7 +120,7 @@ fn coordinates_stay_in_the_view_box_user_space() {
 fn decimals_come_back_as_written() {
     let s = read_svg(svg("<polygon points=\"0.1,0.2 10.3,0.2 10.3,7.7\"/>").as_bytes()).unwrap();
     let pts: Vec<Point> = s
-        .path
+        .path()
         .elements()
         .iter()
         .filter_map(|e| e.end_point())
@@ -309,7 +309,7 @@ fn use_and_css_are_resolved() {
 #[test]
 fn sliced_view_box_maps_back_too() {
     let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"300\" height=\"100\" viewBox=\"0 0 100 100\" preserveAspectRatio=\"xMaxYMin slice\"><rect x=\"30\" y=\"40\" width=\"50\" height=\"60\"/></svg>";
-    let r = read_svg(text.as_bytes()).unwrap().path.bounding_box();
+    let r = read_svg(text.as_bytes()).unwrap().path().bounding_box();
     assert!(
         close((r.x0, r.y0, r.x1, r.y1), (30.0, 40.0, 80.0, 100.0), 1e-4),
         "{r:?}"

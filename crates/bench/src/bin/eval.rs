@@ -166,7 +166,7 @@ fn load_dir(dir: &Path) -> Res<Vec<NamedShape>> {
         out.push(NamedShape {
             name,
             class,
-            points: polygon_points(&shape.path),
+            points: polygon_points(shape.path()),
         });
     }
     Ok(out)
