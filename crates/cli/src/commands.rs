@@ -15,8 +15,8 @@ use shapemorph_svg::{
 };
 
 use crate::files::{
-    ext, read_bytes, read_input, refuse_overwrite, write_atomic, write_atomic_with,
-    write_dir_atomic,
+    ext, is_stdio, read_bytes, read_input, read_input_quietly, refuse_overwrite, write_atomic,
+    write_atomic_with, write_dir_atomic,
 };
 use crate::Failure;
 
@@ -363,6 +363,41 @@ fn shape(
     Ok(s)
 }
 
+/// The two inputs of a two-shape command, each read and then passed to `side` (with its
+/// whole shape, see [`read_input`]), the two sides in parallel: reading and analysing a big
+/// input takes most of a command's time, and the sides do not depend on each other. What
+/// `side` returns does not depend on the thread it ran on, so neither does the output. The
+/// notes are printed and the errors reported as reading one input after the other would: the
+/// source's note, then its error if any, then the target's. Standard input can be read only
+/// once, so with `-` on either side the two are read in order.
+fn both_sides<T: Send>(
+    src: &Path,
+    tgt: &Path,
+    common: &Common,
+    side: impl Fn(&Path, Input, Option<Shape>) -> Result<T, Failure> + Sync,
+) -> Result<(T, T), Failure> {
+    let one = |path: &Path| -> Result<(Option<String>, Result<T, Failure>), Failure> {
+        let (input, whole, note) = read_input_quietly(path, common.open, common.largest)?;
+        Ok((note, side(path, input, whole)))
+    };
+    let report = |read: Result<(Option<String>, Result<T, Failure>), Failure>| {
+        let (note, result) = read?;
+        if let Some(note) = note {
+            eprintln!("{note}");
+        }
+        result
+    };
+    if is_stdio(src) || is_stdio(tgt) {
+        let a = report(one(src))?;
+        let b = report(one(tgt))?;
+        return Ok((a, b));
+    }
+    let (a, b) = rayon::join(|| one(src), || one(tgt));
+    let a = report(a)?;
+    let b = report(b)?;
+    Ok((a, b))
+}
+
 /// The pipeline of `--spec` with `--pair` applied.
 fn pipeline_for(common: &Common) -> Result<Pipeline, Failure> {
     let mut p = pipeline(common.spec.as_deref())?;
@@ -438,11 +473,14 @@ fn morph(
         ));
     }
     let pipe = pipeline_for(common)?;
-    let (a_input, a_whole) = read_input(src, common.open, common.largest)?;
-    let (b_input, b_whole) = read_input(tgt, common.open, common.largest)?;
-    let a = shape(src, (&a_input, a_whole), common)?;
-    let b = shape(tgt, (&b_input, b_whole), common)?;
-    let morph = pipe.morph_shapes(&a, &b).map_err(failure)?;
+    let ((a_fill, a_analysis), (b_fill, b_analysis)) =
+        both_sides(src, tgt, common, |path, input, whole| {
+            let shape = shape(path, (&input, whole), common)?;
+            Ok((input.fill, pipe.analyze_shape(&shape)))
+        })?;
+    let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
+    let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
+    drop((a, b));
     // Every frame is held in memory and written out: bound the total (a 1,048,576-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
     let points = count.saturating_mul(morph.vertex_count());
@@ -571,7 +609,7 @@ fn morph(
         Format::Json => write_atomic(out, frames_json(&frames, &opts).as_bytes()),
         Format::Lottie => {
             let name = format!("shapemorph: {} to {}", display_name(src), display_name(tgt));
-            let frames = frames.with_fills([a_input.fill, b_input.fill]);
+            let frames = frames.with_fills([a_fill, b_fill]);
             write_atomic(out, lottie(&frames, &name, &opts).as_bytes())
         }
         Format::Html => {
@@ -709,13 +747,14 @@ fn match_cmd(
     let pipe = pipeline_for(common)?;
     // Each input is dropped once its shape (and, for a plot, its outline) is built: a big
     // input's point lists and paths would otherwise stay in memory through the analysis.
-    let read = |path: &Path| -> Result<(Shape, Option<BezPath>), Failure> {
-        let (input, whole) = read_input(path, common.open, common.largest)?;
-        let outline = plot.map(|_| outline(&input, common));
-        Ok((shape(path, (&input, whole), common)?, outline))
-    };
-    let (a_shape, a_outline) = read(src)?;
-    let (b_shape, b_outline) = read(tgt)?;
+    let ((a_shape, a_outline, a_analysis), (b_shape, b_outline, b_analysis)) =
+        both_sides(src, tgt, common, |path, input, whole| {
+            let outline = plot.map(|_| outline(&input, common));
+            let shape = shape(path, (&input, whole), common)?;
+            drop(input);
+            let analysis = pipe.analyze_shape(&shape);
+            Ok((shape, outline, analysis))
+        })?;
     if a_shape.len() == 1 && b_shape.len() == 1 {
         let (ac, bc) = (
             a_shape.contour(0).is_closed(),
@@ -732,7 +771,9 @@ fn match_cmd(
             )));
         }
     }
-    let morph = pipe.morph_shapes(&a_shape, &b_shape).map_err(failure)?;
+    let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
+    let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
+    drop((a, b));
     let (a_points, so) = flat_features(morph.source());
     let (b_points, to) = flat_features(morph.target());
     let contour_of = |offsets: &[usize], flat: usize| offsets.partition_point(|&o| o <= flat) - 1;

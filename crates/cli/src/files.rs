@@ -22,6 +22,20 @@ pub fn read_input(
     open: bool,
     largest: bool,
 ) -> Result<(Input, Option<Shape>), Failure> {
+    let (input, whole, note) = read_input_quietly(path, open, largest)?;
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
+    Ok((input, whole))
+}
+
+/// [`read_input`] without printing: the note line it would print, if any, is returned (for
+/// inputs read in parallel, whose notes are printed in order afterwards).
+pub fn read_input_quietly(
+    path: &Path,
+    open: bool,
+    largest: bool,
+) -> Result<(Input, Option<Shape>, Option<String>), Failure> {
     let data = read_bytes(path)?;
     let kind = match ext(path).as_deref() {
         Some("json") => Some(InputKind::PointList),
@@ -39,10 +53,8 @@ pub fn read_input(
             Err(_) => (shape.dropped_note(), None),
         }
     };
-    if let Some(note) = note {
-        eprintln!("shapemorph: note: {}: {note}", shown(path));
-    }
-    Ok((shape, whole))
+    let note = note.map(|note| format!("shapemorph: note: {}: {note}", shown(path)));
+    Ok((shape, whole, note))
 }
 
 /// Whether `path` is `-`: standard input as an input, standard output as an output.

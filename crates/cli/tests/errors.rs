@@ -357,3 +357,64 @@ fn frames_output_that_is_a_file_is_refused() {
     assert!(stderr(&o).contains("is not a directory"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "a file");
 }
+
+/// The two inputs are read side by side, but notes and errors come as reading one after the
+/// other would: the source's note before the target's, and of two bad inputs the source's
+/// error, whichever side finished first.
+#[test]
+fn two_inputs_report_in_order() {
+    let dir = TempDir::new("two-inputs");
+    // Each with a degenerate subpath that is left out with a note.
+    let a = dir.write(
+        "a.json",
+        "[[[0, 0], [10, 0], [10, 10], [0, 10]], [[5, 5], [5, 5], [5, 5]]]",
+    );
+    let b = dir.write(
+        "b.json",
+        "[[[0, 0], [20, 0], [10, 15]], [[1, 1], [1, 1], [1, 1]]]",
+    );
+    let small = dir.write("small.json", "[[0, 0], [1, 0], [0, 1]]");
+    let bad = dir.write("bad.json", "[[0, 0], [1, 0], [0, oops]]");
+    let missing = dir.path("missing.json");
+    for command in ["match", "morph"] {
+        let args = |s: &Path, t: &Path| -> Vec<OsString> {
+            let mut v: Vec<OsString> = vec![command.into(), s.into(), t.into()];
+            if command == "morph" {
+                v.extend(["-o".into(), dir.path("out.json").into()]);
+            }
+            v
+        };
+        for _ in 0..5 {
+            let o = run(args(&a, &b));
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            let notes: Vec<String> = stderr(&o)
+                .lines()
+                .filter(|l| l.starts_with("shapemorph: note:"))
+                .map(str::to_owned)
+                .collect();
+            assert_eq!(notes.len(), 2, "{notes:?}");
+            assert!(
+                notes[0].contains("a.json") && notes[1].contains("b.json"),
+                "{notes:?}"
+            );
+            // Of two bad inputs the source's error is the one reported, whichever side failed
+            // first; a good source and a bad target report the target.
+            for (s, t, first) in [
+                (&missing, &bad, "missing.json"),
+                (&bad, &missing, "bad.json"),
+                (&small, &bad, "bad.json"),
+            ] {
+                let o = run(args(s, t));
+                assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+                let err = stderr(&o);
+                let lines: Vec<&str> = err
+                    .lines()
+                    .filter(|l| !l.starts_with("shapemorph: note:"))
+                    .collect();
+                assert_eq!(lines.len(), 1, "{err}");
+                assert!(lines[0].contains(first), "{err}");
+            }
+        }
+        let _ = std::fs::remove_file(dir.path("out.json"));
+    }
+}
