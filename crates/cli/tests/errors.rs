@@ -26,10 +26,7 @@ fn fails(
         stderr(&o)
     );
     let err = stderr(&o);
-    let errors: Vec<&str> = err
-        .lines()
-        .filter(|l| !l.starts_with("shapemorph: note:"))
-        .collect();
+    let errors = error_lines(&err);
     assert_eq!(errors.len(), 1, "{args:?}: not one line: {err}");
     assert!(errors[0].starts_with("shapemorph: error: "), "{err}");
     for n in needles {
@@ -42,6 +39,14 @@ fn fails(
     assert!(!out.exists(), "{args:?}: {} was left behind", out.display());
     assert_eq!(dir.files(), before, "{args:?}: files changed");
     assert!(stdout(&o).is_empty(), "{args:?}: printed {}", stdout(&o));
+}
+
+/// The lines of `stderr` that are not notes.
+fn error_lines(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| !l.starts_with("shapemorph: note:"))
+        .collect()
 }
 
 fn morph(src: &Path, tgt: &Path, out: &Path, extra: &[&str]) -> Vec<OsString> {
@@ -407,10 +412,7 @@ fn two_inputs_report_in_order() {
                 let o = run(args(s, t));
                 assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
                 let err = stderr(&o);
-                let lines: Vec<&str> = err
-                    .lines()
-                    .filter(|l| !l.starts_with("shapemorph: note:"))
-                    .collect();
+                let lines = error_lines(&err);
                 assert_eq!(lines.len(), 1, "{err}");
                 assert!(lines[0].contains(first), "{err}");
             }
