@@ -288,6 +288,30 @@ struct Slot {
     target: Option<Point>,
 }
 
+/// Correspondences with at least this many breaks (both sides) build their arcs in
+/// parallel.
+const PARALLEL_ARCS: usize = 8192;
+
+/// The output vertices of one arc, its first (the anchor) first: the points of each side
+/// and their processing-order fractions.
+struct ArcVertices {
+    s: Vec<Point>,
+    t: Vec<Point>,
+    su: Vec<f64>,
+    tu: Vec<f64>,
+}
+
+impl ArcVertices {
+    fn with_capacity(n: usize) -> Self {
+        ArcVertices {
+            s: Vec::with_capacity(n),
+            t: Vec::with_capacity(n),
+            su: Vec::with_capacity(n),
+            tu: Vec::with_capacity(n),
+        }
+    }
+}
+
 /// Builds the vertex correspondence (paper §4: one-to-one pairs, proportional length).
 ///
 /// `source_u` and `target_u` are the processing-order arc-length fractions of every feature of
@@ -341,26 +365,16 @@ pub fn correspond(
     }
     let sp = source.perimeter();
     let tp = target.perimeter();
-    let sb = breaks(source, params);
-    let tb = breaks(target, params);
+    let (sb, tb) = crate::join(|| breaks(source, params), || breaks(target, params));
 
     let arcs = if closed {
         anchors.len()
     } else {
         anchors.len() - 1
     };
-    // Every output vertex is a break of one side, an arc's start or the end: room for all
-    // of them, so the vectors never grow (big inputs: no copies, no fresh pages twice).
-    let room = sb.len() + tb.len() + arcs + 1;
-    let mut out_s: Vec<Point> = Vec::with_capacity(room);
-    let mut out_t: Vec<Point> = Vec::with_capacity(room);
-    let mut out_su: Vec<f64> = Vec::with_capacity(room);
-    let mut out_tu: Vec<f64> = Vec::with_capacity(room);
-    let mut slots: Vec<Slot> = Vec::new();
-    // The output vertices that sit on a feature pair (each arc's first vertex) or an end.
-    let mut anchor_at: Vec<usize> = Vec::with_capacity(arcs + 1);
-    for k in 0..arcs {
-        anchor_at.push(out_s.len());
+    // The arcs between consecutive anchors are independent: big ones run in parallel, each
+    // into its own vectors, joined in order below.
+    let one_arc = |k: usize| {
         let (s0, t0) = anchors[k];
         let (s1, t1) = anchors[(k + 1) % anchors.len()];
         // Arc lengths, in input units, along the processing direction of each side (the
@@ -380,12 +394,11 @@ pub fn correspond(
         };
         let s_start = s0 * sp;
         let t_start = t0 * tp;
-        slots.clear();
-        slots.push(Slot {
+        let mut slots: Vec<Slot> = vec![Slot {
             f: 0.0,
             source: None,
             target: None,
-        });
+        }];
         collect_breaks(&sb, sp, closed, s_start, s_len, false, |f, p| {
             slots.push(Slot {
                 f,
@@ -412,8 +425,10 @@ pub fn correspond(
                 _ => merged.push(*s),
             }
         }
+        drop(slots);
         let mut source_at = ArcLookup::new(source, &sb);
         let mut target_at = ArcLookup::new(target, &tb);
+        let mut out = ArcVertices::with_capacity(merged.len());
         for s in &merged {
             let sa = s_start + s.f * s_len;
             let ta = if target_reversed {
@@ -421,11 +436,30 @@ pub fn correspond(
             } else {
                 t_start + s.f * t_len
             };
-            out_s.push(s.source.unwrap_or_else(|| source_at.at(sa)));
-            out_t.push(s.target.unwrap_or_else(|| target_at.at(ta)));
-            out_su.push(wrap(sa / sp, closed));
-            out_tu.push(wrap(ta / tp, closed));
+            out.s.push(s.source.unwrap_or_else(|| source_at.at(sa)));
+            out.t.push(s.target.unwrap_or_else(|| target_at.at(ta)));
+            out.su.push(wrap(sa / sp, closed));
+            out.tu.push(wrap(ta / tp, closed));
         }
+        out
+    };
+    let parallel = sb.len() + tb.len() >= PARALLEL_ARCS;
+    let pieces = crate::map_range(0..arcs, parallel, &one_arc);
+    // Every output vertex is a break of one side, an arc's start or the end: room for all
+    // of them, so the vectors never grow (big inputs: no copies, no fresh pages twice).
+    let room = pieces.iter().map(|p| p.s.len()).sum::<usize>() + 1;
+    let mut out_s: Vec<Point> = Vec::with_capacity(room);
+    let mut out_t: Vec<Point> = Vec::with_capacity(room);
+    let mut out_su: Vec<f64> = Vec::with_capacity(room);
+    let mut out_tu: Vec<f64> = Vec::with_capacity(room);
+    // The output vertices that sit on a feature pair (each arc's first vertex) or an end.
+    let mut anchor_at: Vec<usize> = Vec::with_capacity(arcs + 1);
+    for p in pieces {
+        anchor_at.push(out_s.len());
+        out_s.extend(p.s);
+        out_t.extend(p.t);
+        out_su.extend(p.su);
+        out_tu.extend(p.tu);
     }
     if !closed {
         let (s_end, t_end) = anchors[anchors.len() - 1];
@@ -528,48 +562,98 @@ fn simplify_jointly(
     } else {
         ends.windows(2).map(|w| (w[0], w[1])).collect()
     };
-    let mut stack: Vec<(usize, usize)> = spans;
-    // The span's errors, computed in one loop without a branch (it vectorises), then searched.
-    let mut errors: Vec<f64> = Vec::new();
-    while let Some((i, j)) = stack.pop() {
-        if j <= i + 1 {
-            continue;
-        }
-        // Spans run at most once round (`j < i + n`): one subtraction wraps an index.
-        let at = |k: usize| if k >= n { k - n } else { k };
-        let (ca, cb) = (
-            Chord::new(a[at(i)], a[at(j)]),
-            Chord::new(b[at(i)], b[at(j)]),
-        );
-        // The interior `i + 1 .. j` as at most two runs of the arrays, in order.
-        errors.clear();
-        let first = (i + 1).min(n)..j.min(n);
-        let second = (i + 1).max(n) - n..j.saturating_sub(n);
-        for run in [first, second] {
-            errors.extend(a[run.clone()].iter().zip(&b[run]).map(|(&pa, &pb)| {
-                let (ea, eb) = (ca.distance_sq(pa) * wa, cb.distance_sq(pb) * wb);
-                // A plain select, not `f64::max` (no NaN here: the points are finite).
-                if ea > eb {
-                    ea
-                } else {
-                    eb
-                }
-            }));
-        }
-        // The first largest error over 1 (the same vertex the step-by-step search chose).
-        let mut best = (0usize, 1.0f64);
-        for (x, &e) in errors.iter().enumerate() {
-            if e > best.1 {
-                best = (i + 1 + x, e);
-            }
-        }
-        if best.1 > 1.0 {
-            keep[at(best.0)] = true;
-            stack.push((i, best.0));
-            stack.push((best.0, j));
-        }
+    let dp = JointDp { a, b, wa, wb };
+    for k in dp.spans(&spans) {
+        keep[k] = true;
     }
     keep
+}
+
+/// Spans at least this long split in parallel once their farthest vertex is found.
+const PARALLEL_SPAN: usize = 4096;
+
+/// Douglas-Peucker on two corresponding polygons at once: a vertex is far from a chord when
+/// either polygon's squared distance, times that polygon's weight, exceeds 1.
+struct JointDp<'a> {
+    a: &'a [Point],
+    b: &'a [Point],
+    wa: f64,
+    wb: f64,
+}
+
+impl JointDp<'_> {
+    /// The vertices kept strictly inside the spans `(i, j)` (indices past the end wrap once);
+    /// spans and their halves run in parallel where the `rayon` feature is on. The kept set
+    /// is the same whatever the thread count; only the order of the list varies with it.
+    fn spans(&self, spans: &[(usize, usize)]) -> Vec<usize> {
+        match spans {
+            [] => Vec::new(),
+            [(i, j)] => self.span(*i, *j),
+            _ => {
+                let (l, r) = spans.split_at(spans.len() / 2);
+                let (mut l, r) = crate::join(|| self.spans(l), || self.spans(r));
+                l.extend(r);
+                l
+            }
+        }
+    }
+
+    fn span(&self, i: usize, j: usize) -> Vec<usize> {
+        let n = self.a.len();
+        // Spans run at most once round (`j < i + n`): one subtraction wraps an index.
+        let at = |k: usize| if k >= n { k - n } else { k };
+        let mut kept = Vec::new();
+        let mut stack = vec![(i, j)];
+        // The span's errors, computed in one loop without a branch (it vectorises), then
+        // searched.
+        let mut errors: Vec<f64> = Vec::new();
+        while let Some((i, j)) = stack.pop() {
+            if j <= i + 1 {
+                continue;
+            }
+            let (a, b) = (self.a, self.b);
+            let (ca, cb) = (
+                Chord::new(a[at(i)], a[at(j)]),
+                Chord::new(b[at(i)], b[at(j)]),
+            );
+            let (wa, wb) = (self.wa, self.wb);
+            // The interior `i + 1 .. j` as at most two runs of the arrays, in order.
+            errors.clear();
+            let first = (i + 1).min(n)..j.min(n);
+            let second = (i + 1).max(n) - n..j.saturating_sub(n);
+            for run in [first, second] {
+                errors.extend(a[run.clone()].iter().zip(&b[run]).map(|(&pa, &pb)| {
+                    let (ea, eb) = (ca.distance_sq(pa) * wa, cb.distance_sq(pb) * wb);
+                    // A plain select, not `f64::max` (no NaN here: the points are finite).
+                    if ea > eb {
+                        ea
+                    } else {
+                        eb
+                    }
+                }));
+            }
+            // The first largest error over 1 (the same vertex the step-by-step search chose).
+            let mut best = (0usize, 1.0f64);
+            for (x, &e) in errors.iter().enumerate() {
+                if e > best.1 {
+                    best = (i + 1 + x, e);
+                }
+            }
+            if best.1 > 1.0 {
+                let m = best.0;
+                kept.push(at(m));
+                if j - i >= PARALLEL_SPAN {
+                    let (l, r) = crate::join(|| self.span(i, m), || self.span(m, j));
+                    kept.extend(l);
+                    kept.extend(r);
+                } else {
+                    stack.push((i, m));
+                    stack.push((m, j));
+                }
+            }
+        }
+        kept
+    }
 }
 
 /// A segment, for the squared distances of many points from it.
@@ -819,5 +903,102 @@ mod tests {
         assert_eq!(c.source[0], Point::new(0.0, 0.0));
         assert!((c.source[1] - Point::new(0.4, 0.0)).hypot() < 1e-12);
         assert_eq!(c.source[2], Point::new(2.0, 0.0));
+    }
+
+    /// Douglas-Peucker on two polygons at once, written plainly: recursion, kurbo's nearest
+    /// point on a line for the distances, and the first largest of `d / tolerance` over 1.
+    fn plain_joint_dp(
+        a: &[Point],
+        b: &[Point],
+        anchors: &[usize],
+        closed: bool,
+        rel: f64,
+    ) -> Vec<bool> {
+        use kurbo::{Line, ParamCurveNearest, Rect};
+        let n = a.len();
+        let diag = |v: &[Point]| {
+            let r = v
+                .iter()
+                .fold(Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
+            r.width().hypot(r.height())
+        };
+        let (ta, tb) = (rel * diag(a), rel * diag(b));
+        let mut keep = vec![false; n];
+        let mut ends: Vec<usize> = anchors.to_vec();
+        if !closed {
+            ends.push(n - 1);
+        }
+        for &k in &ends {
+            keep[k] = true;
+        }
+        fn rec(a: &[Point], b: &[Point], t: (f64, f64), i: usize, j: usize, keep: &mut [bool]) {
+            let n = a.len();
+            let mut best = (0, 1.0);
+            for k in i + 1..j {
+                let d = |v: &[Point], tol: f64| {
+                    Line::new(v[i % n], v[j % n])
+                        .nearest(v[k % n], 0.0)
+                        .distance_sq
+                        .sqrt()
+                        / tol
+                };
+                let e = d(a, t.0).max(d(b, t.1));
+                if e > best.1 {
+                    best = (k, e);
+                }
+            }
+            if best.1 > 1.0 {
+                keep[best.0 % n] = true;
+                rec(a, b, t, i, best.0, keep);
+                rec(a, b, t, best.0, j, keep);
+            }
+        }
+        let m = ends.len();
+        for x in 0..if closed { m } else { m - 1 } {
+            let (i, j) = (ends[x], ends[(x + 1) % m]);
+            let j = if j > i { j } else { j + n };
+            rec(a, b, (ta, tb), i, j, &mut keep);
+        }
+        keep
+    }
+
+    /// The joint simplification keeps what the plain recursion keeps, on noisy polygons long
+    /// enough for its spans to split in parallel, closed (a span wrapping past the end) and
+    /// open, with one anchor and with several; and the same on one thread as on the pool.
+    #[test]
+    fn joint_simplification_is_plain_douglas_peucker() {
+        let mut rng = crate::fixtures::Lcg(17);
+        let n = 3 * PARALLEL_SPAN + 123;
+        let noisy = |rng: &mut crate::fixtures::Lcg, lobes: f64, noise: f64| -> Vec<Point> {
+            (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    let r = 100.0 + 20.0 * (lobes * a).sin() + rng.range(-noise, noise);
+                    Point::new(r * a.cos(), r * a.sin())
+                })
+                .collect()
+        };
+        let a = noisy(&mut rng, 5.0, 0.2);
+        let b = noisy(&mut rng, 3.0, 0.0);
+        for (anchors, closed) in [
+            (vec![n - 500], true),
+            (vec![0, 4000, 4001, 9000, n - 7], true),
+            (vec![0, 2500, 11_000], false),
+        ] {
+            let plain = plain_joint_dp(&a, &b, &anchors, closed, 1e-4);
+            let fast = simplify_jointly(&a, &b, &anchors, closed, 1e-4);
+            let kept = fast.iter().filter(|k| **k).count();
+            assert!(kept > n / 4 && kept < n, "{kept} of {n} kept");
+            assert!(fast == plain, "anchors {anchors:?}, closed {closed}");
+            #[cfg(feature = "rayon")]
+            {
+                let one = rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .unwrap()
+                    .install(|| simplify_jointly(&a, &b, &anchors, closed, 1e-4));
+                assert!(one == fast);
+            }
+        }
     }
 }

@@ -483,6 +483,12 @@ impl Pipeline {
             };
             let target = anchored.unwrap_or_else(|| b.contour(j).clone());
             let morph = self.morph_turning(a.contour(i).clone(), target, m, turn)?;
+            // The fit and the turn only guide the pairs after this one: the last pair (the
+            // only one of two single contours) skips them, and their two frames.
+            if Some(&k) == order.last() {
+                morphs[k] = Some(morph);
+                continue;
+            }
             let c = morph.correspondence();
             fits[k] = Similarity::fit(&c.source, &c.target);
             turns[k] = match turn {
