@@ -717,6 +717,38 @@ fn flat_features(a: &shapemorph::ShapeAnalysis) -> (Vec<FeaturePoint>, Vec<usize
     (flat, offsets)
 }
 
+/// A side of a morph.
+#[derive(Clone, Copy)]
+enum Side {
+    Source,
+    Target,
+}
+
+/// The features of every contour of one side of `morph`, flat, and where each contour's
+/// start: a paired contour's as its contour morph has them (a part placed on its
+/// reference's frame is matched against a target whose virtual features were moved
+/// there), any other contour's from the shape's analysis.
+fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<usize>) {
+    let shape = match side {
+        Side::Source => morph.source(),
+        Side::Target => morph.target(),
+    };
+    let mut flat = Vec::new();
+    let mut offsets = Vec::new();
+    for (i, c) in shape.contours().iter().enumerate() {
+        offsets.push(flat.len());
+        let used = morph.pairs().iter().enumerate().find_map(|(k, p)| {
+            let (own, m) = match side {
+                Side::Source => (p.source, morph.morph(k).map(|m| m.source())),
+                Side::Target => (p.target, morph.morph(k).map(|m| m.target())),
+            };
+            (own == Some(i)).then_some(m).flatten()
+        });
+        flat.extend(used.unwrap_or(c).feature_points());
+    }
+    (flat, offsets)
+}
+
 /// The one-to-one feature pairs of every contour pair (paper §4), as flat feature indices.
 fn contour_pairs(morph: &ShapeMorph, so: &[usize], to: &[usize]) -> Vec<(usize, usize, f64)> {
     let mut out = Vec::new();
@@ -774,8 +806,8 @@ fn match_cmd(
     let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
     let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
     drop((a, b));
-    let (a_points, so) = flat_features(morph.source());
-    let (b_points, to) = flat_features(morph.target());
+    let (a_points, so) = matched_features(&morph, Side::Source);
+    let (b_points, to) = matched_features(&morph, Side::Target);
     let contour_of = |offsets: &[usize], flat: usize| offsets.partition_point(|&o| o <= flat) - 1;
     let pairs = contour_pairs(&morph, &so, &to);
     let mut used_a = vec![false; a_points.len()];

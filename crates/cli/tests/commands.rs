@@ -241,6 +241,60 @@ fn match_json_has_the_documented_fields_in_user_space() {
     );
 }
 
+/// Shapes of several contours, where a part is matched against a target whose virtual
+/// features were moved onto its reference's frame: every pair names features the output
+/// lists (these pairs once indexed past the target's features and panicked), and the
+/// pairs and discards add up to the features on each side.
+#[test]
+fn match_of_shapes_with_parts_names_the_features_it_used() {
+    for src in [
+        "digit-0.svg",
+        "digit-8.svg",
+        "letter-a.svg",
+        "ring.svg",
+        "face-wink.svg",
+    ] {
+        for tgt in ["keyhole.svg", "ring-square.svg", "face.svg", "letter-B.svg"] {
+            let out = ok(&run([
+                "match".as_ref(),
+                example(src).as_os_str(),
+                example(tgt).as_os_str(),
+                "--json".as_ref(),
+            ]));
+            let j = json(&out);
+            let pairs = j["pairs"].as_array().unwrap();
+            assert!(!pairs.is_empty(), "{src} {tgt}: {out}");
+            for (side, count, discarded) in [
+                ("source", "source_features", "discarded_source"),
+                ("target", "target_features", "discarded_target"),
+            ] {
+                let n = j[count].as_u64().unwrap() as usize;
+                let rest = j[discarded].as_array().unwrap();
+                assert_eq!(pairs.len() + rest.len(), n, "{src} {tgt} {side}");
+                // Every feature once, paired or discarded.
+                let mut seen = vec![false; n];
+                for f in pairs.iter().map(|p| &p[side]).chain(rest) {
+                    let (c, k) = (
+                        f["contour"].as_u64().unwrap(),
+                        f["feature"].as_u64().unwrap(),
+                    );
+                    let flat = pairs
+                        .iter()
+                        .map(|p| &p[side])
+                        .chain(rest)
+                        .filter(|g| {
+                            let gc = g["contour"].as_u64().unwrap();
+                            gc < c || (gc == c && g["feature"].as_u64().unwrap() < k)
+                        })
+                        .count();
+                    assert!(!seen[flat], "{src} {tgt}: {side} {f} twice");
+                    seen[flat] = true;
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn match_on_letters_pairs_corners_with_corners() {
     let out = ok(&run([
