@@ -365,7 +365,11 @@ pub fn correspond(
     }
     let sp = source.perimeter();
     let tp = target.perimeter();
-    let (sb, tb) = crate::join(|| breaks(source, params), || breaks(target, params));
+    let (sb, tb) = if source.segments().len() + target.segments().len() >= PARALLEL_ARCS {
+        crate::parallel::join(|| breaks(source, params), || breaks(target, params))
+    } else {
+        (breaks(source, params), breaks(target, params))
+    };
 
     let arcs = if closed {
         anchors.len()
@@ -444,7 +448,7 @@ pub fn correspond(
         out
     };
     let parallel = sb.len() + tb.len() >= PARALLEL_ARCS;
-    let pieces = crate::map_range(0..arcs, parallel, &one_arc);
+    let pieces = crate::parallel::map_range(0..arcs, parallel, &one_arc);
     // Every output vertex is a break of one side, an arc's start or the end: room for all
     // of them, so the vectors never grow (big inputs: no copies, no fresh pages twice).
     let room = pieces.iter().map(|p| p.s.len()).sum::<usize>() + 1;
@@ -591,7 +595,7 @@ impl JointDp<'_> {
             [(i, j)] => self.span(*i, *j),
             _ => {
                 let (l, r) = spans.split_at(spans.len() / 2);
-                let (mut l, r) = crate::join(|| self.spans(l), || self.spans(r));
+                let (mut l, r) = crate::parallel::join(|| self.spans(l), || self.spans(r));
                 l.extend(r);
                 l
             }
@@ -643,7 +647,7 @@ impl JointDp<'_> {
                 let m = best.0;
                 kept.push(at(m));
                 if j - i >= PARALLEL_SPAN {
-                    let (l, r) = crate::join(|| self.span(i, m), || self.span(m, j));
+                    let (l, r) = crate::parallel::join(|| self.span(i, m), || self.span(m, j));
                     kept.extend(l);
                     kept.extend(r);
                 } else {

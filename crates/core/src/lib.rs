@@ -16,6 +16,7 @@ mod error;
 pub mod fixtures;
 mod moments;
 mod morph;
+pub mod parallel;
 mod pipeline;
 mod registration;
 mod registry;
@@ -26,37 +27,6 @@ mod similarity;
 pub mod smoothing;
 mod spec;
 mod stage;
-
-/// Runs `a` and `b`, in parallel on rayon's pool when the `rayon` feature is on.
-#[cfg(feature = "rayon")]
-fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    rayon::join(a, b)
-}
-
-/// Runs `a` and `b`, one after the other (the `rayon` feature is off).
-#[cfg(not(feature = "rayon"))]
-fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
-    (a(), b())
-}
-
-/// `f` of every index of `range`, in order; halves of the range run in parallel (see
-/// [`join`]) when `parallel`.
-fn map_range<T: Send>(
-    range: std::ops::Range<usize>,
-    parallel: bool,
-    f: &(impl Fn(usize) -> T + Sync),
-) -> Vec<T> {
-    if !parallel || range.len() < 2 {
-        return range.map(f).collect();
-    }
-    let mid = range.start + range.len() / 2;
-    let (mut l, r) = join(
-        || map_range(range.start..mid, true, f),
-        || map_range(mid..range.end, true, f),
-    );
-    l.extend(r);
-    l
-}
 
 pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
 pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};

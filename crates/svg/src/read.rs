@@ -729,6 +729,23 @@ fn scan_json_number(b: &[u8]) -> Option<(usize, Option<f64>)> {
 /// all in `digits`.
 #[inline(always)]
 fn gather_digits(b: &[u8], i: &mut usize, w: &mut u64, digits: &mut usize) {
+    // Eight bytes at a time while their digits still fit in the 19 gathered (`w < 10^11`,
+    // so `w * 10^8 + 99_999_999 < 10^19`): the run's leading digits among them, as one
+    // integer; a byte that is not a digit ends the run.
+    while *digits <= 11 {
+        let Some(chunk) = b.get(*i..*i + 8) else {
+            break;
+        };
+        let mut bytes = [0u8; 8];
+        bytes.copy_from_slice(chunk);
+        let (k, value) = leading_digits(u64::from_le_bytes(bytes));
+        *w = *w * POW10_INT[k] + value;
+        *digits += k;
+        *i += k;
+        if k < 8 {
+            return;
+        }
+    }
     while let Some(&c) = b.get(*i) {
         if !c.is_ascii_digit() {
             break;
@@ -739,6 +756,43 @@ fn gather_digits(b: &[u8], i: &mut usize, w: &mut u64, digits: &mut usize) {
         *digits += 1;
         *i += 1;
     }
+}
+
+/// `10^k` for `k <= 8`.
+const POW10_INT: [u64; 9] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+];
+
+/// How many of the eight bytes `v` (the first in its lowest byte) are ASCII digits before
+/// the first that is not, and their value as a decimal integer.
+///
+/// A byte `c` is a digit exactly when neither `c - 0x30` nor `c + 0x46` sets its high bit;
+/// a borrow or a carry between bytes only starts at a byte that is not a digit and only
+/// reaches later ones, so the lowest flagged byte is the first non-digit. The digits are
+/// then moved to the top of the word (zeros, leading, below them) and combined in pairs,
+/// fours and eights by three multiplications.
+#[inline(always)]
+fn leading_digits(v: u64) -> (usize, u64) {
+    let values = v.wrapping_sub(0x3030_3030_3030_3030);
+    let flags = (v.wrapping_add(0x4646_4646_4646_4646) | values) & 0x8080_8080_8080_8080;
+    let k = (flags.trailing_zeros() / 8) as usize;
+    if k == 0 {
+        return (0, 0);
+    }
+    let d = (values << (8 * (8 - k) as u32)) & 0x0F0F_0F0F_0F0F_0F0F;
+    // Each step: the higher byte (lane) plus ten (hundred, ten thousand) times the lower.
+    let d = (d.wrapping_mul(10 << 8 | 1) >> 8) & 0x00FF_00FF_00FF_00FF;
+    let d = (d.wrapping_mul(100 << 16 | 1) >> 16) & 0x0000_FFFF_0000_FFFF;
+    let d = d.wrapping_mul(10_000 << 32 | 1) >> 32;
+    (k, d)
 }
 
 /// Whether `c` may be part of a number token (the readers take the longest run of these).
@@ -1217,6 +1271,53 @@ mod tests {
         }
         // The check means something: most of the short decimals took the fast path.
         assert!(fast > 150_000, "{fast} of {} fast", toks.len());
+    }
+
+    /// Eight bytes at a time: the leading digits and their value, as a byte-by-byte walk
+    /// finds them, for every count of leading digits and every kind of byte after them
+    /// (exhaustively over the byte that ends the run).
+    #[test]
+    fn leading_digits_are_the_bytewise_ones() {
+        let mut st: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = || {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st
+        };
+        let check = |bytes: [u8; 8]| {
+            let k = bytes.iter().take_while(|c| c.is_ascii_digit()).count();
+            let value = bytes[..k]
+                .iter()
+                .fold(0u64, |w, c| w * 10 + u64::from(c - b'0'));
+            assert_eq!(
+                leading_digits(u64::from_le_bytes(bytes)),
+                (k, value),
+                "{bytes:?}"
+            );
+        };
+        for _ in 0..20_000 {
+            let r = next();
+            for k in 0..=8 {
+                let mut bytes = [0u8; 8];
+                for (x, b) in bytes.iter_mut().enumerate() {
+                    *b = b'0' + ((r >> (4 * x)) % 10) as u8;
+                }
+                for end in 0..=255u8 {
+                    if k < 8 {
+                        bytes[k] = end;
+                        // After the end: anything, digits included.
+                        for b in &mut bytes[k + 1..] {
+                            *b = (next() & 0xFF) as u8;
+                        }
+                    }
+                    check(bytes);
+                    if k == 8 {
+                        break;
+                    }
+                }
+            }
+        }
     }
 
     /// Numbers read correctly rounded (std's parse), also where a best-effort parse is an ulp

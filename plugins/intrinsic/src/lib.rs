@@ -175,6 +175,9 @@ impl Headings {
     }
 }
 
+/// Polygons of at least this many vertices analyse their two sides in parallel.
+const PARALLEL_VERTICES: usize = 8192;
+
 /// The intrinsic description of one polygon.
 struct Intrinsics {
     len: Vec<f64>,
@@ -389,8 +392,15 @@ impl IntrinsicInterpolation {
             }
         }
         let n = source.len();
-        let a = intrinsics(source, closed);
-        let mut b = intrinsics(target, closed);
+        // Big polygons: the two sides side by side.
+        let (a, mut b) = if n >= PARALLEL_VERTICES {
+            shapemorph_core::parallel::join(
+                || intrinsics(source, closed),
+                || intrinsics(target, closed),
+            )
+        } else {
+            (intrinsics(source, closed), intrinsics(target, closed))
+        };
         // Centroid sums weight lengths by up to `n`: keep them finite.
         let perimeter = a.len.iter().chain(&b.len).sum::<f64>();
         if !(perimeter * n as f64).is_finite() {

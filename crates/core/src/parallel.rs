@@ -1,0 +1,63 @@
+//! Data parallelism for stages and the engine: two computations side by side on rayon's
+//! pool when core's `rayon` feature is on (the default), one after the other when it is
+//! off. Plugins that call [`join`] follow the engine's setting, and results must not
+//! depend on which way it runs.
+
+/// Runs `a` and `b` and returns both results: in parallel on rayon's pool when core's
+/// `rayon` feature is on (the default), else `a` then `b`.
+///
+/// ```
+/// use shapemorph_core::parallel::join;
+///
+/// let (evens, odds) = join(
+///     || (0..10).filter(|k| k % 2 == 0).sum::<u32>(),
+///     || (0..10).filter(|k| k % 2 == 1).sum::<u32>(),
+/// );
+/// assert_eq!((evens, odds), (20, 25));
+/// ```
+#[cfg(feature = "rayon")]
+pub fn join<A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    rayon::join(a, b)
+}
+
+/// Runs `a` and `b` and returns both results: in parallel on rayon's pool when core's
+/// `rayon` feature is on (the default), else `a` then `b`.
+///
+/// ```
+/// use shapemorph_core::parallel::join;
+///
+/// let (evens, odds) = join(
+///     || (0..10).filter(|k| k % 2 == 0).sum::<u32>(),
+///     || (0..10).filter(|k| k % 2 == 1).sum::<u32>(),
+/// );
+/// assert_eq!((evens, odds), (20, 25));
+/// ```
+#[cfg(not(feature = "rayon"))]
+pub fn join<A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    (a(), b())
+}
+
+/// `f` of every index of `range`, in order; halves of the range run side by side (see
+/// [`join`]) when `parallel`.
+pub(crate) fn map_range<T: Send>(
+    range: std::ops::Range<usize>,
+    parallel: bool,
+    f: &(impl Fn(usize) -> T + Sync),
+) -> Vec<T> {
+    if !parallel || range.len() < 2 {
+        return range.map(f).collect();
+    }
+    let mid = range.start + range.len() / 2;
+    let (mut l, r) = join(
+        || map_range(range.start..mid, true, f),
+        || map_range(mid..range.end, true, f),
+    );
+    l.extend(r);
+    l
+}
