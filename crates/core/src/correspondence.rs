@@ -292,24 +292,69 @@ struct Slot {
 /// parallel.
 const PARALLEL_ARCS: usize = 8192;
 
-/// The output vertices of one arc, its first (the anchor) first: the points of each side
-/// and their processing-order fractions.
-struct ArcVertices {
-    s: Vec<Point>,
-    t: Vec<Point>,
-    su: Vec<f64>,
-    tu: Vec<f64>,
+/// The rooms of some arcs in the output: points of each side and their processing-order
+/// fractions.
+struct Outs<'a> {
+    s: &'a mut [Point],
+    t: &'a mut [Point],
+    su: &'a mut [f64],
+    tu: &'a mut [f64],
 }
 
-impl ArcVertices {
-    fn with_capacity(n: usize) -> Self {
-        ArcVertices {
-            s: Vec::with_capacity(n),
-            t: Vec::with_capacity(n),
-            su: Vec::with_capacity(n),
-            tu: Vec::with_capacity(n),
-        }
+impl<'a> Outs<'a> {
+    fn split_at(self, m: usize) -> (Outs<'a>, Outs<'a>) {
+        let (s0, s1) = self.s.split_at_mut(m);
+        let (t0, t1) = self.t.split_at_mut(m);
+        let (su0, su1) = self.su.split_at_mut(m);
+        let (tu0, tu1) = self.tu.split_at_mut(m);
+        (
+            Outs {
+                s: s0,
+                t: t0,
+                su: su0,
+                tu: tu0,
+            },
+            Outs {
+                s: s1,
+                t: t1,
+                su: su1,
+                tu: tu1,
+            },
+        )
     }
+}
+
+/// `fill(k, room)` for every arc `k` of `arcs`, whose room in `out` (which starts at arc
+/// `arcs.start`'s) runs from `offsets[k]` to `offsets[k + 1]`; halves run in parallel when
+/// `parallel`. Returns what each call returned, in order.
+fn fill_arcs<F>(
+    arcs: std::ops::Range<usize>,
+    offsets: &[usize],
+    out: Outs<'_>,
+    parallel: bool,
+    fill: &F,
+) -> Vec<usize>
+where
+    F: Fn(usize, Outs<'_>) -> usize + Sync,
+{
+    if parallel && arcs.len() >= 2 {
+        let mid = arcs.start + arcs.len() / 2;
+        let (l, r) = out.split_at(offsets[mid] - offsets[arcs.start]);
+        let (mut a, b) = crate::parallel::join(
+            || fill_arcs(arcs.start..mid, offsets, l, true, fill),
+            || fill_arcs(mid..arcs.end, offsets, r, true, fill),
+        );
+        a.extend(b);
+        return a;
+    }
+    let mut rest = out;
+    let mut counts = Vec::with_capacity(arcs.len());
+    for k in arcs {
+        let (room, tail) = rest.split_at(offsets[k + 1] - offsets[k]);
+        counts.push(fill(k, room));
+        rest = tail;
+    }
+    counts
 }
 
 /// Builds the vertex correspondence (paper §4: one-to-one pairs, proportional length).
@@ -376,13 +421,12 @@ pub fn correspond(
     } else {
         anchors.len() - 1
     };
-    // The arcs between consecutive anchors are independent: big ones run in parallel, each
-    // into its own vectors, joined in order below.
-    let one_arc = |k: usize| {
+    // Each arc between consecutive anchors: where it starts on each side and how long it
+    // is, in input units along the processing direction of each side (the target
+    // backwards when reversed).
+    let span = |k: usize| {
         let (s0, t0) = anchors[k];
         let (s1, t1) = anchors[(k + 1) % anchors.len()];
-        // Arc lengths, in input units, along the processing direction of each side (the
-        // target backwards when reversed).
         let (s_len, t_len) = if closed {
             let mut ds = (s1 - s0).rem_euclid(1.0);
             let mut dt = (t1 - t0).rem_euclid(1.0);
@@ -396,13 +440,42 @@ pub fn correspond(
         } else {
             ((s1 - s0).max(0.0) * sp, (t1 - t0).max(0.0) * tp)
         };
-        let s_start = s0 * sp;
-        let t_start = t0 * tp;
-        let mut slots: Vec<Slot> = vec![Slot {
+        (s0 * sp, s_len, t0 * tp, t_len)
+    };
+    // Every output vertex of an arc is its start or a break of one side inside it: each
+    // arc's room, from a count of those breaks, and where it starts in the output.
+    let mut offsets: Vec<usize> = Vec::with_capacity(arcs + 1);
+    offsets.push(0);
+    for k in 0..arcs {
+        let (s_start, s_len, t_start, t_len) = span(k);
+        let mut room = 1;
+        collect_breaks(&sb, sp, closed, s_start, s_len, false, |_, _| room += 1);
+        collect_breaks(&tb, tp, closed, t_start, t_len, target_reversed, |_, _| {
+            room += 1
+        });
+        offsets.push(offsets[k] + room);
+    }
+    let total = offsets[arcs];
+    // Room for the end of an open contour too, so the vectors never grow (big inputs: no
+    // copies, no fresh pages twice).
+    let mut out_s: Vec<Point> = Vec::with_capacity(total + 1);
+    let mut out_t: Vec<Point> = Vec::with_capacity(total + 1);
+    let mut out_su: Vec<f64> = Vec::with_capacity(total + 1);
+    let mut out_tu: Vec<f64> = Vec::with_capacity(total + 1);
+    out_s.resize(total, Point::ZERO);
+    out_t.resize(total, Point::ZERO);
+    out_su.resize(total, 0.0);
+    out_tu.resize(total, 0.0);
+    // One arc into its room; returns how many vertices it wrote (breaks at the same place
+    // on both sides merge into one).
+    let one_arc = |k: usize, out: Outs<'_>| -> usize {
+        let (s_start, s_len, t_start, t_len) = span(k);
+        let mut slots: Vec<Slot> = Vec::with_capacity(out.s.len());
+        slots.push(Slot {
             f: 0.0,
             source: None,
             target: None,
-        }];
+        });
         collect_breaks(&sb, sp, closed, s_start, s_len, false, |f, p| {
             slots.push(Slot {
                 f,
@@ -418,53 +491,66 @@ pub fn correspond(
             })
         });
         slots.sort_by(|a, b| a.f.total_cmp(&b.f));
-        // Merge slots at the same fraction, keeping the exact points each knows.
-        let mut merged: Vec<Slot> = Vec::with_capacity(slots.len());
-        for s in &slots {
-            match merged.last_mut() {
-                Some(m) if (s.f - m.f).abs() <= 1e-12 => {
-                    m.source = m.source.or(s.source);
-                    m.target = m.target.or(s.target);
-                }
-                _ => merged.push(*s),
+        // Merge slots at the same fraction (in place), keeping the exact points each knows.
+        let mut merged = 0usize;
+        for r in 0..slots.len() {
+            let s = slots[r];
+            if merged > 0 && (s.f - slots[merged - 1].f).abs() <= 1e-12 {
+                let m = &mut slots[merged - 1];
+                m.source = m.source.or(s.source);
+                m.target = m.target.or(s.target);
+            } else {
+                slots[merged] = s;
+                merged += 1;
             }
         }
-        drop(slots);
         let mut source_at = ArcLookup::new(source, &sb);
         let mut target_at = ArcLookup::new(target, &tb);
-        let mut out = ArcVertices::with_capacity(merged.len());
-        for s in &merged {
+        for (x, s) in slots[..merged].iter().enumerate() {
             let sa = s_start + s.f * s_len;
             let ta = if target_reversed {
                 t_start - s.f * t_len
             } else {
                 t_start + s.f * t_len
             };
-            out.s.push(s.source.unwrap_or_else(|| source_at.at(sa)));
-            out.t.push(s.target.unwrap_or_else(|| target_at.at(ta)));
-            out.su.push(wrap(sa / sp, closed));
-            out.tu.push(wrap(ta / tp, closed));
+            out.s[x] = s.source.unwrap_or_else(|| source_at.at(sa));
+            out.t[x] = s.target.unwrap_or_else(|| target_at.at(ta));
+            out.su[x] = wrap(sa / sp, closed);
+            out.tu[x] = wrap(ta / tp, closed);
         }
-        out
+        merged
     };
+    // The arcs are independent: big correspondences fill them in parallel, each in its own
+    // room; the rooms are then closed up in order.
     let parallel = sb.len() + tb.len() >= PARALLEL_ARCS;
-    let pieces = crate::parallel::map_range(0..arcs, parallel, &one_arc);
-    // Every output vertex is a break of one side, an arc's start or the end: room for all
-    // of them, so the vectors never grow (big inputs: no copies, no fresh pages twice).
-    let room = pieces.iter().map(|p| p.s.len()).sum::<usize>() + 1;
-    let mut out_s: Vec<Point> = Vec::with_capacity(room);
-    let mut out_t: Vec<Point> = Vec::with_capacity(room);
-    let mut out_su: Vec<f64> = Vec::with_capacity(room);
-    let mut out_tu: Vec<f64> = Vec::with_capacity(room);
+    let counts = fill_arcs(
+        0..arcs,
+        &offsets,
+        Outs {
+            s: &mut out_s,
+            t: &mut out_t,
+            su: &mut out_su,
+            tu: &mut out_tu,
+        },
+        parallel,
+        &one_arc,
+    );
     // The output vertices that sit on a feature pair (each arc's first vertex) or an end.
     let mut anchor_at: Vec<usize> = Vec::with_capacity(arcs + 1);
-    for p in pieces {
-        anchor_at.push(out_s.len());
-        out_s.extend(p.s);
-        out_t.extend(p.t);
-        out_su.extend(p.su);
-        out_tu.extend(p.tu);
+    let mut w = 0usize;
+    for (k, &count) in counts.iter().enumerate() {
+        anchor_at.push(w);
+        let from = offsets[k]..offsets[k] + count;
+        out_s.copy_within(from.clone(), w);
+        out_t.copy_within(from.clone(), w);
+        out_su.copy_within(from.clone(), w);
+        out_tu.copy_within(from, w);
+        w += count;
     }
+    out_s.truncate(w);
+    out_t.truncate(w);
+    out_su.truncate(w);
+    out_tu.truncate(w);
     if !closed {
         let (s_end, t_end) = anchors[anchors.len() - 1];
         anchor_at.push(out_s.len());

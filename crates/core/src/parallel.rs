@@ -42,22 +42,3 @@ pub fn join<A: Send, B: Send>(
 ) -> (A, B) {
     (a(), b())
 }
-
-/// `f` of every index of `range`, in order; halves of the range run side by side (see
-/// [`join`]) when `parallel`.
-pub(crate) fn map_range<T: Send>(
-    range: std::ops::Range<usize>,
-    parallel: bool,
-    f: &(impl Fn(usize) -> T + Sync),
-) -> Vec<T> {
-    if !parallel || range.len() < 2 {
-        return range.map(f).collect();
-    }
-    let mid = range.start + range.len() / 2;
-    let (mut l, r) = join(
-        || map_range(range.start..mid, true, f),
-        || map_range(mid..range.end, true, f),
-    );
-    l.extend(r);
-    l
-}
