@@ -586,23 +586,7 @@ fn seg_is_point(s: &PathSeg) -> bool {
 }
 
 fn dist(a: Point, b: Point) -> f64 {
-    hypot(a.x - b.x, a.y - b.y)
-}
-
-/// `√(x² + y²)` without overflow or underflow: the plain root where the sum of squares is
-/// far inside the normal range (there within about an ulp of the exact value, and the same
-/// on every machine: IEEE arithmetic, no libm), else [`f64::hypot`].
-#[inline]
-pub(crate) fn hypot(x: f64, y: f64) -> f64 {
-    // 2^-960 and 2^960: a square that underflowed weighs under 2^-60 of the sum.
-    const LOW: f64 = f64::from_bits((1023 - 960) << 52);
-    const HIGH: f64 = f64::from_bits((1023 + 960) << 52);
-    let s = x * x + y * y;
-    if s > LOW && s < HIGH {
-        s.sqrt()
-    } else {
-        x.hypot(y)
-    }
+    (a.x - b.x).hypot(a.y - b.y)
 }
 
 fn chord_scale(p: &[Point]) -> f64 {
@@ -876,29 +860,5 @@ mod tests {
         let cusp = CubicBez::new((0.0, 0.0), (2.0, 1.0), (0.0, 1.0), (2.0, 0.0));
         let ts = cubic_special_params(&cusp);
         assert!(ts.iter().any(|t| (t - 0.5).abs() < 1e-6), "{ts:?}");
-    }
-
-    /// The fast root agrees with libm's `hypot` to an ulp or two inside its range and is
-    /// `hypot` itself outside it (no overflow at 1e300, no underflow at 1e-300).
-    #[test]
-    fn hypot_is_libm_hypot_to_an_ulp() {
-        let mut rng = crate::fixtures::Lcg(5);
-        for _ in 0..200_000 {
-            let e = rng.below(0, 1200) as i32 - 600;
-            let (x, y) = (
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0) * 2f64.powi(rng.below(0, 80) as i32 - 40),
-            );
-            let (x, y) = (x * 2f64.powi(e), y * 2f64.powi(e));
-            let (fast, exact) = (hypot(x, y), x.hypot(y));
-            assert!(
-                (fast - exact).abs() <= 2.0 * f64::EPSILON * exact,
-                "{x} {y}: {fast} vs {exact}"
-            );
-        }
-        assert_eq!(hypot(3e300, 4e300), 3e300f64.hypot(4e300));
-        assert_eq!(hypot(3e-300, 4e-300), 3e-300f64.hypot(4e-300));
-        assert_eq!(hypot(3.0, 4.0), 5.0);
-        assert_eq!(hypot(0.0, 0.0), 0.0);
     }
 }

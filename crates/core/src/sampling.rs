@@ -465,7 +465,7 @@ fn anchor_arc(contour: &Contour) -> f64 {
         .collect();
     let m = PolylineMoments::new(&joins, true);
     let c = m.range(0.0, m.total_len()).mean();
-    let dist = |p: Point| crate::contour::hypot(p.x - c.x, p.y - c.y);
+    let dist = |p: Point| (p.x - c.x).hypot(p.y - c.y);
     let scale = joins.iter().map(|p| dist(*p)).fold(0.0, f64::max);
     let mut best = (f64::NEG_INFINITY, 0usize);
     for (i, p) in joins.iter().enumerate() {
