@@ -617,13 +617,7 @@ fn simplify_jointly(
     rel: f64,
 ) -> Vec<bool> {
     let n = a.len();
-    let diag = |v: &[Point]| {
-        let r = v
-            .iter()
-            .fold(kurbo::Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
-        r.width().hypot(r.height())
-    };
-    let (ta, tb) = (rel * diag(a), rel * diag(b));
+    let (ta, tb) = (rel * diagonal(a), rel * diagonal(b));
     let mut keep = vec![false; n];
     let mut ends: Vec<usize> = anchors.iter().copied().filter(|&k| k < n).collect();
     ends.sort_unstable();
@@ -657,6 +651,14 @@ fn simplify_jointly(
         keep[k] = true;
     }
     keep
+}
+
+/// The diagonal of the bounding box of `v` (not empty).
+fn diagonal(v: &[Point]) -> f64 {
+    let r = v
+        .iter()
+        .fold(kurbo::Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
+    r.width().hypot(r.height())
 }
 
 /// Spans at least this long split in parallel once their farthest vertex is found.
@@ -1004,15 +1006,9 @@ mod tests {
         closed: bool,
         rel: f64,
     ) -> Vec<bool> {
-        use kurbo::{Line, ParamCurveNearest, Rect};
+        use kurbo::{Line, ParamCurveNearest};
         let n = a.len();
-        let diag = |v: &[Point]| {
-            let r = v
-                .iter()
-                .fold(Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
-            r.width().hypot(r.height())
-        };
-        let (ta, tb) = (rel * diag(a), rel * diag(b));
+        let (ta, tb) = (rel * diagonal(a), rel * diagonal(b));
         let mut keep = vec![false; n];
         let mut ends: Vec<usize> = anchors.to_vec();
         if !closed {
