@@ -441,3 +441,44 @@ fn round_parts_turn_with_the_whole() {
         }
     }
 }
+
+/// The analyses of a frame contour are the ones its morph matched: every feature pair of
+/// its correspondence names a feature of each, at the point `Morph::pairs` reports; for
+/// parts placed on their reference's frame the target's differ from the shape's own
+/// (virtual features moved there), which this checks happens.
+#[test]
+fn analyses_name_the_features_of_the_correspondence() {
+    let p = shapemorph::default_pipeline();
+    let shapes = [
+        shape_of(&fixtures::letter_b()),
+        shape_of(&fixtures::letter_p()),
+        shape_of(&fixtures::figure_eight()),
+        shape_of(&fixtures::face()),
+        Shape::from_bezpath(&fixtures::ring()).unwrap(),
+    ];
+    let mut moved = 0;
+    for a in &shapes {
+        for b in &shapes {
+            let m = p.morph_shapes(a, b).unwrap();
+            for k in 0..m.contour_count() {
+                let Some(cm) = m.morph(k) else {
+                    continue;
+                };
+                let (Some(sa), Some(ta)) = m.analyses(k) else {
+                    panic!("pair {k} without analyses");
+                };
+                let reported = cm.pairs();
+                for (fp, mp) in cm.correspondence().pairs.iter().zip(&reported) {
+                    assert_eq!(sa.feature_point(fp.source).point, mp.source.point);
+                    assert_eq!(ta.feature_point(fp.target).point, mp.target.point);
+                }
+                let j = m.pairs()[k].target.unwrap();
+                if ta.features != m.target().contour(j).features {
+                    moved += 1;
+                }
+            }
+            assert!(matches!(m.analyses(m.contour_count()), (None, None)));
+        }
+    }
+    assert!(moved > 0, "no target had its features moved");
+}

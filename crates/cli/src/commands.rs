@@ -725,9 +725,8 @@ enum Side {
 }
 
 /// The features of every contour of one side of `morph`, flat, and where each contour's
-/// start: a paired contour's as its contour morph has them (a part placed on its
-/// reference's frame is matched against a target whose virtual features were moved
-/// there), any other contour's from the shape's analysis.
+/// start: each as [`ShapeMorph::analyses`] has it (a paired contour's as its contour morph
+/// matched it).
 fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<usize>) {
     let shape = match side {
         Side::Source => morph.source(),
@@ -738,11 +737,11 @@ fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<u
     for (i, c) in shape.contours().iter().enumerate() {
         offsets.push(flat.len());
         let used = morph.pairs().iter().enumerate().find_map(|(k, p)| {
-            let (own, m) = match side {
-                Side::Source => (p.source, morph.morph(k).map(|m| m.source())),
-                Side::Target => (p.target, morph.morph(k).map(|m| m.target())),
-            };
-            (own == Some(i)).then_some(m).flatten()
+            let (a, b) = morph.analyses(k);
+            match side {
+                Side::Source => (p.source == Some(i)).then_some(a).flatten(),
+                Side::Target => (p.target == Some(i)).then_some(b).flatten(),
+            }
         });
         flat.extend(used.unwrap_or(c).feature_points());
     }

@@ -644,10 +644,20 @@ impl ShapeMorph {
             .collect()
     }
 
-    /// The analyses of frame contour `k`'s source and target contours, where it has them.
+    /// The analyses of frame contour `k`'s source and target contours, where it has them:
+    /// for a pair, the two its morph matched, whose features the indices of
+    /// `morph(k).correspondence().pairs` name (a part placed on its reference's frame is
+    /// matched against its target with the virtual features moved there, so that target's
+    /// features can differ from the shape's); for a contour that appears or vanishes, the
+    /// shape's analysis; `(None, None)` when `k` is out of range.
     #[must_use]
     pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
-        let p = self.assignment.pairs[k];
+        if let Some(m) = self.morph(k) {
+            return (Some(m.source()), Some(m.target()));
+        }
+        let Some(p) = self.assignment.pairs.get(k) else {
+            return (None, None);
+        };
         (
             p.source.map(|i| self.source.contour(i)),
             p.target.map(|j| self.target.contour(j)),
