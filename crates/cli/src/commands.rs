@@ -705,12 +705,14 @@ fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
         .map_err(|e| Failure::Other(format!("internal error: JSON output failed: {e}")))
 }
 
-/// Every feature of the shape's contours, flattened in contour order, with the offset of each
-/// contour's first feature in the flat list.
-fn flat_features(a: &shapemorph::ShapeAnalysis) -> (Vec<FeaturePoint>, Vec<usize>) {
+/// Every feature of the contours' analyses, flattened in contour order, with the offset of
+/// each contour's first feature in the flat list.
+fn flat_features<'a>(
+    contours: impl IntoIterator<Item = &'a shapemorph::Analysis>,
+) -> (Vec<FeaturePoint>, Vec<usize>) {
     let mut flat = Vec::new();
     let mut offsets = Vec::new();
-    for c in a.contours() {
+    for c in contours {
         offsets.push(flat.len());
         flat.extend(c.feature_points());
     }
@@ -732,10 +734,7 @@ fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<u
         Side::Source => morph.source(),
         Side::Target => morph.target(),
     };
-    let mut flat = Vec::new();
-    let mut offsets = Vec::new();
-    for (i, c) in shape.contours().iter().enumerate() {
-        offsets.push(flat.len());
+    flat_features(shape.contours().iter().enumerate().map(|(i, c)| {
         let used = morph.pairs().iter().enumerate().find_map(|(k, p)| {
             let (a, b) = morph.analyses(k);
             match side {
@@ -743,9 +742,8 @@ fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<u
                 Side::Target => (p.target == Some(i)).then_some(b).flatten(),
             }
         });
-        flat.extend(used.unwrap_or(c).feature_points());
-    }
-    (flat, offsets)
+        used.unwrap_or(c)
+    }))
 }
 
 /// The one-to-one feature pairs of every contour pair (paper §4), as flat feature indices.
@@ -1048,7 +1046,7 @@ fn features_cmd(
         out
     };
     if let Some(p) = plot {
-        let (points, _) = flat_features(&a);
+        let (points, _) = flat_features(a.contours());
         let path = outline(&input, common);
         let svg = feature_plot(
             &PlotShape {

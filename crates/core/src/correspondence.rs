@@ -288,8 +288,8 @@ struct Slot {
     target: Option<Point>,
 }
 
-/// Correspondences with at least this many breaks (both sides) build their arcs in
-/// parallel.
+/// Correspondences of contours with at least this many segments (both sides together) find
+/// their breaks and build their arcs in parallel.
 const PARALLEL_ARCS: usize = 8192;
 
 /// The rooms of some arcs in the output: points of each side and their processing-order
@@ -410,7 +410,8 @@ pub fn correspond(
     }
     let sp = source.perimeter();
     let tp = target.perimeter();
-    let (sb, tb) = if source.segments().len() + target.segments().len() >= PARALLEL_ARCS {
+    let parallel = source.segments().len() + target.segments().len() >= PARALLEL_ARCS;
+    let (sb, tb) = if parallel {
         crate::parallel::join(|| breaks(source, params), || breaks(target, params))
     } else {
         (breaks(source, params), breaks(target, params))
@@ -522,7 +523,6 @@ pub fn correspond(
     };
     // The arcs are independent: big correspondences fill them in parallel, each in its own
     // room; the rooms are then closed up in order.
-    let parallel = sb.len() + tb.len() >= PARALLEL_ARCS;
     let counts = fill_arcs(
         0..arcs,
         &offsets,
@@ -691,7 +691,8 @@ impl JointDp<'_> {
     }
 
     fn span(&self, i: usize, j: usize) -> Vec<usize> {
-        let n = self.a.len();
+        let &JointDp { a, b, wa, wb } = self;
+        let n = a.len();
         // Spans run at most once round (`j < i + n`): one subtraction wraps an index.
         let at = |k: usize| if k >= n { k - n } else { k };
         let mut kept = Vec::new();
@@ -703,12 +704,10 @@ impl JointDp<'_> {
             if j <= i + 1 {
                 continue;
             }
-            let (a, b) = (self.a, self.b);
             let (ca, cb) = (
                 Chord::new(a[at(i)], a[at(j)]),
                 Chord::new(b[at(i)], b[at(j)]),
             );
-            let (wa, wb) = (self.wa, self.wb);
             // The interior `i + 1 .. j` as at most two runs of the arrays, in order.
             errors.clear();
             let first = (i + 1).min(n)..j.min(n);

@@ -15,30 +15,12 @@
 /// );
 /// assert_eq!((evens, odds), (20, 25));
 /// ```
-#[cfg(feature = "rayon")]
 pub fn join<A: Send, B: Send>(
     a: impl FnOnce() -> A + Send,
     b: impl FnOnce() -> B + Send,
 ) -> (A, B) {
-    rayon::join(a, b)
-}
-
-/// Runs `a` and `b` and returns both results: in parallel on rayon's pool when core's
-/// `rayon` feature is on (the default), else `a` then `b`.
-///
-/// ```
-/// use shapemorph_core::parallel::join;
-///
-/// let (evens, odds) = join(
-///     || (0..10).filter(|k| k % 2 == 0).sum::<u32>(),
-///     || (0..10).filter(|k| k % 2 == 1).sum::<u32>(),
-/// );
-/// assert_eq!((evens, odds), (20, 25));
-/// ```
-#[cfg(not(feature = "rayon"))]
-pub fn join<A: Send, B: Send>(
-    a: impl FnOnce() -> A + Send,
-    b: impl FnOnce() -> B + Send,
-) -> (A, B) {
-    (a(), b())
+    #[cfg(feature = "rayon")]
+    return rayon::join(a, b);
+    #[cfg(not(feature = "rayon"))]
+    return (a(), b());
 }
