@@ -42,9 +42,10 @@ const HALF_TURN: f64 = 0.5;
 ///
 /// Where the smoothed curve comes with a grid coarser than the samples (`grid`: a closed
 /// contour with more samples than grid points), the triangles are the grid's instead (apexes
-/// and side points), read at each sample by linear interpolation between the grid points
-/// around it: the same smoothed curve at a resolution that does not grow with the sample
-/// count, so the pass costs a fixed amount plus `O(n)`.
+/// at every grid point, side points a quarter of `d_min` apart: [`side_stride`]), read at
+/// each sample by linear interpolation between the grid points around it: the same smoothed
+/// curve at a resolution that does not grow with the sample count, so the pass costs a fixed
+/// amount plus `O(n)`.
 pub(crate) fn sharpness(
     c: &SampledContour,
     q: &[Point],
@@ -58,15 +59,17 @@ pub(crate) fn sharpness(
     let mut plus: Vec<Vec2> = Vec::new();
     let mut angles: Vec<f64> = Vec::new();
     if let Some(g) = grid {
-        // Triangles on the grid (apexes and sides), read at each sample by linear
-        // interpolation between the grid points around it.
+        // Triangles on the grid (apexes at every grid point, side points every `stride`-th
+        // from the apex), read at each sample by linear interpolation between the grid
+        // points around it.
         let (pts, h) = (g.points(), g.step());
         let m = pts.len();
+        let stride = side_stride(h, m, p);
         let at_grid: Vec<Option<f64>> = (0..m)
             .map(|j| {
                 let (apex, s) = (pts[j], j as f64 * h);
-                grid_side(g, apex, s, true, p, &mut plus);
-                grid_side(g, apex, s, false, p, &mut minus);
+                grid_side(g, apex, s, true, stride, p, &mut plus);
+                grid_side(g, apex, s, false, stride, p, &mut minus);
                 opening(&plus, &minus, &mut angles, p)
             })
             .collect();
@@ -175,19 +178,21 @@ fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec
 }
 
 /// [`side`] on the grid of a closed contour's smoothed curve: the unit directions from `apex`
-/// (at arc length `si`) to the grid points on one side.
+/// (at arc length `si`) to every `stride`-th grid point on one side, from the first past the
+/// apex.
 fn grid_side(
     g: &SmoothedGrid,
     apex: Point,
     si: f64,
     forward: bool,
+    stride: usize,
     p: &IpanParams,
     out: &mut Vec<Vec2>,
 ) {
     if forward {
-        grid_walk::<true>(g, apex, si, p, out);
+        grid_walk::<true>(g, apex, si, stride, p, out);
     } else {
-        grid_walk::<false>(g, apex, si, p, out);
+        grid_walk::<false>(g, apex, si, stride, p, out);
     }
 }
 
@@ -196,6 +201,7 @@ fn grid_walk<const FORWARD: bool>(
     g: &SmoothedGrid,
     apex: Point,
     si: f64,
+    stride: usize,
     p: &IpanParams,
     out: &mut Vec<Vec2>,
 ) {
@@ -232,11 +238,15 @@ fn grid_walk<const FORWARD: bool>(
     // first point at or past that arc, from an estimate moved by whole steps.
     let near = NEAR_ARC * p.d_min;
     let limit = m as isize;
-    let mut step = ((near / h) as isize - 1).clamp(0, limit);
-    while step > 0 && arc_of(first + dir * (step - 1)) >= near {
+    // Side points are every `stride`-th grid point from the first: step `t` is grid point
+    // `first + t * by`, and a side walks at most one period.
+    let by = dir * stride as isize;
+    let steps = m.div_ceil(stride) as isize;
+    let mut step = ((near / (h * stride as f64)) as isize - 1).clamp(0, steps);
+    while step > 0 && arc_of(first + by * (step - 1)) >= near {
         step -= 1;
     }
-    while step < limit && arc_of(first + dir * step) < near {
+    while step < steps && arc_of(first + by * step) < near {
         step += 1;
     }
     // `j` stays within half a turn of the apex, so one period either way wraps it (the
@@ -251,10 +261,10 @@ fn grid_walk<const FORWARD: bool>(
         };
         (k.max(0) as usize).min(m - 1)
     };
-    let mut j = first + dir * step;
-    let mut prev = if step == 0 { apex } else { pts[wrap(j - dir)] };
+    let mut j = first + by * step;
+    let mut prev = if step == 0 { apex } else { pts[wrap(j - by)] };
     let mut idx = wrap(j);
-    for _ in step..limit {
+    for _ in step..steps {
         if arc_of(j) >= HALF_TURN {
             break;
         }
@@ -263,20 +273,45 @@ fn grid_walk<const FORWARD: bool>(
             break;
         }
         prev = at;
-        j += dir;
+        j += by;
         idx = if FORWARD {
-            if idx + 1 == m {
-                0
+            let k = idx + stride;
+            if k >= m {
+                k - m
             } else {
-                idx + 1
+                k
             }
-        } else if idx == 0 {
-            m - 1
+        } else if idx < stride {
+            idx + m - stride
         } else {
-            idx - 1
+            idx - stride
         };
     }
 }
+
+/// The stride of a triangle's side points on a grid of `m` points a step `h` apart: the
+/// largest that keeps them at most [`SIDE_SPACING`] `d_min` apart (at least 1; at most an
+/// eighth of the grid). The grid's step follows the smoothing (an eighth of its deviation);
+/// the side points need only resolve the annulus between `d_min` and `d_max`: a quarter of
+/// `d_min` apart puts at least four of them on each side when `d_max = 2 d_min` (the
+/// default; the default sampling, 512 samples a perimeter, is as dense), and a side still
+/// ends where the chord from its last point inside crosses the circle of radius `d_max`.
+/// The apexes stay at every grid point: the sharpness read at a sample is interpolated
+/// between them.
+fn side_stride(h: f64, m: usize, p: &IpanParams) -> usize {
+    let k = (SIDE_SPACING * p.d_min / h).floor();
+    if k.is_finite() && k >= 1.0 {
+        (k as usize).min((m / 8).max(1))
+    } else {
+        1
+    }
+}
+
+/// The widest spacing of a triangle's side points on the grid, in `d_min`. Measured on 117
+/// shapes (the bundled examples, 40 Kimia-99, 40 MPEG-7), features at 2048 and 8192 samples
+/// against those at 512 (share within 0.5% of the perimeter): 98.5% and 98.0%, as with every
+/// grid point; spacing the apexes as well dropped it to 97.8% and 97.4%.
+const SIDE_SPACING: f64 = 0.25;
 
 /// Below this fraction of `d_min` of arc length, a grid point is surely nearer the apex than
 /// `d_min` (see [`grid_side`]).
@@ -315,6 +350,25 @@ fn angle_between(a: f64, b: f64) -> f64 {
 /// Up to this many pairs of directions, [`min_angle`] compares every pair.
 const BRUTE_PAIRS: usize = 256;
 
+/// The largest `x · y` over `b` (`-∞` where every product is NaN): the same maximum as a
+/// walk keeping the strictly larger, in four lanes.
+#[inline]
+fn row_max(x: Vec2, b: &[Vec2]) -> f64 {
+    let larger = |m: f64, d: f64| if d > m { d } else { m };
+    let mut lanes = [f64::NEG_INFINITY; 4];
+    let chunks = b.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (m, &y) in lanes.iter_mut().zip(c) {
+            *m = larger(*m, x.dot(y));
+        }
+    }
+    for (m, &y) in lanes.iter_mut().zip(rest) {
+        *m = larger(*m, x.dot(y));
+    }
+    larger(larger(lanes[0], lanes[1]), larger(lanes[2], lanes[3]))
+}
+
 /// The smallest angle between a unit direction of `a` and one of `b` (both non-empty).
 ///
 /// Few pairs: the pair of largest dot product (smallest angle), whose angle is then taken
@@ -322,24 +376,23 @@ const BRUTE_PAIRS: usize = 256;
 /// `angles` (scratch), each of `b`'s against its cyclic neighbours there.
 fn min_angle(a: &[Vec2], b: &[Vec2], angles: &mut Vec<f64>) -> f64 {
     if a.len() * b.len() <= BRUTE_PAIRS {
-        // The first pair of the largest dot product in row-major order: each row's first
-        // largest, then the first row whose largest is strictly above the rows before.
-        let (mut best, mut pair) = (f64::NEG_INFINITY, (0, 0));
+        // The first pair of the largest dot product in row-major order: the first row whose
+        // largest is strictly above the rows before, then that row's first largest. A row's
+        // largest is gathered in independent lanes (no chain of dependent comparisons).
+        let (mut best, mut row) = (f64::NEG_INFINITY, 0);
         for (i, &x) in a.iter().enumerate() {
-            let (mut row_best, mut row_at) = (f64::NEG_INFINITY, 0);
-            for (j, &y) in b.iter().enumerate() {
-                let d = x.dot(y);
-                if d > row_best {
-                    row_best = d;
-                    row_at = j;
-                }
-            }
+            let row_best = row_max(x, b);
             if row_best > best {
                 best = row_best;
-                pair = (i, row_at);
+                row = i;
             }
         }
-        let (x, y) = (a[pair.0], b[pair.1]);
+        let x = a[row];
+        let y = b
+            .iter()
+            .copied()
+            .find(|&y| x.dot(y) == best)
+            .unwrap_or(b[0]);
         return x.cross(y).abs().atan2(x.dot(y));
     }
     // The nearest direction of `a` to `y` on the circle is a cyclic neighbour of `y`'s
@@ -601,6 +654,60 @@ mod tests {
         let x = [Vec2::new(1.0, 0.0)];
         assert_eq!(min_angle(&x, &[Vec2::new(-1.0, 0.0)], &mut scratch), PI);
         assert_eq!(min_angle(&x, &x, &mut scratch), 0.0);
+    }
+
+    /// The grid walk, which steps over the points surely nearer than `d_min` at once, finds
+    /// the side points of a plain walk over every `stride`-th grid point from the apex, at
+    /// every apex of shapes with corners and curves, both ways, for strides 1 to 4.
+    #[test]
+    fn grid_sides_are_a_plain_walk_over_the_stride() {
+        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        let shapes = [
+            Contour::polygon(&fixtures::star(7, 10.0, 4.0)).unwrap(),
+            Contour::polygon(&fixtures::animal()).unwrap(),
+            Contour::from_bezpath(&fixtures::fish()).unwrap(),
+        ];
+        let p = IpanParams {
+            d_min: 0.01,
+            d_max: 0.02,
+            alpha_max: 150f64.to_radians(),
+        };
+        let mut walked = 0;
+        for c in &shapes {
+            let s = SampledContour::new(c, &SamplingParams { samples: 4096 }).unwrap();
+            let g = s.smoothed_grid(0.008).unwrap();
+            let (pts, h) = (g.points(), g.step());
+            let m = pts.len();
+            for stride in 1..=4 {
+                for forward in [true, false] {
+                    for j in 0..m {
+                        let (apex, si) = (pts[j], j as f64 * h);
+                        let mut got = Vec::new();
+                        grid_side(&g, apex, si, forward, stride, &p, &mut got);
+                        let mut want = Vec::new();
+                        let mut prev = apex;
+                        for t in 0..m {
+                            let k = 1 + t * stride;
+                            if k as f64 * h >= HALF_TURN {
+                                break;
+                            }
+                            let idx = if forward {
+                                (j + k) % m
+                            } else {
+                                (j + m * k - k) % m
+                            };
+                            if !side_point(apex, prev, pts[idx], &p, &mut want) {
+                                break;
+                            }
+                            prev = pts[idx];
+                        }
+                        assert_eq!(got, want, "apex {j}, stride {stride}, forward {forward}");
+                        walked += usize::from(!want.is_empty());
+                    }
+                }
+            }
+        }
+        assert!(walked > 10_000, "{walked}");
     }
 
     #[test]
