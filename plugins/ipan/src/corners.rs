@@ -64,12 +64,11 @@ pub(crate) fn sharpness(
         // points around it.
         let (pts, h) = (g.points(), g.step());
         let m = pts.len();
-        let stride = side_stride(h, m, p);
+        let sides = GridSides::new(h, m, p);
         let at_grid: Vec<Option<f64>> = (0..m)
             .map(|j| {
-                let (apex, s) = (pts[j], j as f64 * h);
-                grid_side(g, apex, s, true, stride, p, &mut plus);
-                grid_side(g, apex, s, false, stride, p, &mut minus);
+                sides.walk::<true>(pts, j, p, &mut plus);
+                sides.walk::<false>(pts, j, p, &mut minus);
                 opening(&plus, &minus, &mut angles, p)
             })
             .collect();
@@ -177,115 +176,90 @@ fn side_point(apex: Point, prev: Point, at: Point, p: &IpanParams, out: &mut Vec
     true
 }
 
-/// [`side`] on the grid of a closed contour's smoothed curve: the unit directions from `apex`
-/// (at arc length `si`) to every `stride`-th grid point on one side, from the first past the
-/// apex.
-fn grid_side(
-    g: &SmoothedGrid,
-    apex: Point,
-    si: f64,
-    forward: bool,
+/// [`side`] on the grid of a closed contour's smoothed curve, for the apexes at grid points:
+/// the side points of apex `j` are the grid points `j ± (1 + t stride)`, `t = 0, 1, ...`
+/// ([`side_stride`]), out to `d_max` or half a turn.
+///
+/// The grid is 1-Lipschitz in arc length (cell means of the polyline, then weights that sum
+/// to one), and arc length here is at least the distance in the frame: a point less than
+/// `d_min` of arc away is nearer than `d_min`, not a side point, and does not end the side.
+/// (The margin [`NEAR_ARC`] covers rounding.) Those points, the same for every apex, are
+/// stepped over at once.
+struct GridSides {
+    /// Grid points.
+    m: usize,
     stride: usize,
-    p: &IpanParams,
-    out: &mut Vec<Vec2>,
-) {
-    if forward {
-        grid_walk::<true>(g, apex, si, stride, p, out);
-    } else {
-        grid_walk::<false>(g, apex, si, stride, p, out);
-    }
+    /// The first step `t` at or past `NEAR_ARC d_min` of arc.
+    first: usize,
+    /// The number of steps within half a turn.
+    steps: usize,
 }
 
-/// [`grid_side`] in one direction (`FORWARD`: increasing arc length).
-fn grid_walk<const FORWARD: bool>(
-    g: &SmoothedGrid,
-    apex: Point,
-    si: f64,
-    stride: usize,
-    p: &IpanParams,
-    out: &mut Vec<Vec2>,
-) {
-    out.clear();
-    let pts = g.points();
-    let m = pts.len();
-    if m == 0 {
-        return;
+impl GridSides {
+    /// The sides on a grid of `m` points a step `h` apart, side points [`side_stride`] apart.
+    fn new(h: f64, m: usize, p: &IpanParams) -> GridSides {
+        GridSides::with_stride(h, m, side_stride(h, m, p), p)
     }
-    let h = g.step();
-    let x = si / h;
-    // The first grid point strictly after (or before) the apex: `floor(x) + 1` or
-    // `ceil(x) - 1` (`x >= 0`, so the cast is the floor, without libm).
-    let floor = x as isize;
-    let first = if FORWARD {
-        floor + 1
-    } else if (floor as f64) < x {
-        floor
-    } else {
-        floor - 1
-    };
-    let dir: isize = if FORWARD { 1 } else { -1 };
-    let arc_of = |j: isize| {
+
+    fn with_stride(h: f64, m: usize, stride: usize, p: &IpanParams) -> GridSides {
+        let arc = |t: usize| (1 + t * stride) as f64 * h;
+        let near = NEAR_ARC * p.d_min;
+        let mut steps = 0;
+        while 1 + steps * stride < m && arc(steps) < HALF_TURN {
+            steps += 1;
+        }
+        let mut first = 0;
+        while first < steps && arc(first) < near {
+            first += 1;
+        }
+        GridSides {
+            m,
+            stride,
+            first,
+            steps,
+        }
+    }
+
+    /// The grid point `k` steps of the grid from `j`, forward or back (`k < m`).
+    #[inline]
+    fn at<const FORWARD: bool>(&self, j: usize, k: usize) -> usize {
         if FORWARD {
-            j as f64 * h - si
-        } else {
-            si - j as f64 * h
-        }
-    };
-    // The grid is 1-Lipschitz in arc length (cell means of the polyline, then weights that
-    // sum to one), and arc length here is at least the distance in the frame: a point less
-    // than `d_min` of arc away is nearer than `d_min`, not a side point, and does not end
-    // the side. (The margin covers rounding.) Those points are stepped over at once: the
-    // first point at or past that arc, from an estimate moved by whole steps.
-    let near = NEAR_ARC * p.d_min;
-    let limit = m as isize;
-    // Side points are every `stride`-th grid point from the first: step `t` is grid point
-    // `first + t * by`, and a side walks at most one period.
-    let by = dir * stride as isize;
-    let steps = m.div_ceil(stride) as isize;
-    let mut step = ((near / (h * stride as f64)) as isize - 1).clamp(0, steps);
-    while step > 0 && arc_of(first + by * (step - 1)) >= near {
-        step -= 1;
-    }
-    while step < steps && arc_of(first + by * step) < near {
-        step += 1;
-    }
-    // `j` stays within half a turn of the apex, so one period either way wraps it (the
-    // final `min` only guards the index).
-    let wrap = |j: isize| {
-        let k = if j < 0 {
-            j + limit
-        } else if j >= limit {
-            j - limit
-        } else {
-            j
-        };
-        (k.max(0) as usize).min(m - 1)
-    };
-    let mut j = first + by * step;
-    let mut prev = if step == 0 { apex } else { pts[wrap(j - by)] };
-    let mut idx = wrap(j);
-    for _ in step..steps {
-        if arc_of(j) >= HALF_TURN {
-            break;
-        }
-        let at = pts[idx];
-        if !side_point(apex, prev, at, p, out) {
-            break;
-        }
-        prev = at;
-        j += by;
-        idx = if FORWARD {
-            let k = idx + stride;
-            if k >= m {
-                k - m
+            let i = j + k;
+            if i >= self.m {
+                i - self.m
             } else {
-                k
+                i
             }
-        } else if idx < stride {
-            idx + m - stride
+        } else if j >= k {
+            j - k
         } else {
-            idx - stride
+            j + self.m - k
+        }
+    }
+
+    /// The unit directions from grid point `j` to its side points in one direction
+    /// (`FORWARD`: increasing arc length).
+    fn walk<const FORWARD: bool>(
+        &self,
+        pts: &[Point],
+        j: usize,
+        p: &IpanParams,
+        out: &mut Vec<Vec2>,
+    ) {
+        out.clear();
+        let apex = pts[j];
+        let mut prev = if self.first == 0 {
+            apex
+        } else {
+            pts[self.at::<FORWARD>(j, 1 + (self.first - 1) * self.stride)]
         };
+        for t in self.first..self.steps {
+            let at = pts[self.at::<FORWARD>(j, 1 + t * self.stride)];
+            if !side_point(apex, prev, at, p, out) {
+                break;
+            }
+            prev = at;
+        }
     }
 }
 
@@ -314,7 +288,7 @@ fn side_stride(h: f64, m: usize, p: &IpanParams) -> usize {
 const SIDE_SPACING: f64 = 0.25;
 
 /// Below this fraction of `d_min` of arc length, a grid point is surely nearer the apex than
-/// `d_min` (see [`grid_side`]).
+/// `d_min` (see [`GridSides`]).
 const NEAR_ARC: f64 = 0.999;
 
 /// The point where the segment from `a` (inside the disc of radius `r` about the origin) to
@@ -656,9 +630,9 @@ mod tests {
         assert_eq!(min_angle(&x, &x, &mut scratch), 0.0);
     }
 
-    /// The grid walk, which steps over the points surely nearer than `d_min` at once, finds
-    /// the side points of a plain walk over every `stride`-th grid point from the apex, at
-    /// every apex of shapes with corners and curves, both ways, for strides 1 to 4.
+    /// The grid sides, which step over the points surely nearer than `d_min` at once, are a
+    /// plain walk over every `stride`-th grid point from the apex, at every apex of shapes with
+    /// corners and curves, both ways, for strides 1 to 4.
     #[test]
     fn grid_sides_are_a_plain_walk_over_the_stride() {
         use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
@@ -681,9 +655,14 @@ mod tests {
             for stride in 1..=4 {
                 for forward in [true, false] {
                     for j in 0..m {
-                        let (apex, si) = (pts[j], j as f64 * h);
+                        let apex = pts[j];
                         let mut got = Vec::new();
-                        grid_side(&g, apex, si, forward, stride, &p, &mut got);
+                        let sides = GridSides::with_stride(h, m, stride, &p);
+                        if forward {
+                            sides.walk::<true>(pts, j, &p, &mut got);
+                        } else {
+                            sides.walk::<false>(pts, j, &p, &mut got);
+                        }
                         let mut want = Vec::new();
                         let mut prev = apex;
                         for t in 0..m {
