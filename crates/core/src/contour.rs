@@ -422,6 +422,7 @@ impl Contour {
 
     /// The parameter `t` of arc length `arc` (within `[0, perimeter]`) on segment `i`, the
     /// last whose start is at or before it ([`Contour::locate`] without the search).
+    #[inline]
     pub(crate) fn locate_in(&self, i: usize, arc: f64) -> f64 {
         let local = arc - self.seg_start[i];
         let len = self.seg_start[i + 1] - self.seg_start[i];

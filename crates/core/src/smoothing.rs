@@ -27,11 +27,13 @@ const CUTOFF: f64 = 4.0;
 /// returns the samples unchanged.
 #[must_use]
 pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
-    smooth_with_grid(c, sigma).0
+    smooth_with_grid(c, sigma).0.to_vec()
 }
 
 /// [`smooth_points`], and the grid it read the smoothed curve from where it used one (see
-/// [`SmoothedGrid`]), for a caller that walks the smoothed curve at a bounded resolution.
+/// [`SmoothedGrid`]), for a caller that walks the smoothed curve at a bounded resolution. The
+/// points are shared with the contour's cache (no copy: the stages that smooth at the same
+/// scale read the same points).
 ///
 /// ```
 /// use shapemorph_core::{fixtures, smooth_with_grid, Contour, SampledContour, SamplingParams};
@@ -43,14 +45,17 @@ pub fn smooth_points(c: &SampledContour, sigma: f64) -> Vec<Point> {
 /// assert_eq!(grid.points().len(), 1000); // a step of sigma / 8 around the perimeter
 /// ```
 #[must_use]
-pub fn smooth_with_grid(c: &SampledContour, sigma: f64) -> (Vec<Point>, Option<Arc<SmoothedGrid>>) {
+pub fn smooth_with_grid(
+    c: &SampledContour,
+    sigma: f64,
+) -> (Arc<Vec<Point>>, Option<Arc<SmoothedGrid>>) {
     let pts = c.points();
     if sigma <= 0.0 || pts.len() < 3 {
-        return (pts.to_vec(), None);
+        return (Arc::new(pts.to_vec()), None);
     }
     let grid = c.smoothed_grid(sigma);
     let out = smoothed_samples(c, sigma, grid.as_deref());
-    (out.to_vec(), grid)
+    (out, grid)
 }
 
 /// The smoothed position of every sample (kept with the contour, so computed once per

@@ -116,7 +116,7 @@ impl Ipan {
 
     /// The smoothed copy of the samples, the grid it was read from (if any), and its length
     /// over the raw polyline's: the unit Euclidean parameters are measured in.
-    fn smoothed(&self, c: &SampledContour) -> (Vec<Point>, Option<Arc<SmoothedGrid>>, f64) {
+    fn smoothed(&self, c: &SampledContour) -> (Arc<Vec<Point>>, Option<Arc<SmoothedGrid>>, f64) {
         let (smoothed, grid) = shapemorph_core::smooth_with_grid(c, self.smoothing);
         let unit = if self.smoothed_unit {
             smooth::length_ratio(c, &smoothed)
