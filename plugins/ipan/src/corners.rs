@@ -394,8 +394,8 @@ fn beats(c: &SampledContour, sharp: &[Option<f64>], j: usize, i: usize) -> bool 
     };
     let smp = c.samples();
     sj.total_cmp(&si)
-        .then(smp[j].kind.is_inserted().cmp(&smp[i].kind.is_inserted()))
-        .then(i.cmp(&j))
+        .then_with(|| smp[j].kind.is_inserted().cmp(&smp[i].kind.is_inserted()))
+        .then_with(|| i.cmp(&j))
         == Ordering::Greater
 }
 
