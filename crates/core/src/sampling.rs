@@ -218,26 +218,24 @@ impl SampledContour {
         // `Contour::locate` finds by search).
         let (seg_count, mut seg) = (segs.len(), 0usize);
         for k in 0..uniform_count {
-            let a = (phase + k as f64 * spacing).min(total);
-            // Distance to the nearest inserted point (cyclic on closed contours).
+            let a = phase + k as f64 * spacing;
+            // `min(total)` and `clamp(0, total)` for the finite, non-negative arcs here.
+            let a = if a > total { total } else { a };
+            // Dropped when nearer than half a spacing to an inserted point (cyclic on closed
+            // contours).
             while next_ins < inserted.len() && inserted[next_ins].0 < a {
                 next_ins += 1;
             }
-            let mut near = f64::INFINITY;
-            if next_ins < inserted.len() {
-                near = near.min(inserted[next_ins].0 - a);
-            }
-            if next_ins > 0 {
-                near = near.min(a - inserted[next_ins - 1].0);
-            }
-            if closed {
-                near = near.min(total - a + inserted[0].0);
-                near = near.min(a + total - inserted[inserted.len() - 1].0);
-            }
-            if near < 0.5 * spacing {
+            let half = 0.5 * spacing;
+            let too_near = (next_ins < inserted.len() && inserted[next_ins].0 - a < half)
+                || (next_ins > 0 && a - inserted[next_ins - 1].0 < half)
+                || (closed
+                    && (total - a + inserted[0].0 < half
+                        || a + total - inserted[inserted.len() - 1].0 < half));
+            if too_near {
                 continue;
             }
-            let a_in = a.clamp(0.0, total);
+            let a_in = if a < 0.0 { 0.0 } else { a };
             while seg + 1 < seg_count && contour.segment_start(seg + 1) <= a_in {
                 seg += 1;
             }

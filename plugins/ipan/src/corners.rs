@@ -267,7 +267,7 @@ impl GridSides {
 /// largest that keeps them at most [`SIDE_SPACING`] `d_min` apart (at least 1; at most an
 /// eighth of the grid). The grid's step follows the smoothing (an eighth of its deviation);
 /// the side points need only resolve the annulus between `d_min` and `d_max`: a quarter of
-/// `d_min` apart puts at least four of them on each side when `d_max = 2 d_min` (the
+/// `d_min` apart puts about four of them on each side when `d_max = 2 d_min` (the
 /// default; the default sampling, 512 samples a perimeter, is as dense), and a side still
 /// ends where the chord from its last point inside crosses the circle of radius `d_max`.
 /// The apexes stay at every grid point: the sharpness read at a sample is interpolated
