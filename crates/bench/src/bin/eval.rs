@@ -445,13 +445,14 @@ fn timing(args: &Args) -> Res<()> {
     let _ = writeln!(
         md,
         "Shapes {} and {} (Kimia-99). Time for sampling, features, descriptors and matching of both \
-         shapes; best of 3 runs below one second, one run above. A curve stops where one point takes \
+         shapes; below one second the best of at least 3 runs and of as many as fit in a second, one run \
+         above (the machine is shared: the best run is the one least disturbed). A curve stops where one point takes \
          over a minute.\n",
         a.name, b.name
     );
     let _ = writeln!(
         md,
-        "| samples | paper pipeline (s) | sample-level DP, Maes (s) | ratio |"
+        "| samples | paper pipeline (ms) | sample-level DP, Maes (ms) | ratio |"
     );
     let _ = writeln!(md, "|---|---|---|---|");
     let mut dp_alive = true;
@@ -486,7 +487,7 @@ fn timing(args: &Args) -> Res<()> {
             dp_pts.push((n as f64, t));
             dp_alive = t < 60.0;
         }
-        let f = |t: Option<f64>| t.map_or("-".to_owned(), |t| format!("{t:.4}"));
+        let f = |t: Option<f64>| t.map_or("-".to_owned(), |t| format!("{:.2}", t * 1e3));
         let ratio = match (tp, tdp) {
             (Some(a), Some(b)) if a > 0.0 => format!("{:.1}x", b / a),
             _ => "-".into(),
@@ -517,8 +518,12 @@ fn timing(args: &Args) -> Res<()> {
 fn best_time(p: &Pipeline, a: &Contour, b: &Contour) -> Res<f64> {
     let mut best = time_once(p, a, b)?;
     if best < 1.0 {
-        for _ in 0..2 {
-            best = best.min(time_once(p, a, b)?);
+        let (mut runs, mut spent) = (1, best);
+        while runs < 3 || spent < 1.0 {
+            let t = time_once(p, a, b)?;
+            best = best.min(t);
+            spent += t;
+            runs += 1;
         }
     }
     Ok(best)
