@@ -217,6 +217,7 @@ impl SampledContour {
         // previous one's (the last segment whose start is at or before it, as
         // `Contour::locate` finds by search).
         let (seg_count, mut seg) = (segs.len(), 0usize);
+        let half = 0.5 * spacing;
         for k in 0..uniform_count {
             let a = phase + k as f64 * spacing;
             // `min(total)` and `clamp(0, total)` for the finite, non-negative arcs here.
@@ -226,7 +227,6 @@ impl SampledContour {
             while next_ins < inserted.len() && inserted[next_ins].0 < a {
                 next_ins += 1;
             }
-            let half = 0.5 * spacing;
             let too_near = (next_ins < inserted.len() && inserted[next_ins].0 - a < half)
                 || (next_ins > 0 && a - inserted[next_ins - 1].0 < half)
                 || (closed

@@ -653,11 +653,11 @@ mod tests {
             let (pts, h) = (g.points(), g.step());
             let m = pts.len();
             for stride in 1..=4 {
+                let sides = GridSides::with_stride(h, m, stride, &p);
                 for forward in [true, false] {
                     for j in 0..m {
                         let apex = pts[j];
                         let mut got = Vec::new();
-                        let sides = GridSides::with_stride(h, m, stride, &p);
                         if forward {
                             sides.walk::<true>(pts, j, &p, &mut got);
                         } else {
