@@ -427,50 +427,84 @@ fn walk(
     }
 }
 
+/// Samples a block of [`suppress`]'s skip list: a walk steps over a whole block whose
+/// sharpest candidate is less sharp than the one it checks.
+const BLOCK: usize = 32;
+
 /// Pass 2 of IPAN99: a candidate survives unless a candidate within `d_max` of arc length is
 /// sharper (suppressed candidates still suppress others).
+///
+/// Most candidates lie on a slope, where an adjacent sample beats them: those are checked
+/// first. Only the peaks walk their window, and a walk steps over every block of [`BLOCK`]
+/// samples that lies inside the window and holds nothing as sharp (the block maxima, taken
+/// once): the windows of dense samples cost a fixed number of steps, not one a sample.
 pub(crate) fn suppress(c: &SampledContour, sharp: &[Option<f64>], d_max: f64) -> Vec<Corner> {
     let mut out = Vec::new();
     let n = c.len();
     let closed = c.is_closed();
+    // The sharpest of each block by `total_cmp` (the order `beats` compares by); `-∞` for a
+    // block without a candidate.
+    let top: Vec<f64> = sharp
+        .chunks(BLOCK)
+        .map(|b| {
+            b.iter().flatten().fold(f64::NEG_INFINITY, |m, &x| {
+                if x.total_cmp(&m) == Ordering::Greater {
+                    x
+                } else {
+                    m
+                }
+            })
+        })
+        .collect();
+    // Whether sample `j` lies in the window of `i` on the side `forward`.
+    let in_window = |i: usize, j: usize, forward: bool| {
+        let d = if forward {
+            c.forward_distance(i, j)
+        } else {
+            c.forward_distance(j, i)
+        };
+        d <= d_max && !(closed && d >= HALF_TURN)
+    };
+    // Whether a candidate in the window of `i` on the side `forward` beats it: a walk out to
+    // the window's end, block by block where it can.
+    let beaten = |i: usize, si: f64, forward: bool| -> bool {
+        let mut at = i;
+        loop {
+            let Some(j) = step(at, n, closed, forward) else {
+                return false;
+            };
+            if j == i || !in_window(i, j, forward) {
+                return false;
+            }
+            // The block `j` opens in the walk's direction, if it does and does not hold `i`:
+            // stepped over when nothing in it is as sharp. (Arc length grows along the walk,
+            // so where the window ends inside the block, the next sample is past it too.)
+            let (lo, hi) = (
+                (j / BLOCK) * BLOCK,
+                ((j / BLOCK) * BLOCK + BLOCK).min(n) - 1,
+            );
+            let opens = if forward { j == lo } else { j == hi };
+            if opens && !(lo..=hi).contains(&i) && top[j / BLOCK].total_cmp(&si) == Ordering::Less {
+                at = if forward { hi } else { lo };
+                continue;
+            }
+            if beats(c, sharp, j, i) {
+                return true;
+            }
+            at = j;
+        }
+    };
     for (i, s) in sharp.iter().enumerate() {
         let Some(sharpness) = *s else { continue };
-        // Sample `j`, a step on from `at` (forward or back), if it is within the window.
-        let next_in_window = |at: usize, forward: bool| {
-            step(at, n, closed, forward).filter(|&j| {
-                let d = if forward {
-                    c.forward_distance(i, j)
-                } else {
-                    c.forward_distance(j, i)
-                };
-                j != i && d <= d_max && !(closed && d >= HALF_TURN)
-            })
+        // An adjacent sample in the window that beats `i`: the common case, without a walk.
+        let neighbour_beats = |forward: bool| {
+            step(i, n, closed, forward)
+                .is_some_and(|j| j != i && beats(c, sharp, j, i) && in_window(i, j, forward))
         };
-        // Most candidates lie on a slope and an adjacent sample beats them: checked first,
-        // without the walk.
-        if [true, false]
-            .into_iter()
-            .any(|forward| next_in_window(i, forward).is_some_and(|j| beats(c, sharp, j, i)))
-        {
+        if neighbour_beats(true) || neighbour_beats(false) {
             continue;
         }
-        // Both sides in step, out to d_max, until one beats `i`: a candidate on a slope meets
-        // the sharper neighbour at once, so only the peaks (at least d_max apart) walk the
-        // whole window and the pass is linear in the samples.
-        let mut keep = true;
-        let (mut fwd, mut back) = (Some(i), Some(i));
-        while keep && (fwd.is_some() || back.is_some()) {
-            for (side, forward) in [(&mut fwd, true), (&mut back, false)] {
-                let Some(at) = *side else { continue };
-                *side = next_in_window(at, forward);
-                if let Some(j) = *side {
-                    if beats(c, sharp, j, i) {
-                        keep = false;
-                    }
-                }
-            }
-        }
-        if keep {
+        if !beaten(i, sharpness, true) && !beaten(i, sharpness, false) {
             out.push(Corner {
                 index: i,
                 sharpness,
@@ -687,6 +721,71 @@ mod tests {
             }
         }
         assert!(walked > 10_000, "{walked}");
+    }
+
+    /// Suppression by blocks keeps exactly the candidates a plain check of every sample in the
+    /// window keeps: random sharpness with long plateaus and ties (where the tie-breaks
+    /// decide), gaps without candidates, on closed and open contours of polygons (inserted
+    /// points among the uniform ones), windows from a few samples to past half a turn.
+    #[test]
+    fn suppression_by_blocks_is_the_plain_check() {
+        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        let mut rng = fixtures::Lcg(11);
+        let star = fixtures::star(9, 10.0, 4.0);
+        let shapes = [
+            Contour::polygon(&star).unwrap(),
+            Contour::polyline(&star).unwrap(),
+            Contour::polygon(&fixtures::square(3.0)).unwrap(),
+        ];
+        let mut kept = 0;
+        for c in &shapes {
+            for samples in [8, 40, 300, 2000] {
+                let s = SampledContour::new(c, &SamplingParams { samples }).unwrap();
+                let n = s.len();
+                for round in 0..12 {
+                    // A few levels (ties), runs of equal values, runs of `None`.
+                    let levels = 1 + round % 4;
+                    let mut sharp = Vec::with_capacity(n);
+                    while sharp.len() < n {
+                        let run = rng.below(1, 90);
+                        let v = match rng.below(0, 5) {
+                            0 => None,
+                            _ => Some(rng.below(0, levels) as f64 * 0.25 + 0.5),
+                        };
+                        for _ in 0..run.min(n - sharp.len()) {
+                            sharp.push(v);
+                        }
+                    }
+                    for d_max in [0.003, 0.02, 0.11, 0.5] {
+                        let got: Vec<usize> = suppress(&s, &sharp, d_max)
+                            .iter()
+                            .map(|k| k.index)
+                            .collect();
+                        let closed = s.is_closed();
+                        let want: Vec<usize> = (0..n)
+                            .filter(|&i| {
+                                sharp[i].is_some()
+                                    && !(0..n).any(|j| {
+                                        let near = |d: f64| d <= d_max && !(closed && d >= 0.5);
+                                        let (f, b) =
+                                            (s.forward_distance(i, j), s.forward_distance(j, i));
+                                        // On an open contour the window runs along the line.
+                                        let inside = if closed {
+                                            near(f) || near(b)
+                                        } else {
+                                            (j > i && near(f)) || (j < i && near(b))
+                                        };
+                                        j != i && inside && beats(&s, &sharp, j, i)
+                                    })
+                            })
+                            .collect();
+                        assert_eq!(got, want, "{samples} samples, d_max {d_max}, round {round}");
+                        kept += got.len();
+                    }
+                }
+            }
+        }
+        assert!(kept > 1000, "{kept}");
     }
 
     #[test]
