@@ -436,6 +436,24 @@ impl SmoothedGrid {
         self.margin
     }
 
+    /// The smoothed point at arc length `s` (a fraction of the sample polyline, in `[0, 1]`),
+    /// read between the grid points around it. On an open contour, within
+    /// [`margin`](Self::margin) of an end, it is the grid's, not the smoothed curve.
+    ///
+    /// ```
+    /// use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+    /// let c = Contour::polygon(&fixtures::square(1.0)).unwrap();
+    /// let s = SampledContour::new(&c, &SamplingParams { samples: 2048 }).unwrap();
+    /// let grid = s.smoothed_grid(0.008).unwrap();
+    /// // At a grid point, the grid point itself.
+    /// let k = 10;
+    /// assert!((grid.point_at(k as f64 * grid.step()) - grid.points()[k]).hypot() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn point_at(&self, s: f64) -> Point {
+        self.at(s)
+    }
+
     /// Whether the grid gives the smoothed point at arc length `s` (on an open contour,
     /// not near an end, where the kernel shrinks).
     fn covers(&self, s: f64) -> bool {

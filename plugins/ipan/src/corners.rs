@@ -42,19 +42,19 @@ const HALF_TURN: f64 = 0.5;
 ///
 /// Where the smoothed curve comes with a grid coarser than the samples (`grid`: a closed
 /// contour with more samples than grid points), the triangles are the grid's instead (apexes
-/// at every grid point, side points a quarter of `d_min` apart: [`side_stride`]), read at
-/// each sample by linear interpolation between the grid points around it: the same smoothed
-/// curve at a resolution that does not grow with the sample count, so the pass costs a fixed
-/// amount plus `O(n)`.
+/// at every grid point, side points a quarter of `d_min` apart: [`side_stride`]):
+/// [`Sharpness::Grid`]: the same smoothed curve at a resolution that does not grow with the
+/// sample count, so the pass costs a fixed amount, and so do the corners chosen from it
+/// ([`corners`]).
 pub(crate) fn sharpness(
     c: &SampledContour,
     q: &[Point],
     grid: Option<&SmoothedGrid>,
     p: &IpanParams,
-) -> Vec<Option<f64>> {
-    let n = q.len();
+) -> Sharpness {
+    let n = c.len();
     let closed = c.is_closed();
-    let grid = grid.filter(|g| g.is_closed() && closed && g.points().len() < n);
+    let grid = grid.filter(|g| on_grid(c, g));
     let mut minus: Vec<Vec2> = Vec::new();
     let mut plus: Vec<Vec2> = Vec::new();
     let mut angles: Vec<f64> = Vec::new();
@@ -72,37 +72,143 @@ pub(crate) fn sharpness(
                 opening(&plus, &minus, &mut angles, p)
             })
             .collect();
-        return c
-            .samples()
-            .iter()
-            .map(|smp| {
-                let x = smp.s / h;
-                // `as usize` is the floor here (negative saturates to 0), without libm.
-                let j = (x as usize).min(m - 1);
-                let f = (x - j as f64).clamp(0.0, 1.0);
-                match (at_grid[j], at_grid[(j + 1) % m]) {
-                    (Some(a), Some(b)) => Some(a + (b - a) * f),
-                    (Some(a), None) if f < 0.5 => Some(a),
-                    (None, Some(b)) if f >= 0.5 => Some(b),
-                    _ => None,
+        return Sharpness::Grid { at_grid, step: h };
+    }
+    Sharpness::Samples(
+        (0..n)
+            .map(|i| {
+                if !closed && (i == 0 || i + 1 == n) {
+                    // An end has only one side (it is a feature anyway).
+                    return None;
+                }
+                side(c, q, i, true, p, &mut plus);
+                if plus.is_empty() {
+                    return None;
+                }
+                side(c, q, i, false, p, &mut minus);
+                opening(&plus, &minus, &mut angles, p)
+            })
+            .collect(),
+    )
+}
+
+/// The sharpness of IPAN's candidates ([`sharpness`]).
+pub(crate) enum Sharpness {
+    /// One value a sample.
+    Samples(Vec<Option<f64>>),
+    /// One value a grid point of the smoothed curve, `step` of arc length apart from arc
+    /// length 0 (a closed contour: the last is followed by the first).
+    Grid {
+        at_grid: Vec<Option<f64>>,
+        step: f64,
+    },
+}
+
+/// IPAN's corners from the sharpness: non-maximum suppression within `d_max` of arc length,
+/// then the snap of each survivor to an inserted point within `d_min` ([`snap`]); sample
+/// indices, each with its sharpness, in no particular order.
+///
+/// On the grid ([`Sharpness::Grid`]) the suppression runs over the grid points, each peak is
+/// refined by the parabola through it and its two neighbours, and the sample nearest the
+/// refined peak is the corner before the snap: the cost does not grow with the sample count
+/// beyond a search per corner. (Over samples read between grid points, the peaks would be the
+/// samples next to the grid's peaks, at a cost a sample.)
+pub(crate) fn corners(
+    c: &SampledContour,
+    sharp: &Sharpness,
+    d_min: f64,
+    d_max: f64,
+) -> Vec<Corner> {
+    match sharp {
+        Sharpness::Samples(v) => suppress(c, v, d_max)
+            .into_iter()
+            .map(|k| Corner {
+                index: snap(c, v, k.index, d_min),
+                sharpness: k.sharpness,
+            })
+            .collect(),
+        Sharpness::Grid { at_grid, step: h } => grid_peaks(at_grid, *h, d_max)
+            .into_iter()
+            .map(|(j, sharpness)| {
+                let m = at_grid.len();
+                let y = |k: usize| at_grid[k % m];
+                let x = match (y(j + m - 1), y(j + 1)) {
+                    (Some(y0), Some(y2)) => parabola_peak(y0, sharpness, y2, *h, *h),
+                    _ => 0.0,
+                };
+                let peak = j as f64 * h + x;
+                let (i, offset) = nearest_to_arc(c, peak);
+                Corner {
+                    index: snap_from(c, i, offset, d_min),
+                    sharpness,
                 }
             })
-            .collect();
+            .collect(),
     }
-    (0..n)
-        .map(|i| {
-            if !closed && (i == 0 || i + 1 == n) {
-                // An end has only one side (it is a feature anyway).
-                return None;
-            }
-            side(c, q, i, true, p, &mut plus);
-            if plus.is_empty() {
-                return None;
-            }
-            side(c, q, i, false, p, &mut minus);
-            opening(&plus, &minus, &mut angles, p)
+}
+
+/// The grid points that survive non-maximum suppression within `d_max` (and short of half a
+/// turn), with their sharpness: no grid point in the window is sharper, or as sharp and
+/// earlier.
+fn grid_peaks(at: &[Option<f64>], h: f64, d_max: f64) -> Vec<(usize, f64)> {
+    let m = at.len();
+    let mut reach = 0;
+    while reach + 1 < m && (reach + 1) as f64 * h <= d_max && ((reach + 1) as f64) * h < HALF_TURN {
+        reach += 1;
+    }
+    let beats = |k: usize, j: usize, a: f64| {
+        at[k].is_some_and(|b| match b.total_cmp(&a) {
+            Ordering::Greater => true,
+            Ordering::Equal => k < j,
+            Ordering::Less => false,
         })
-        .collect()
+    };
+    let mut out = Vec::new();
+    for (j, v) in at.iter().enumerate() {
+        let Some(a) = *v else { continue };
+        // The neighbours first: on a slope one of them is sharper.
+        let beaten = (1..=reach).any(|k| beats((j + k) % m, j, a) || beats((j + m - k) % m, j, a));
+        if !beaten {
+            out.push((j, a));
+        }
+    }
+    out
+}
+
+/// The offset of the vertex of the parabola through `(-a, y0)`, `(0, y1)`, `(b, y2)` from the
+/// middle point, within half a step of it; 0 where the parabola does not open downward.
+fn parabola_peak(y0: f64, y1: f64, y2: f64, a: f64, b: f64) -> f64 {
+    // y = y1 + c1 x + c2 x².
+    let c2 = (b * (y0 - y1) + a * (y2 - y1)) / (a * b * (a + b));
+    if c2 >= 0.0 || !c2.is_finite() {
+        return 0.0;
+    }
+    let c1 = (y2 - y1 - c2 * b * b) / b;
+    (-c1 / (2.0 * c2)).clamp(-0.5 * a, 0.5 * b)
+}
+
+/// The sample of a closed contour nearest arc length `s` (wrapped into the turn), and the
+/// signed arc offset from it to `s`; the one behind on a tie.
+pub(crate) fn nearest_to_arc(c: &SampledContour, s: f64) -> (usize, f64) {
+    let smp = c.samples();
+    let n = smp.len();
+    let s = s.rem_euclid(1.0);
+    // The first sample at or past `s`, and the one before it (cyclically).
+    let k = smp.partition_point(|x| x.s < s);
+    let (ahead, behind) = (k % n, (k + n - 1) % n);
+    let gap = |d: f64| d.rem_euclid(1.0);
+    let (da, db) = (gap(smp[ahead].s - s), gap(s - smp[behind].s));
+    if da < db {
+        (ahead, -da)
+    } else {
+        (behind, db)
+    }
+}
+
+/// Whether IPAN runs on `grid`, the grid of `c`'s smoothed curve, rather than on the
+/// smoothed samples: a closed contour with more samples than grid points.
+pub(crate) fn on_grid(c: &SampledContour, grid: &SmoothedGrid) -> bool {
+    grid.is_closed() && c.is_closed() && grid.points().len() < c.len()
 }
 
 /// The sharpness `π - α` of the triangles with side points `plus` and `minus` (unit
@@ -538,13 +644,7 @@ fn refine(c: &SampledContour, sharp: &[Option<f64>], m: usize) -> f64 {
     if a <= 0.0 || b <= 0.0 {
         return 0.0;
     }
-    // y = y1 + c1 x + c2 x² through (-a, y0), (0, y1), (b, y2).
-    let c2 = (b * (y0 - y1) + a * (y2 - y1)) / (a * b * (a + b));
-    if c2 >= 0.0 || !c2.is_finite() {
-        return 0.0;
-    }
-    let c1 = (y2 - y1 - c2 * b * b) / b;
-    (-c1 / (2.0 * c2)).clamp(-0.5 * a, 0.5 * b)
+    parabola_peak(y0, y1, y2, a, b)
 }
 
 /// Whether sample `j` is a point a corner may snap to: a cusp or an inflection, or a polygon
@@ -577,8 +677,12 @@ const STRAIGHT: f64 = 1e-6;
 /// sample where the outline turns (polygon vertex, curve join, cusp, inflection: see
 /// [`snap_target`]) within `d_min` of arc length of its refined peak, or else the sample
 /// nearest the peak. Near-ties go to the one behind.
-pub(crate) fn snap(c: &SampledContour, sharp: &[Option<f64>], m: usize, d_min: f64) -> usize {
-    let x = refine(c, sharp, m);
+fn snap(c: &SampledContour, sharp: &[Option<f64>], m: usize, d_min: f64) -> usize {
+    snap_from(c, m, refine(c, sharp, m), d_min)
+}
+
+/// [`snap`] for the peak at arc offset `x` from sample `m`.
+fn snap_from(c: &SampledContour, m: usize, x: f64, d_min: f64) -> usize {
     // Nearest inserted sample on each side of the peak: (distance, index).
     let mut behind: Option<(f64, usize)> = None;
     let mut ahead: Option<(f64, usize)> = None;
@@ -786,6 +890,59 @@ mod tests {
             }
         }
         assert!(kept > 1000, "{kept}");
+    }
+
+    /// The grid's suppression against a plain check of every grid point in the window, and
+    /// the sample nearest an arc length against a search of every sample.
+    #[test]
+    fn grid_peaks_and_nearest_sample_are_the_plain_searches() {
+        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        let mut rng = fixtures::Lcg(3);
+        let mut kept = 0;
+        for m in [5, 64, 1000] {
+            let h = 1.0 / m as f64;
+            for round in 0..20 {
+                let levels = 1 + round % 3;
+                let at: Vec<Option<f64>> = (0..m)
+                    .map(|_| (rng.below(0, 6) > 0).then(|| rng.below(0, levels) as f64))
+                    .collect();
+                for d_max in [0.5 * h, 0.02, 0.3, 0.5] {
+                    let got: Vec<usize> = grid_peaks(&at, h, d_max).iter().map(|p| p.0).collect();
+                    let want: Vec<usize> = (0..m)
+                        .filter(|&j| {
+                            let Some(a) = at[j] else { return false };
+                            !(0..m).any(|k| {
+                                let steps = k.abs_diff(j).min(m - k.abs_diff(j));
+                                let d = steps as f64 * h;
+                                let beats = at[k].is_some_and(|b| b > a || (b == a && k < j));
+                                k != j && d <= d_max && d < HALF_TURN && beats
+                            })
+                        })
+                        .collect();
+                    assert_eq!(got, want, "m {m}, d_max {d_max}, round {round}");
+                    kept += got.len();
+                }
+            }
+        }
+        assert!(kept > 500, "{kept}");
+        let c = Contour::polygon(&fixtures::star(5, 10.0, 3.0)).unwrap();
+        let s = SampledContour::new(&c, &SamplingParams { samples: 64 }).unwrap();
+        for k in 0..2000 {
+            let x = rng.range(-0.5, 1.5);
+            let (i, offset) = nearest_to_arc(&s, x);
+            let gap = |j: usize| {
+                let d = (s.samples()[j].s - x).rem_euclid(1.0);
+                d.min(1.0 - d)
+            };
+            let best = (0..s.len()).map(gap).fold(f64::INFINITY, f64::min);
+            assert!(gap(i) <= best + 1e-15, "{k}: {x}");
+            assert!(
+                (s.samples()[i].s + offset - x)
+                    .rem_euclid(1.0)
+                    .min(1.0 - (s.samples()[i].s + offset - x).rem_euclid(1.0))
+                    < 1e-12
+            );
+        }
     }
 
     #[test]

@@ -50,6 +50,15 @@ use shapemorph_core::{
 };
 
 use crate::corners::IpanParams;
+use crate::virtuals::Outline;
+
+/// The smoothed copy IPAN runs on ([`Ipan::smoothed`]).
+enum Smoothed {
+    /// The smoothed samples, and the grid they were read from (if any).
+    Samples(Arc<Vec<Point>>, Option<Arc<SmoothedGrid>>),
+    /// The grid of a closed contour's smoothed curve, coarser than the samples.
+    Grid(Arc<SmoothedGrid>),
+}
 
 /// The paper's feature detector: IPAN99 corners over every sample of a smoothed copy, the
 /// ends of open contours, and virtual features where the corners alone do not approximate
@@ -110,39 +119,50 @@ impl Ipan {
     /// with its sharpness `π - α` in radians.
     pub fn corners(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error> {
         self.validate()?;
-        let (smoothed, grid, unit) = self.smoothed(contour);
-        Ok(self.corner_pass(contour, &smoothed, grid.as_deref(), unit))
+        let (copy, unit) = self.smoothed(contour);
+        Ok(self.corner_pass(contour, &copy, unit))
     }
 
-    /// The smoothed copy of the samples, the grid it was read from (if any), and its length
-    /// over the raw polyline's: the unit Euclidean parameters are measured in.
-    fn smoothed(&self, c: &SampledContour) -> (Arc<Vec<Point>>, Option<Arc<SmoothedGrid>>, f64) {
-        let (smoothed, grid) = shapemorph_core::smooth_with_grid(c, self.smoothing);
-        let unit = if self.smoothed_unit {
-            smooth::length_ratio(c, &smoothed)
-        } else {
-            1.0
+    /// The smoothed copy IPAN runs on, and its length over the raw polyline's: the unit the
+    /// Euclidean parameters are measured in. On a closed contour with more samples than the
+    /// smoothing grid has points, the grid alone (the smoothed samples are not needed: the
+    /// triangles, the suppression and Douglas-Peucker all run on it); else the smoothed
+    /// samples and the grid they were read from, if any.
+    fn smoothed(&self, c: &SampledContour) -> (Smoothed, f64) {
+        let ratio = |q: &[Point]| {
+            if self.smoothed_unit {
+                smooth::length_ratio(c, q)
+            } else {
+                1.0
+            }
         };
-        (smoothed, grid, unit)
+        if self.smoothing > 0.0 && c.len() >= 3 {
+            if let Some(g) = c.smoothed_grid(self.smoothing) {
+                if corners::on_grid(c, &g) {
+                    let unit = ratio(g.points());
+                    return (Smoothed::Grid(g), unit);
+                }
+            }
+        }
+        let (smoothed, grid) = shapemorph_core::smooth_with_grid(c, self.smoothing);
+        let unit = ratio(&smoothed);
+        (Smoothed::Samples(smoothed, grid), unit)
     }
 
-    fn corner_pass(
-        &self,
-        c: &SampledContour,
-        smoothed: &[Point],
-        grid: Option<&SmoothedGrid>,
-        unit: f64,
-    ) -> Vec<Feature> {
+    fn corner_pass(&self, c: &SampledContour, copy: &Smoothed, unit: f64) -> Vec<Feature> {
         let params = IpanParams {
             d_min: self.d_min * unit,
             d_max: self.d_max * unit,
             alpha_max: self.alpha_max.to_radians(),
         };
-        let sharp = corners::sharpness(c, smoothed, grid, &params);
-        let mut out: Vec<Feature> = corners::suppress(c, &sharp, self.d_max)
+        let sharp = match copy {
+            Smoothed::Samples(q, grid) => corners::sharpness(c, q, grid.as_deref(), &params),
+            Smoothed::Grid(g) => corners::sharpness(c, &[], Some(g), &params),
+        };
+        let mut out: Vec<Feature> = corners::corners(c, &sharp, self.d_min, self.d_max)
             .into_iter()
             .map(|k| Feature {
-                index: corners::snap(c, &sharp, k.index, self.d_min),
+                index: k.index,
                 kind: FeatureKind::Corner,
                 strength: k.sharpness,
             })
@@ -204,8 +224,8 @@ impl FeatureDetector for Ipan {
                 message: "the contour has no samples".into(),
             });
         }
-        let (smoothed, grid, unit) = self.smoothed(contour);
-        let mut features = self.corner_pass(contour, &smoothed, grid.as_deref(), unit);
+        let (copy, unit) = self.smoothed(contour);
+        let mut features = self.corner_pass(contour, &copy, unit);
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
@@ -220,13 +240,14 @@ impl FeatureDetector for Ipan {
             }
         }
         let indices: Vec<usize> = features.iter().map(|f| f.index).collect();
+        let outline = match &copy {
+            _ if !self.smoothed_unit => Outline::Samples(contour.points()),
+            Smoothed::Samples(q, _) => Outline::Samples(q),
+            Smoothed::Grid(g) => Outline::Grid(g),
+        };
         let extra = virtuals::virtual_features(
             contour,
-            if self.smoothed_unit {
-                &smoothed
-            } else {
-                contour.points()
-            },
+            outline,
             &indices,
             self.virtual_tolerance * unit,
             self.min_features,

@@ -2,7 +2,34 @@
 //! approximates the contour within a tolerance (Douglas-Peucker on the samples).
 
 use kurbo::Point;
-use shapemorph_core::SampledContour;
+use shapemorph_core::{SampledContour, SmoothedGrid};
+
+use crate::corners::nearest_to_arc;
+
+/// The copy of the contour the virtual features are measured on.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Outline<'a> {
+    /// A point a sample (the smoothed samples, or the raw ones).
+    Samples(&'a [Point]),
+    /// The grid of a closed contour's smoothed curve, where it has fewer points than the
+    /// contour has samples: a sample's point is read from it, and the points a gap's chord
+    /// is measured against are the grid points inside the gap, each standing for the sample
+    /// nearest it. The cost then does not grow with the sample count.
+    Grid(&'a SmoothedGrid),
+}
+
+impl Outline<'_> {
+    /// The point of sample `k`.
+    fn at(&self, c: &SampledContour, k: usize) -> Point {
+        match self {
+            Outline::Samples(p) => p[k],
+            Outline::Grid(g) => {
+                let s = c.samples()[k].s;
+                g.point_at(if s >= 1.0 { s - 1.0 } else { s })
+            }
+        }
+    }
+}
 
 /// Two deviations or lengths closer than this (perimeter fractions) are a tie. It sits above
 /// floating-point noise (about 1e-16), the error of kurbo's Bézier circle (about 1e-11) and
@@ -39,11 +66,21 @@ const BUMP_TIE: f64 = 1e-3;
 /// The interior sample of gap `i -> j` farthest from the chord, and its distance: the first
 /// along the gap (a rule that does not depend on where the contour starts) of the local
 /// maxima of the distance that come within [`BUMP_TIE`] of the largest.
-fn farthest(c: &SampledContour, pts: &[Point], i: usize, j: usize) -> Option<(usize, f64)> {
+fn farthest(c: &SampledContour, o: Outline<'_>, i: usize, j: usize) -> Option<(usize, f64)> {
+    let pts = match o {
+        Outline::Samples(pts) => pts,
+        Outline::Grid(g) => return farthest_on_grid(c, g, i, j),
+    };
     let (a, b) = (pts[i], pts[j]);
     let dev: Vec<(usize, f64)> = interior(c, i, j)
         .map(|k| (k, segment_distance(pts[k], a, b)))
         .collect();
+    first_top(&dev)
+}
+
+/// Of `dev` (candidates along a gap and their deviations), the first local maximum that
+/// comes within [`BUMP_TIE`] of the largest.
+fn first_top<T: Copy>(dev: &[(T, f64)]) -> Option<(T, f64)> {
     let top = dev.iter().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max);
     if dev.is_empty() {
         return None;
@@ -61,10 +98,50 @@ fn farthest(c: &SampledContour, pts: &[Point], i: usize, j: usize) -> Option<(us
         .map(|k| dev[k])
 }
 
+/// [`farthest`] on the grid ([`Outline::Grid`]): the grid points strictly inside gap
+/// `i -> j` (the whole turn when `i == j`) against the chord between the two samples'
+/// points; the sample nearest the chosen grid point (inside the gap) and its deviation.
+fn farthest_on_grid(
+    c: &SampledContour,
+    g: &SmoothedGrid,
+    i: usize,
+    j: usize,
+) -> Option<(usize, f64)> {
+    let o = Outline::Grid(g);
+    let (a, b) = (o.at(c, i), o.at(c, j));
+    let (pts, h) = (g.points(), g.step());
+    let m = pts.len();
+    let si = c.samples()[i].s;
+    let len = if i == j {
+        1.0
+    } else {
+        c.forward_distance(i, j)
+    };
+    // `as usize` is the floor of the non-negative ratio.
+    let first = (si / h) as usize + 1;
+    let dev: Vec<(f64, f64)> = (first..first + m)
+        .map(|k| (k as f64 * h - si, k % m))
+        .take_while(|&(x, _)| x < len)
+        .map(|(x, k)| (x, segment_distance(pts[k], a, b)))
+        .collect();
+    let (x, d) = first_top(&dev)?;
+    let n = c.len();
+    // Samples strictly inside the gap: forward of `i` by fewer steps than `j` is.
+    let span = if i == j { n } else { (j + n - i) % n };
+    let inside = |k: usize| k != i && (k + n - i) % n < span;
+    let (mut k, _) = nearest_to_arc(c, si + x);
+    if k == i {
+        k = (k + 1) % n;
+    } else if k == j {
+        k = (k + n - 1) % n;
+    }
+    inside(k).then_some((k, d))
+}
+
 /// Douglas-Peucker on gap `i -> j`: the samples it adds, in no particular order.
 fn douglas_peucker(
     c: &SampledContour,
-    pts: &[Point],
+    o: Outline<'_>,
     i: usize,
     j: usize,
     tol: f64,
@@ -72,7 +149,7 @@ fn douglas_peucker(
 ) {
     let mut stack = vec![(i, j)];
     while let Some((a, b)) = stack.pop() {
-        if let Some((k, d)) = farthest(c, pts, a, b) {
+        if let Some((k, d)) = farthest(c, o, a, b) {
             if d > tol {
                 out.push(k);
                 stack.push((a, k));
@@ -92,7 +169,7 @@ fn douglas_peucker(
 /// midpoint when the gap is straight, until it has enough.
 pub(crate) fn virtual_features(
     c: &SampledContour,
-    pts: &[Point],
+    o: Outline<'_>,
     features: &[usize],
     tol: f64,
     min_features: usize,
@@ -101,14 +178,14 @@ pub(crate) fn virtual_features(
     let mut added = Vec::new();
     if !c.is_closed() {
         for w in features.windows(2) {
-            douglas_peucker(c, pts, w[0], w[1], tol, &mut added);
+            douglas_peucker(c, o, w[0], w[1], tol, &mut added);
         }
         added.sort_unstable();
         return added;
     }
     let mut anchors = features.to_vec();
     if anchors.is_empty() {
-        for k in diameter(c, pts) {
+        for k in diameter(c, o) {
             anchors.push(k);
             added.push(k);
         }
@@ -118,7 +195,7 @@ pub(crate) fn virtual_features(
     if anchors.len() == 1 {
         let a = anchors[0];
         // The whole loop as one gap: its "chord" is the point itself.
-        if let Some((b, _)) = farthest(c, pts, a, a) {
+        if let Some((b, _)) = farthest(c, o, a, a) {
             anchors.push(b);
             anchors.sort_unstable();
             added.push(b);
@@ -127,7 +204,7 @@ pub(crate) fn virtual_features(
     let m = anchors.len();
     if m >= 2 {
         for k in 0..m {
-            douglas_peucker(c, pts, anchors[k], anchors[(k + 1) % m], tol, &mut added);
+            douglas_peucker(c, o, anchors[k], anchors[(k + 1) % m], tol, &mut added);
         }
     }
     let mut all: Vec<usize> = anchors
@@ -158,13 +235,13 @@ pub(crate) fn virtual_features(
 /// within [`TIE`] of the farthest) go to the lowest indices. With a single inserted point,
 /// it and the sample farthest from it. The pair is found by rotating calipers on the convex
 /// hull, in `O(m log m)` for `m` inserted points.
-fn diameter(c: &SampledContour, pts: &[Point]) -> Vec<usize> {
+fn diameter(c: &SampledContour, o: Outline<'_>) -> Vec<usize> {
     let ins: Vec<usize> = (0..c.len())
         .filter(|&k| c.samples()[k].kind.is_inserted())
         .collect();
-    match ins.len() {
-        0 => vec![0],
-        1 => {
+    match (ins.len(), o) {
+        (0, _) => vec![0],
+        (1, Outline::Samples(pts)) => {
             let a = ins[0];
             let mut best: Option<(usize, f64)> = None;
             for k in (0..c.len()).filter(|&k| k != a) {
@@ -175,14 +252,39 @@ fn diameter(c: &SampledContour, pts: &[Point]) -> Vec<usize> {
             }
             best.map_or(vec![a], |(b, _)| vec![a, b])
         }
-        _ => {
-            let (i, j) = farthest_pair(pts, &ins);
-            if i == j {
-                vec![i]
-            } else {
-                vec![i, j]
+        (1, Outline::Grid(g)) => {
+            // The grid point farthest from it, and the sample nearest that point.
+            let a = ins[0];
+            let pa = o.at(c, a);
+            let mut best: Option<(usize, f64)> = None;
+            for (k, p) in g.points().iter().enumerate() {
+                let d = p.distance(pa);
+                if best.is_none_or(|(_, bd)| d > bd + TIE) {
+                    best = Some((k, d));
+                }
+            }
+            match best.map(|(k, _)| nearest_to_arc(c, k as f64 * g.step()).0) {
+                Some(b) if b != a => vec![a, b],
+                _ => vec![a],
             }
         }
+        (_, Outline::Samples(pts)) => pair(farthest_pair(pts, &ins)),
+        (_, Outline::Grid(_)) => {
+            // The inserted points' own points, in their order (ties keep to the lowest).
+            let pos: Vec<Point> = ins.iter().map(|&k| o.at(c, k)).collect();
+            let all: Vec<usize> = (0..ins.len()).collect();
+            let (i, j) = farthest_pair(&pos, &all);
+            pair((ins[i], ins[j]))
+        }
+    }
+}
+
+/// A pair of anchors, or one where both are the same.
+fn pair((i, j): (usize, usize)) -> Vec<usize> {
+    if i == j {
+        vec![i]
+    } else {
+        vec![i, j]
     }
 }
 
@@ -288,7 +390,7 @@ fn split_longest_gap(c: &SampledContour, all: &[usize]) -> Option<usize> {
     let (i, j, len) = best?;
     // On the raw samples: the smoothed copy bends near the gap's ends (its corners are
     // rounded), which would make every straight gap look curved there.
-    match farthest(c, c.points(), i, j) {
+    match farthest(c, Outline::Samples(c.points()), i, j) {
         Some((k, d)) if d > TIE => Some(k),
         _ => {
             let mid = 0.5 * len;

@@ -101,6 +101,8 @@ fn variants(path: &BezPath, rng: &mut Lcg) -> Vec<Variant> {
         Box::new(move |f| ((1.0 - f) - start).rem_euclid(1.0)),
     ));
     v.push(("2x samples".into(), path.clone(), 1024, Box::new(|f| f)));
+    // Far more samples than the smoothing grid has points: the corners come from the grid.
+    v.push(("8x samples".into(), path.clone(), 4096, Box::new(|f| f)));
     v.push(("0.5x samples".into(), path.clone(), 256, Box::new(|f| f)));
     v
 }
