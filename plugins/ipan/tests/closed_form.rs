@@ -239,22 +239,28 @@ fn polygon_through_features_is_within_tolerance_on_every_fixture() {
     // Douglas-Peucker runs on the raw samples, which are then within the tolerance exactly;
     // with `smoothed_unit` it runs on the smoothed copy (checked here on the raw samples,
     // which the smoothing moves by well under 0.1% of the perimeter on these clean fixtures).
+    // At 4096 samples (more than the smoothing grid has points) Douglas-Peucker measures
+    // the grid points, each standing for the sample nearest it.
     let sm = Ipan::default().smoothing;
-    for (smoothing, smoothed_unit, slack) in
-        [(0.0, false, 1e-12), (sm, false, 1e-12), (sm, true, 1e-3)]
-    {
+    for (smoothing, smoothed_unit, samples, slack) in [
+        (0.0, false, 512, 1e-12),
+        (sm, false, 512, 1e-12),
+        (sm, true, 512, 1e-3),
+        (sm, false, 4096, 1e-12),
+        (sm, true, 4096, 1e-3),
+    ] {
         let ipan = Ipan {
             smoothing,
             smoothed_unit,
             ..Ipan::default()
         };
-        within_tolerance(&ipan, slack);
+        within_tolerance(&ipan, samples, slack);
     }
 }
 
-fn within_tolerance(ipan: &Ipan, slack: f64) {
+fn within_tolerance(ipan: &Ipan, samples: usize, slack: f64) {
     for (name, path) in shapes() {
-        let s = sampled(&path, 512);
+        let s = sampled(&path, samples);
         let f = ipan.detect(&s).unwrap();
         check_well_formed(&s, &f);
         let pts = s.points();
