@@ -186,10 +186,13 @@ impl SampledContour {
                         .collect()
                 }
             };
-            let len = seg_len(seg);
-            for (t, kind) in specials {
-                let a = a0 + seg_arclen(&seg.subsegment(0.0..t), len * ARCLEN_ACCURACY);
-                inserted.push((a, i, t, kind));
+            // Measured only where there is a special point (a line has none).
+            if !specials.is_empty() {
+                let len = seg_len(seg);
+                for (t, kind) in specials {
+                    let a = a0 + seg_arclen(&seg.subsegment(0.0..t), len * ARCLEN_ACCURACY);
+                    inserted.push((a, i, t, kind));
+                }
             }
         }
         if !closed {
