@@ -1,5 +1,6 @@
-//! IPAN99 corner detection (Chetverikov & Szabo 1999) over every sample, on the smoothed
-//! positions, with the snap to inserted points (paper §2).
+//! IPAN99 corner detection (Chetverikov & Szabo 1999) over every sample (or every point of
+//! the smoothing grid of a dense closed contour), on the smoothed positions, with the snap to
+//! inserted points (paper §2).
 
 use std::cmp::Ordering;
 use std::f64::consts::{PI, TAU};

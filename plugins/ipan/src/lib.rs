@@ -11,6 +11,17 @@
 //! All lengths are fractions of the perimeter, so the result does not depend on the shape's
 //! size, position or orientation.
 //!
+//! **Dense contours.** The smoothed copy is a curve on a grid of arc length (a point every
+//! eighth of the smoothing's deviation, 1000 points at the defaults). On a closed contour with
+//! more samples than that, the whole detector runs on the grid: the triangles, the
+//! suppression (each surviving peak refined by the parabola through its neighbours, then
+//! reported at the sample nearest it and snapped as above), Douglas-Peucker for the virtual
+//! features (each grid point standing for the sample nearest it) and the length unit. The
+//! cost then stops growing with the sample count beyond a search per feature, and the
+//! features stay where they are at 512 samples: measured on 117 shapes (the bundled examples,
+//! 40 Kimia-99, 40 MPEG-7), 98.5% of the features at 2048 and at 8192 samples are within 0.5%
+//! of the perimeter of one at 512.
+//!
 //! **Noise and the length unit (the default, measured; `smoothed_unit`).** Boundary noise lengthens the raw
 //! polyline (its zig-zag adds length: normal noise of 0.3% of the perimeter on a polygon of
 //! 900 vertices makes it about 3 times longer), so a perimeter fraction of the raw polyline

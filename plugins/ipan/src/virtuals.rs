@@ -1,5 +1,6 @@
 //! Virtual feature points (paper §5): extra features so that the polygon through the features
-//! approximates the contour within a tolerance (Douglas-Peucker on the samples).
+//! approximates the contour within a tolerance (Douglas-Peucker on the samples, or on the
+//! smoothing grid of a dense closed contour: [`Outline`]).
 
 use kurbo::Point;
 use shapemorph_core::{SampledContour, SmoothedGrid};
