@@ -199,7 +199,12 @@ impl SampledContour {
             let last = segs.len() - 1;
             inserted.push((total, last, 1.0, SampleKind::Vertex));
         }
-        inserted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Joins come in order and a segment's special points ascend, so the list is almost
+        // always sorted already: checked first (a stable sort of a sorted list leaves it as it
+        // is), without the sort's scratch copy.
+        if !inserted.is_sorted_by(|a, b| a.0.total_cmp(&b.0).is_le()) {
+            inserted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
         // Coincident inserted points (an inflection at a join): keep the first.
         inserted.dedup_by(|b, a| (b.0 - a.0).abs() <= total * 1e-12);
 
