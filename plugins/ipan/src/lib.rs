@@ -126,8 +126,20 @@ shapemorph_core::register_stage!(
 
 impl Ipan {
     /// The corner pass alone (no endpoints, no virtual features): IPAN99 on the smoothed
-    /// samples, non-maximum suppression, the snap to inserted points. Sorted by index, each
-    /// with its sharpness `π - α` in radians.
+    /// samples (or on the smoothing grid of a dense closed contour: see "Dense contours" in
+    /// the crate docs), non-maximum suppression, the snap to inserted points. Sorted by
+    /// index, each with its sharpness `π - α` in radians.
+    ///
+    /// ```
+    /// use shapemorph_core::{fixtures, Contour, SampleKind, SampledContour, SamplingParams};
+    /// let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
+    /// // More samples than the smoothing grid's 1000 points: the corners come from the grid,
+    /// // and still land on the square's vertices.
+    /// let s = SampledContour::new(&c, &SamplingParams { samples: 4096 }).unwrap();
+    /// let corners = shapemorph_ipan::Ipan::default().corners(&s).unwrap();
+    /// assert_eq!(corners.len(), 4);
+    /// assert!(corners.iter().all(|f| s.samples()[f.index].kind == SampleKind::Vertex));
+    /// ```
     pub fn corners(&self, contour: &SampledContour) -> Result<Vec<Feature>, Error> {
         self.validate()?;
         let (copy, unit) = self.smoothed(contour);
