@@ -10,7 +10,7 @@ use crate::contour::{
     ARCLEN_ACCURACY,
 };
 use crate::error::SpecError;
-use crate::moments::PolylineMoments;
+use crate::moments::{Moments, PolylineMoments};
 use crate::smoothing::{GridCache, SmoothedGrid};
 
 /// Sampling parameters (the `[sampling]` section of a spec).
@@ -469,8 +469,23 @@ fn anchor_arc(contour: &Contour) -> f64 {
         .iter()
         .map(|s| Point::new((s.start().x - o.x) / total, (s.start().y - o.y) / total))
         .collect();
-    let m = PolylineMoments::new(&joins, true);
-    let c = m.range(0.0, m.total_len()).mean();
+    // The length-weighted centroid of the closed polyline through the joins: its moments
+    // summed directly (no prefix sums: only the total is needed).
+    let n = joins.len();
+    let (mut len, mut mx, mut my) = (0.0, 0.0, 0.0);
+    for k in 0..n {
+        let m = Moments::segment(joins[k], joins[if k + 1 == n { 0 } else { k + 1 }]);
+        len += m.len;
+        mx += m.x;
+        my += m.y;
+    }
+    let c = Moments {
+        len,
+        x: mx,
+        y: my,
+        ..Moments::default()
+    }
+    .mean();
     let dist = |p: Point| (p.x - c.x).hypot(p.y - c.y);
     let scale = joins.iter().map(|p| dist(*p)).fold(0.0, f64::max);
     let mut best = (f64::NEG_INFINITY, 0usize);
