@@ -46,7 +46,9 @@ const HALF_TURN: f64 = 0.5;
 /// at every grid point, side points a quarter of `d_min` apart: [`side_stride`]):
 /// [`Sharpness::Grid`]: the same smoothed curve at a resolution that does not grow with the
 /// sample count, so the pass costs a fixed amount, and so do the corners chosen from it
-/// ([`corners`]).
+/// ([`corners`]). An open contour with more samples than its grid keeps an apex at every
+/// sample, but its side points are found by search a fixed arc length apart ([`open_side`]):
+/// `O(n)` rather than `O(n k log k)`.
 pub(crate) fn sharpness(
     c: &SampledContour,
     q: &[Point],
@@ -55,11 +57,11 @@ pub(crate) fn sharpness(
 ) -> Sharpness {
     let n = c.len();
     let closed = c.is_closed();
-    let grid = grid.filter(|g| on_grid(c, g));
+    let on = grid.filter(|g| on_grid(c, g));
     let mut minus: Vec<Vec2> = Vec::new();
     let mut plus: Vec<Vec2> = Vec::new();
     let mut angles: Vec<f64> = Vec::new();
-    if let Some(g) = grid {
+    if let Some(g) = on {
         // Triangles on the grid (apexes at every grid point, side points every `stride`-th
         // from the apex), read at each sample by linear interpolation between the grid
         // points around it.
@@ -75,6 +77,11 @@ pub(crate) fn sharpness(
             .collect();
         return Sharpness::Grid { at_grid, step: h };
     }
+    // An open contour denser than its smoothing grid: side points [`OPEN_SIDE_SPACING`] grid
+    // steps apart in arc length, found by search, not by a walk over every sample.
+    let spacing = grid
+        .filter(|g| !closed && !g.is_closed() && g.points().len() < n)
+        .map(|g| OPEN_SIDE_SPACING * g.step());
     Sharpness::Samples(
         (0..n)
             .map(|i| {
@@ -82,15 +89,96 @@ pub(crate) fn sharpness(
                     // An end has only one side (it is a feature anyway).
                     return None;
                 }
-                side(c, q, i, true, p, &mut plus);
+                let one_side = |forward: bool, out: &mut Vec<Vec2>| match spacing {
+                    Some(h) => open_side(c, q, i, forward, p, h, out),
+                    None => side(c, q, i, forward, p, out),
+                };
+                one_side(true, &mut plus);
                 if plus.is_empty() {
                     return None;
                 }
-                side(c, q, i, false, p, &mut minus);
+                one_side(false, &mut minus);
                 opening(&plus, &minus, &mut angles, p)
             })
             .collect(),
     )
+}
+
+/// The spacing in arc length of a dense open contour's side points ([`open_side`]), in steps
+/// of its smoothing grid (the smoothed curve varies on the scale of eight). Measured on 96
+/// open polylines (40 Kimia-99 and 56 MPEG-7 outlines cut open at their first vertex),
+/// features at 2048 and 8192 samples against those at 512 (share within 0.5% of the
+/// perimeter): 98.3% and 98.1% with every sample a side point, 98.3% and 98.0% at half a
+/// step, 97.9% and 98.0% at one step, 97.7% and 98.0% at the closed grid's spacing.
+const OPEN_SIDE_SPACING: f64 = 0.5;
+
+/// [`side`] on a dense open contour: the side points are the first sample at or past
+/// `NEAR_ARC d_min` of arc length from `q[i]` (nearer is surely nearer than `d_min`, as on the
+/// grid: the smoothed copy is 1-Lipschitz in arc length), then the first at or past `spacing`
+/// of arc length beyond the last, out to `d_max` (the side ends where the chord from the last
+/// point inside leaves the disc) or the contour's end. Each is found by a binary search over
+/// the samples' arc lengths (galloping from the last), so a side costs a few steps a point
+/// however dense the samples.
+fn open_side(
+    c: &SampledContour,
+    q: &[Point],
+    i: usize,
+    forward: bool,
+    p: &IpanParams,
+    spacing: f64,
+    out: &mut Vec<Vec2>,
+) {
+    out.clear();
+    let smp = c.samples();
+    let n = smp.len();
+    let si = smp[i].s;
+    let arc = |j: usize| {
+        if forward {
+            smp[j].s - si
+        } else {
+            si - smp[j].s
+        }
+    };
+    // The first sample on the side past `from` (walking away from `i`) at or past `target`
+    // of arc: a galloping search from `from` (the next point is near: within `spacing`), then
+    // a binary one over the last stride.
+    let find = |from: usize, target: f64| -> Option<usize> {
+        // Samples left on the side beyond `from`, and the `k`-th of them.
+        let left = if forward { n - 1 - from } else { from };
+        let nth = |k: usize| if forward { from + k } else { from - k };
+        let (mut lo, mut hi) = (0usize, 1usize);
+        while hi <= left && arc(nth(hi)) < target {
+            lo = hi;
+            hi *= 2;
+        }
+        // The answer, if any, is the first `k` in `(lo, min(hi, left)]` at or past `target`.
+        let hi = hi.min(left);
+        let (mut a, mut b) = (lo + 1, hi + 1);
+        while a < b {
+            let mid = a + (b - a) / 2;
+            if arc(nth(mid)) < target {
+                a = mid + 1;
+            } else {
+                b = mid;
+            }
+        }
+        (a <= left).then(|| nth(a))
+    };
+    let Some(mut at) = find(i, NEAR_ARC * p.d_min) else {
+        return;
+    };
+    // The point before it on the side (the apex itself when it is the first sample).
+    let mut prev = q[if forward { at - 1 } else { at + 1 }];
+    loop {
+        if !side_point(q[i], prev, q[at], p, out) {
+            break;
+        }
+        prev = q[at];
+        match find(at, arc(at) + spacing) {
+            Some(k) => at = k,
+            None => break,
+        }
+    }
 }
 
 /// The sharpness of IPAN's candidates ([`sharpness`]).
@@ -944,6 +1032,61 @@ mod tests {
                     < 1e-12
             );
         }
+    }
+
+    /// The side points of a dense open contour, found by galloping search, are those a plain
+    /// walk over every sample picks by the same rule (the first at or past `NEAR_ARC d_min`
+    /// of arc, then the first at or past a spacing beyond the last, out to `d_max`).
+    #[test]
+    fn open_sides_are_the_plain_walks() {
+        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        let p = IpanParams {
+            d_min: 0.01,
+            d_max: 0.02,
+            alpha_max: 150f64.to_radians(),
+        };
+        let star = fixtures::star(9, 10.0, 4.0);
+        let c = Contour::polyline(&star).unwrap();
+        let mut checked = 0;
+        for samples in [600, 5000] {
+            let s = SampledContour::new(&c, &SamplingParams { samples }).unwrap();
+            let q = shapemorph_core::smooth_points(&s, 0.008);
+            let (smp, n) = (s.samples(), s.len());
+            for spacing in [0.0005, 0.002, 0.007] {
+                for i in 1..n - 1 {
+                    for forward in [true, false] {
+                        let mut got = Vec::new();
+                        open_side(&s, &q, i, forward, &p, spacing, &mut got);
+                        let arc = |j: usize| (smp[j].s - smp[i].s).abs();
+                        let order: Vec<usize> = if forward {
+                            (i + 1..n).collect()
+                        } else {
+                            (0..i).rev().collect()
+                        };
+                        let mut want = Vec::new();
+                        let mut target = NEAR_ARC * p.d_min;
+                        let mut prev = None;
+                        for (x, &j) in order.iter().enumerate() {
+                            if arc(j) < target {
+                                continue;
+                            }
+                            let before = prev.unwrap_or(if x == 0 { i } else { order[x - 1] });
+                            if !side_point(q[i], q[before], q[j], &p, &mut want) {
+                                break;
+                            }
+                            prev = Some(j);
+                            target = arc(j) + spacing;
+                        }
+                        assert_eq!(
+                            got, want,
+                            "{samples} samples, sample {i}, forward {forward}"
+                        );
+                        checked += usize::from(!want.is_empty());
+                    }
+                }
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
     }
 
     #[test]

@@ -179,6 +179,8 @@ fn open_contours_are_invariant() {
             ("similarity", feature_fractions(&(t * path.clone()), 512)),
             ("2x", feature_fractions(&path, 1024)),
             ("0.5x", feature_fractions(&path, 256)),
+            // Denser than the smoothing grid: side points by search, a grid step apart.
+            ("8x", feature_fractions(&path, 4096)),
         ] {
             if let Err(e) = match_sets(&base, &got, TOL, false) {
                 failures.push(format!("open{k} / {what}: {e}"));
@@ -199,6 +201,7 @@ fn open_contours_are_invariant() {
         ("similarity", feature_fractions(&(t * open.clone()), 512)),
         ("2x", feature_fractions(&open, 1024)),
         ("0.5x", feature_fractions(&open, 256)),
+        ("8x", feature_fractions(&open, 4096)),
     ] {
         if let Err(e) = match_sets(&base, &got, TOL, false) {
             failures.push(format!("open fish / {what}: {e}"));
