@@ -614,6 +614,7 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
         return p;
     }
     let reach = CUTOFF * sig;
+    let kernel = Kernel::new(sig);
     let mut wsum = 0.0;
     let mut acc = Vec2::ZERO;
     for forward in [true, false] {
@@ -621,6 +622,9 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
         // the next sample `k` (offset `ub`). `reach <= 0.4` on closed contours (smoothing
         // <= 0.1), so the two walks never meet.
         let (mut j, mut ua, mut a) = (i, 0.0, Vec2::ZERO);
+        // The kernel's integrals at the current segment's start: a segment starts where the
+        // one before it ended, so each end is evaluated once.
+        let mut at_a = kernel.at(ua);
         let mut first = true;
         for _ in 0..n {
             let (k, ub) = if first && !forward {
@@ -650,8 +654,9 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
                 b = a + (b - a) * f;
                 end = reach;
             }
+            let at_end = kernel.at(end);
             if end > ua {
-                let (w, m) = segment_integrals(ua, end, sig);
+                let (w, m) = kernel.between(at_a, at_end);
                 // ∫ (a + (u - ua) / (end - ua) (b - a)) g(u) du.
                 acc += a * w + (b - a) * ((m - ua * w) / (end - ua));
                 wsum += w;
@@ -660,6 +665,7 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
                 break;
             }
             (j, ua, a) = (k, ub, pts[k] - p);
+            at_a = at_end;
         }
     }
     if wsum > 0.0 {
@@ -669,22 +675,57 @@ fn smooth_at(c: &SampledContour, sigma: f64, i: usize, x: f64) -> Point {
     }
 }
 
-/// `(∫ g, ∫ u g)` over `u` in `[u0, u1]` for `g(u) = exp(-u² / 2σ²)`.
-fn segment_integrals(u0: f64, u1: f64, sigma: f64) -> (f64, f64) {
-    let k = 1.0 / (sigma * std::f64::consts::SQRT_2);
-    let w = sigma * (0.5 * std::f64::consts::PI).sqrt() * (erf(u1 * k) - erf(u0 * k));
-    let m = sigma * sigma * ((-(u0 * k).powi(2)).exp() - (-(u1 * k).powi(2)).exp());
-    (w, m)
+/// The Gaussian `g(u) = exp(-u² / 2σ²)` of [`smooth_at`], for its integrals over segments.
+struct Kernel {
+    sigma: f64,
+    /// `1 / (σ √2)`.
+    k: f64,
 }
 
-/// The error function, to about 1e-7 (Abramowitz & Stegun 1964, 7.1.26).
-fn erf(x: f64) -> f64 {
+/// What an integral over a segment needs of `g` at one end `u`: `erf(u / σ√2)` and
+/// `exp(-u² / 2σ²)`.
+#[derive(Clone, Copy)]
+struct KernelAt {
+    erf: f64,
+    exp: f64,
+}
+
+impl Kernel {
+    fn new(sigma: f64) -> Kernel {
+        Kernel {
+            sigma,
+            k: 1.0 / (sigma * std::f64::consts::SQRT_2),
+        }
+    }
+
+    /// `g`'s integrals at `u` (one `exp` serves both).
+    fn at(&self, u: f64) -> KernelAt {
+        let x = u * self.k;
+        let exp = (-(x * x)).exp();
+        KernelAt {
+            erf: erf_with(x, exp),
+            exp,
+        }
+    }
+
+    /// `(∫ g, ∫ u g)` over `u` between the two ends.
+    fn between(&self, u0: KernelAt, u1: KernelAt) -> (f64, f64) {
+        let s = self.sigma;
+        let w = s * (0.5 * std::f64::consts::PI).sqrt() * (u1.erf - u0.erf);
+        let m = s * s * (u0.exp - u1.exp);
+        (w, m)
+    }
+}
+
+/// The error function, to about 1e-7 (Abramowitz & Stegun 1964, 7.1.26), given
+/// `exp(-x²)`.
+fn erf_with(x: f64, exp_minus_x2: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
     let y = 1.0
         - t * (0.254_829_592
             + t * (-0.284_496_736
                 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))))
-            * (-x * x).exp();
+            * exp_minus_x2;
     if x < 0.0 {
         -y
     } else {
