@@ -219,55 +219,62 @@ impl SampledContour {
         } else {
             0.0
         };
-        let mut uniform: Vec<(f64, usize, f64, SampleKind)> = Vec::with_capacity(uniform_count);
         let mut next_ins = 0usize;
         // The uniform arcs ascend: the segment holding each is found by walking on from the
         // previous one's (the last segment whose start is at or before it, as
-        // `Contour::locate` finds by search).
+        // `Contour::locate` finds by search). Made one at a time, as the merge below takes
+        // them (no list of them).
         let (seg_count, mut seg) = (segs.len(), 0usize);
         let half = 0.5 * spacing;
-        for k in 0..uniform_count {
-            let a = phase + k as f64 * spacing;
-            // `min(total)` and `clamp(0, total)` for the finite, non-negative arcs here.
-            let a = if a > total { total } else { a };
-            // Dropped when nearer than half a spacing to an inserted point (cyclic on closed
-            // contours).
-            while next_ins < inserted.len() && inserted[next_ins].0 < a {
-                next_ins += 1;
+        let mut k = 0usize;
+        let mut next_uniform = || {
+            while k < uniform_count {
+                let a = phase + k as f64 * spacing;
+                k += 1;
+                // `min(total)` and `clamp(0, total)` for the finite, non-negative arcs here.
+                let a = if a > total { total } else { a };
+                // Dropped when nearer than half a spacing to an inserted point (cyclic on
+                // closed contours).
+                while next_ins < inserted.len() && inserted[next_ins].0 < a {
+                    next_ins += 1;
+                }
+                let too_near = (next_ins < inserted.len() && inserted[next_ins].0 - a < half)
+                    || (next_ins > 0 && a - inserted[next_ins - 1].0 < half)
+                    || (closed
+                        && (total - a + inserted[0].0 < half
+                            || a + total - inserted[inserted.len() - 1].0 < half));
+                if too_near {
+                    continue;
+                }
+                let a_in = if a < 0.0 { 0.0 } else { a };
+                while seg + 1 < seg_count && contour.segment_start(seg + 1) <= a_in {
+                    seg += 1;
+                }
+                let t = contour.locate_in(seg, a_in);
+                return Some((a, seg, t, SampleKind::Uniform));
             }
-            let too_near = (next_ins < inserted.len() && inserted[next_ins].0 - a < half)
-                || (next_ins > 0 && a - inserted[next_ins - 1].0 < half)
-                || (closed
-                    && (total - a + inserted[0].0 < half
-                        || a + total - inserted[inserted.len() - 1].0 < half));
-            if too_near {
-                continue;
-            }
-            let a_in = if a < 0.0 { 0.0 } else { a };
-            while seg + 1 < seg_count && contour.segment_start(seg + 1) <= a_in {
-                seg += 1;
-            }
-            let t = contour.locate_in(seg, a_in);
-            uniform.push((a, seg, t, SampleKind::Uniform));
-        }
+            None
+        };
         // Both lists ascend by arc length: merged in the order of a stable sort of the
         // inserted points followed by the uniform ones by (arc, kind descending).
         let before = |x: &(f64, usize, f64, SampleKind), y: &(f64, usize, f64, SampleKind)| {
             x.0.total_cmp(&y.0).then(x.3.cmp(&y.3).reverse()) != std::cmp::Ordering::Greater
         };
         let mut raw: Vec<(Point, f64, SampleKind)> =
-            Vec::with_capacity(inserted.len() + uniform.len());
+            Vec::with_capacity(inserted.len() + uniform_count);
         let mut bends = Vec::new();
-        let (mut i, mut u) = (0usize, 0usize);
-        while i < inserted.len() || u < uniform.len() {
-            let take_inserted =
-                u == uniform.len() || (i < inserted.len() && before(&inserted[i], &uniform[u]));
-            let (a, seg, t, kind) = if take_inserted {
-                i += 1;
-                inserted[i - 1]
-            } else {
-                u += 1;
-                uniform[u - 1]
+        let mut i = 0usize;
+        let mut pending = next_uniform();
+        while i < inserted.len() || pending.is_some() {
+            let (a, seg, t, kind) = match pending {
+                Some(x) if i == inserted.len() || !before(&inserted[i], &x) => {
+                    pending = next_uniform();
+                    x
+                }
+                _ => {
+                    i += 1;
+                    inserted[i - 1]
+                }
             };
             let p = if t == 0.0 {
                 segs[seg].start()
@@ -292,7 +299,7 @@ impl SampledContour {
             center: bbox.center(),
             scale: total,
         };
-        let points: Vec<Point> = raw.iter().map(|r| frame.to_normal(r.0)).collect();
+        let points: Arc<[Point]> = raw.iter().map(|r| frame.to_normal(r.0)).collect();
         // Cumulative lengths of the polyline, summed as its prefix moments sum them.
         let mut cum = Vec::with_capacity(points.len());
         let mut acc = 0.0;
@@ -308,7 +315,7 @@ impl SampledContour {
         let plen = acc;
         let samples = raw
             .iter()
-            .zip(&points)
+            .zip(points.iter())
             .zip(&cum)
             .map(|((r, p), &arc)| Sample {
                 pos: *p,
@@ -319,7 +326,7 @@ impl SampledContour {
             .collect::<Arc<[Sample]>>();
         Ok(SampledContour {
             samples,
-            points: points.into(),
+            points,
             closed,
             reversed: contour.is_reversed(),
             frame,
