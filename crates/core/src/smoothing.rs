@@ -68,11 +68,9 @@ fn smoothed_samples(
     c.grid_cache().samples(sigma, || match grid {
         // On a closed grid every sample reads the grid (`smoothed_at` at offset 0, without
         // its per-sample tests).
-        Some(g) if g.is_closed() && c.is_closed() => c
-            .samples()
-            .iter()
-            .map(|smp| g.at(if smp.s >= 1.0 { smp.s - 1.0 } else { smp.s }))
-            .collect(),
+        Some(g) if g.is_closed() && c.is_closed() => {
+            c.samples().iter().map(|smp| g.point_at(smp.s)).collect()
+        }
         _ => (0..c.len())
             .map(|i| smoothed_at(c, sigma, grid, i, 0.0))
             .collect(),
@@ -436,9 +434,10 @@ impl SmoothedGrid {
         self.margin
     }
 
-    /// The smoothed point at arc length `s` (a fraction of the sample polyline, in `[0, 1]`),
-    /// read between the grid points around it. On an open contour, within
-    /// [`margin`](Self::margin) of an end, it is the grid's, not the smoothed curve.
+    /// The smoothed point at arc length `s` (a fraction of the sample polyline, in `[0, 1]`;
+    /// on a closed contour 1 is the start again), read between the grid points around it. On
+    /// an open contour, within [`margin`](Self::margin) of an end, it is the grid's, not the
+    /// smoothed curve.
     ///
     /// ```
     /// use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
@@ -451,7 +450,7 @@ impl SmoothedGrid {
     /// ```
     #[must_use]
     pub fn point_at(&self, s: f64) -> Point {
-        self.at(s)
+        self.at(if self.closed && s >= 1.0 { s - 1.0 } else { s })
     }
 
     /// Whether the grid gives the smoothed point at arc length `s` (on an open contour,

@@ -24,10 +24,7 @@ impl Outline<'_> {
     fn at(&self, c: &SampledContour, k: usize) -> Point {
         match self {
             Outline::Samples(p) => p[k],
-            Outline::Grid(g) => {
-                let s = c.samples()[k].s;
-                g.point_at(if s >= 1.0 { s - 1.0 } else { s })
-            }
+            Outline::Grid(g) => g.point_at(c.samples()[k].s),
         }
     }
 }
@@ -269,23 +266,18 @@ fn diameter(c: &SampledContour, o: Outline<'_>) -> Vec<usize> {
                 _ => vec![a],
             }
         }
-        (_, Outline::Samples(pts)) => pair(farthest_pair(pts, &ins)),
-        (_, Outline::Grid(_)) => {
-            // The inserted points' own points, in their order (ties keep to the lowest).
+        _ => {
+            // The inserted points' own points, in their order: the ties `farthest_pair`
+            // breaks by the lowest index break the same way by sample index.
             let pos: Vec<Point> = ins.iter().map(|&k| o.at(c, k)).collect();
             let all: Vec<usize> = (0..ins.len()).collect();
             let (i, j) = farthest_pair(&pos, &all);
-            pair((ins[i], ins[j]))
+            if i == j {
+                vec![ins[i]]
+            } else {
+                vec![ins[i], ins[j]]
+            }
         }
-    }
-}
-
-/// A pair of anchors, or one where both are the same.
-fn pair((i, j): (usize, usize)) -> Vec<usize> {
-    if i == j {
-        vec![i]
-    } else {
-        vec![i, j]
     }
 }
 
