@@ -32,6 +32,7 @@ use kurbo::{Point, Vec2};
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{Error, Interpolation, PathInterpolator};
 
+mod lanes;
 mod sincos;
 
 const TAG: &str = "intrinsic";
@@ -52,8 +53,6 @@ const SINGULAR: f64 = 1e-12;
 /// negative length): the closing is solved again with such edges nearly pinned to their
 /// interpolated length, so the change goes to the others.
 const PINNED: f64 = 1e-6;
-/// Runs of edges whose running sums a frame adds up side by side (independent chains).
-const CHAINS: usize = 4;
 
 /// How much larger than the first solve's largest length change the pinned solve's may be.
 /// Measured by `eval quality` (MPEG-7 pairs, share of in-between frames without
@@ -158,19 +157,31 @@ struct Headings {
 impl Headings {
     /// Writes the unit vector `(cos α_i(t), sin α_i(t))` of every heading into `out`.
     fn units_into(&self, t: f64, out: &mut Vec<Point>) {
-        out.clear();
-        let pairs = self.a.iter().zip(&self.b);
-        // False for a NaN or infinite `t`: those take the checking path.
-        if self.max_a + t.abs() * self.max_b < sincos::REDUCTION_BOUND {
-            out.extend(pairs.map(|(&a, &b)| {
-                let (sin, cos) = sincos::reduced(a + t * b);
-                Point::new(cos, sin)
-            }));
+        if self.fast(t) {
+            out.resize(self.a.len(), Point::ZERO);
+            let done = lanes::units(&self.a, &self.b, t, out);
+            self.rest_into(done, t, out);
         } else {
-            out.extend(pairs.map(|(&a, &b)| {
+            out.clear();
+            out.extend(self.a.iter().zip(&self.b).map(|(&a, &b)| {
                 let (sin, cos) = sincos::sin_cos(a + t * b);
                 Point::new(cos, sin)
             }));
+        }
+    }
+
+    /// Whether every heading at `t` is in the fast `sin_cos`'s range (false for a NaN or
+    /// infinite `t`).
+    fn fast(&self, t: f64) -> bool {
+        self.max_a + t.abs() * self.max_b < sincos::REDUCTION_BOUND
+    }
+
+    /// The unit headings from `done` on, where [`Headings::fast`]; `out` has room for all.
+    fn rest_into(&self, done: usize, t: f64, out: &mut [Point]) {
+        let rest = out.iter_mut().zip(self.a.iter().zip(&self.b)).skip(done);
+        for (u, (&a, &b)) in rest {
+            let (sin, cos) = sincos::reduced(a + t * b);
+            *u = Point::new(cos, sin);
         }
     }
 }
@@ -624,7 +635,7 @@ impl IntrinsicInterpolation {
     /// closing sums (none for an open polygon).
     fn first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
         let h = &self.headings;
-        if self.closed && h.max_a + t.abs() * h.max_b < sincos::REDUCTION_BOUND {
+        if self.closed && h.fast(t) {
             return self.closed_first_pass(t, out);
         }
         self.headings.units_into(t, out);
@@ -641,14 +652,16 @@ impl IntrinsicInterpolation {
     }
 
     /// [`Self::first_pass`] of a closed polygon whose headings are all in the fast
-    /// `sin_cos`'s range: the unit headings (a loop without a branch), then the sums two edges
-    /// a step, each gathered in two lanes (even and odd edges) added at the end, so that no
-    /// chain of dependent additions is longer than half the edges.
+    /// `sin_cos`'s range: the unit headings and the sums together, each sum gathered in two
+    /// lanes (even and odd edges) added at the end, so that no chain of dependent additions is
+    /// longer than half the edges.
     fn closed_first_pass(&self, t: f64, out: &mut Vec<Point>) -> Sums {
-        self.headings.units_into(t, out);
+        let h = &self.headings;
+        out.resize(h.a.len(), Point::ZERO);
+        let (done, mut acc) = lanes::units_and_sums(&h.a, &h.b, &self.edges, t, out);
+        h.rest_into(done, t, out);
         let m = out.len().min(self.edges.len());
         // Lanes of Σ L cos, Σ L sin, E, F, G.
-        let mut acc = [[0.0f64; 2]; 5];
         let mut edge = |k: usize, u: Point, e: &Edge| {
             let (cos, sin) = (u.x, u.y);
             let l = e.l + t * e.dl;
@@ -659,11 +672,15 @@ impl IntrinsicInterpolation {
             acc[3][k] += ws * cos;
             acc[4][k] += ws * sin;
         };
-        for (u, e) in out[..m].chunks_exact(2).zip(self.edges.chunks_exact(2)) {
+        // `done` is even: the lanes stay even and odd.
+        let pairs = out[done..m]
+            .chunks_exact(2)
+            .zip(self.edges[done..m].chunks_exact(2));
+        for (u, e) in pairs {
             edge(0, u[0], &e[0]);
             edge(1, u[1], &e[1]);
         }
-        if m % 2 == 1 {
+        if (m - done) % 2 == 1 {
             edge(0, out[m - 1], &self.edges[m - 1]);
         }
         let sum = |k: usize| acc[k][0] + acc[k][1];
@@ -718,14 +735,25 @@ impl IntrinsicInterpolation {
     /// the least edge length (negative where the closing flipped an edge).
     ///
     /// The running sums `Σ_{i<j} e_i` are a chain of dependent additions: the edges are cut
-    /// into [`CHAINS`] runs summed side by side, each run then shifted by the runs before it.
+    /// into two runs summed side by side (in two lanes where there are no pinned edges), the
+    /// second then shifted by the first.
     fn second_pass(&self, t: f64, s: &Solution, out: &mut Vec<Point>) -> f64 {
         let m = out.len().min(self.edges.len());
-        let q = m / CHAINS;
-        // Run `c` is `[c q, (c + 1) q)`; the last also takes the remainder.
-        let mut pos = [Vec2::ZERO; CHAINS];
-        let mut sum = [Vec2::ZERO; CHAINS];
-        let mut least = f64::INFINITY;
+        // Run 0 is `[0, q)`, run 1 `[q, m)`: walked in step for `q` steps, then run 1's
+        // remainder.
+        let q = m / 2;
+        let mut w = lanes::Walk::default();
+        let done = match s.pin {
+            None => lanes::walk(
+                &mut out[..m],
+                &self.edges[..m],
+                t,
+                (s.lambda1, s.lambda2),
+                q,
+                &mut w,
+            ),
+            Some(_) => 0,
+        };
         let mut step = |p: &mut Point, e: &Edge, c: usize| {
             let u = *p;
             let l = match s.pin {
@@ -733,46 +761,25 @@ impl IntrinsicInterpolation {
                 Some(_) => self.length(e, t, s, u.x, u.y),
             };
             // Not `f64::min`: a NaN length (overflow) need not be carried.
-            least = if l < least { l } else { least };
-            *p = pos[c].to_point();
-            sum[c] += pos[c];
-            pos[c] += Vec2::new(l * u.x, l * u.y);
+            w.least[c] = if l < w.least[c] { l } else { w.least[c] };
+            *p = w.pos[c].to_point();
+            w.sum[c] += w.pos[c];
+            w.pos[c] += Vec2::new(l * u.x, l * u.y);
         };
-        // The runs as slices walked in step (no index arithmetic, no bounds checks).
-        let (o0, rest) = out[..m].split_at_mut(q);
-        let (o1, rest) = rest.split_at_mut(q);
-        let (o2, o3) = rest.split_at_mut(q);
-        let (e0, rest) = self.edges[..m].split_at(q);
-        let (e1, rest) = rest.split_at(q);
-        let (e2, e3) = rest.split_at(q);
-        let (o3, tail) = o3.split_at_mut(q);
-        let (e3, tail_edges) = e3.split_at(q);
-        let runs = o0
-            .iter_mut()
-            .zip(o1.iter_mut())
-            .zip(o2.iter_mut())
-            .zip(o3.iter_mut())
-            .zip(e0.iter().zip(e1).zip(e2).zip(e3));
-        for ((((p0, p1), p2), p3), (((f0, f1), f2), f3)) in runs {
+        let (o0, o1) = out[..m].split_at_mut(q);
+        let (e0, e1) = self.edges[..m].split_at(q);
+        let runs = o0.iter_mut().zip(o1.iter_mut()).zip(e0.iter().zip(e1));
+        for ((p0, p1), (f0, f1)) in runs.skip(done) {
             step(p0, f0, 0);
             step(p1, f1, 1);
-            step(p2, f2, 2);
-            step(p3, f3, 3);
         }
-        for (p, e) in tail.iter_mut().zip(tail_edges) {
-            step(p, e, CHAINS - 1);
+        for (p, e) in o1.iter_mut().zip(e1).skip(q) {
+            step(p, e, 1);
         }
-        let mut shift = [Vec2::ZERO; CHAINS];
-        for c in 1..CHAINS {
-            shift[c] = shift[c - 1] + pos[c - 1];
-        }
-        let mut total = Vec2::ZERO;
-        for c in 0..CHAINS {
-            let count = if c + 1 == CHAINS { m - c * q } else { q };
-            total += sum[c] + shift[c] * count as f64;
-        }
+        let shift = w.pos[0];
+        let mut total = w.sum[0] + w.sum[1] + shift * (m - q) as f64;
         if !self.closed {
-            let last = shift[CHAINS - 1] + pos[CHAINS - 1];
+            let last = shift + w.pos[1];
             out.push(last.to_point());
             total += last;
         }
@@ -783,16 +790,23 @@ impl IntrinsicInterpolation {
                     - total / out.len() as f64
             }
         };
-        for (c, run) in out[..m].chunks_mut(q.max(1)).enumerate() {
-            let d = origin + shift[c.min(CHAINS - 1)];
-            for p in run {
-                *p += d;
-            }
+        let (o0, o1) = out[..m].split_at_mut(q);
+        for p in o0 {
+            *p += origin;
+        }
+        let d = origin + shift;
+        for p in o1 {
+            *p += d;
         }
         if let Some(last) = out.get_mut(m) {
             *last += origin;
         }
-        least
+        let [l0, l1] = w.least;
+        if l1 < l0 {
+            l1
+        } else {
+            l0
+        }
     }
 
     fn linear_into(&self, t: f64, out: &mut Vec<Point>) {

@@ -314,6 +314,24 @@ fn rotated_copy_stays_congruent_while_linear_shrinks() {
     }
 }
 
+/// Coils that wind a thousand times and more: the headings' running sums reach thousands of
+/// radians. Past the fast `sin_cos`'s range (8192 rad: the 1400-turn coil) a frame takes the
+/// checked path; both stay on the closed form.
+#[test]
+fn many_turn_coils_rotate_rigidly() {
+    for turns in [1200, 1400] {
+        let per_turn = 6;
+        let coil: Vec<Point> = (0..turns * per_turn)
+            .map(|k| {
+                let a = 2.0 * PI * k as f64 / per_turn as f64 + 0.1;
+                let r = 40.0 + 3.0 * (k % 2) as f64;
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        check_rotated_copy(&format!("{turns}-turn coil"), &coil, true, 100.0 * DEG, 1.5);
+    }
+}
+
 #[test]
 fn open_polygons_rotate_rigidly_too() {
     let mut rng = Lcg(7);
