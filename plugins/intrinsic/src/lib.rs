@@ -25,6 +25,13 @@
 //! - **Singular closing system** (all headings parallel, or nearly so: the determinant of the
 //!   2x2 normal matrix below `1e-12 (E + G)²`, a rotation-invariant measure): that frame is the
 //!   per-vertex linear blend.
+//!
+//! A frame is two passes over the edges: the unit headings (one `sin_cos` each, from a table
+//! of 512 angles and two short polynomials, within 1.1e-16 of std's) together with the closing
+//! sums, then the running sums that place the vertices. On x86-64 both run two edges at a time
+//! in SSE2 lanes (with the AVX encoding where the CPU has it), doing the same operations in the
+//! same order as the scalar code that every other platform runs, so a frame is the same bits
+//! everywhere.
 
 use std::f64::consts::{PI, TAU};
 
