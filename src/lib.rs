@@ -30,6 +30,25 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! `match_shapes` stops at the feature matching (what `shapemorph match` prints): the same
+//! contour pairs and feature pairs as the morph, without its vertex correspondences and
+//! interpolations.
+//!
+//! ```
+//! use shapemorph::{fixtures, Contour, Shape};
+//! let pipeline = shapemorph::default_pipeline();
+//! let star = |r: f64| -> Result<Shape, Box<dyn std::error::Error>> {
+//!     Ok(Shape::from_contours(vec![Contour::polygon(&fixtures::star(5, r, 0.4 * r))?])?)
+//! };
+//! let (big, small) = (star(50.0)?, star(30.0)?);
+//! let matching = pipeline.match_shapes(&big, &small)?;
+//! let pair = matching.matching(0).expect("one contour each, paired");
+//! assert_eq!(pair.pairs.len(), 10); // tips to tips, notches to notches
+//! let morph = pipeline.morph_shapes(&big, &small)?;
+//! assert_eq!(pair.pairs, morph.morph(0).unwrap().correspondence().pairs);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! This crate is the facade: it re-exports the core and links every bundled stage, so a
 //! spec can name any of them.
 //!

@@ -482,3 +482,68 @@ fn analyses_name_the_features_of_the_correspondence() {
     }
     assert!(moved > 0, "no target had its features moved");
 }
+
+/// `match_shapes` is the morph's matching without the morph: the same contour pairs, the same
+/// matcher results, the same one-to-one feature pairs and analyses, pair by pair, on shapes of
+/// one and several contours (holes, parts placed on their reference's frame, contours that
+/// appear or vanish), closed and open.
+#[test]
+fn matching_is_the_morphs_matching() {
+    let p = shapemorph::default_pipeline();
+    let open =
+        |poly: Vec<Point>| Shape::from_contours(vec![Contour::polyline(&poly).unwrap()]).unwrap();
+    let mut rng = Lcg(5150);
+    let shapes = [
+        shape_of(&fixtures::letter_b()),
+        shape_of(&fixtures::letter_p()),
+        shape_of(&fixtures::figure_eight()),
+        shape_of(&fixtures::face()),
+        Shape::from_bezpath(&fixtures::ring()).unwrap(),
+        shape_of(&[fixtures::star(5, 50.0, 20.0)]),
+        shape_of(&[fixtures::random_polygon(&mut rng, 300, 40.0)]),
+    ];
+    let mut pairs = Vec::new();
+    for a in &shapes {
+        for b in &shapes {
+            pairs.push((a.clone(), b.clone()));
+        }
+    }
+    let arc: Vec<Point> = (0..40)
+        .map(|k| Point::new(k as f64, (k as f64 * 0.3).sin() * 8.0))
+        .collect();
+    let hook: Vec<Point> = (0..55)
+        .map(|k| {
+            let a = k as f64 * 0.08;
+            Point::new(20.0 * a.cos(), 30.0 * a.sin())
+        })
+        .collect();
+    pairs.push((open(arc.clone()), open(hook.clone())));
+    pairs.push((open(hook), open(arc)));
+    let mut morphed = 0;
+    for (a, b) in &pairs {
+        let m = p.morph_shapes(a, b).unwrap();
+        let s = p.match_shapes(a, b).unwrap();
+        assert_eq!(s.pairs(), m.pairs());
+        assert_eq!(s.contour_count(), m.contour_count());
+        assert_eq!(s.source().len(), m.source().len());
+        assert_eq!(s.target().len(), m.target().len());
+        for k in 0..=m.contour_count() {
+            assert_eq!(s.matching(k).is_some(), m.morph(k).is_some(), "pair {k}");
+            if let (Some(sm), Some(mm)) = (s.matching(k), m.morph(k)) {
+                morphed += 1;
+                assert_eq!(&sm.matching, mm.matching());
+                assert_eq!(sm.pairs, mm.correspondence().pairs);
+                assert_eq!(sm.source.features, mm.source().features);
+                assert_eq!(sm.target.features, mm.target().features);
+            }
+            let features = |x: (Option<&shapemorph::Analysis>, Option<&shapemorph::Analysis>)| {
+                (
+                    x.0.map(|a| a.features.clone()),
+                    x.1.map(|a| a.features.clone()),
+                )
+            };
+            assert_eq!(features(s.analyses(k)), features(m.analyses(k)), "pair {k}");
+        }
+    }
+    assert!(morphed >= pairs.len());
+}

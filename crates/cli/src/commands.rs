@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 use shapemorph::{
     kurbo::{BezPath, Point},
-    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMorph,
+    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMatching,
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
@@ -727,9 +727,9 @@ enum Side {
 }
 
 /// The features of every contour of one side of `morph`, flat, and where each contour's
-/// start: each as [`ShapeMorph::analyses`] has it (a paired contour's as its contour morph
-/// matched it).
-fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<usize>) {
+/// start: each as [`ShapeMatching::analyses`] has it (a paired contour's as its pair was
+/// matched).
+fn matched_features(morph: &ShapeMatching, side: Side) -> (Vec<FeaturePoint>, Vec<usize>) {
     let shape = match side {
         Side::Source => morph.source(),
         Side::Target => morph.target(),
@@ -747,11 +747,11 @@ fn matched_features(morph: &ShapeMorph, side: Side) -> (Vec<FeaturePoint>, Vec<u
 }
 
 /// The one-to-one feature pairs of every contour pair (paper §4), as flat feature indices.
-fn contour_pairs(morph: &ShapeMorph, so: &[usize], to: &[usize]) -> Vec<(usize, usize, f64)> {
+fn contour_pairs(morph: &ShapeMatching, so: &[usize], to: &[usize]) -> Vec<(usize, usize, f64)> {
     let mut out = Vec::new();
     for (k, p) in morph.pairs().iter().enumerate() {
-        if let (Some(i), Some(j), Some(m)) = (p.source, p.target, morph.morph(k)) {
-            for fp in &m.correspondence().pairs {
+        if let (Some(i), Some(j), Some(m)) = (p.source, p.target, morph.matching(k)) {
+            for fp in &m.pairs {
                 out.push((so[i] + fp.source, to[j] + fp.target, fp.cost));
             }
         }
@@ -801,7 +801,8 @@ fn match_cmd(
         }
     }
     let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
-    let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
+    // The feature matching only: no vertex correspondence, no interpolation.
+    let morph = pipe.match_shape_analyses(&a, &b).map_err(failure)?;
     drop((a, b));
     let (a_points, so) = matched_features(&morph, Side::Source);
     let (b_points, to) = matched_features(&morph, Side::Target);
@@ -817,7 +818,7 @@ fn match_cmd(
     let ja = |u: usize| JsonFeature::new(&a_points[u], contour_of(&so, u));
     let jb = |v: usize| JsonFeature::new(&b_points[v], contour_of(&to, v));
     let match_cost: f64 = (0..morph.contour_count())
-        .filter_map(|k| morph.morph(k).map(|m| m.matching().cost))
+        .filter_map(|k| morph.matching(k).map(|m| m.matching.cost))
         .sum();
     let output = if json {
         let contours = morph
@@ -828,7 +829,7 @@ fn match_cmd(
                 source: p.source,
                 target: p.target,
                 cost: p.cost,
-                match_cost: morph.morph(k).map(|m| m.matching().cost),
+                match_cost: morph.matching(k).map(|m| m.matching.cost),
                 pairs: pairs
                     .iter()
                     .filter(|&&(u, v, _)| {
@@ -863,7 +864,7 @@ fn match_cmd(
                 .collect(),
             source_features: a_points.len(),
             target_features: b_points.len(),
-            alignment: morph.morph(0).map(|m| m.matching().alignment),
+            alignment: morph.matching(0).map(|m| m.matching.alignment),
         })?
     } else {
         let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
@@ -893,7 +894,7 @@ fn match_cmd(
                     f(p.cost)
                 ));
             }
-            if morph.morph(k).is_none() {
+            if morph.matching(k).is_none() {
                 continue;
             }
             for &(u, v, cost) in pairs.iter().filter(|&&(u, v, _)| {

@@ -22,6 +22,7 @@ mod registration;
 mod registry;
 mod sampling;
 mod shape;
+mod shape_matching;
 mod shape_morph;
 mod similarity;
 pub mod smoothing;
@@ -32,6 +33,7 @@ pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
 pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};
 pub use morph::{polygon_path, MatchedPair, Morph};
 pub use shape::{FillRule, Shape};
+pub use shape_matching::{ContourMatching, ShapeMatching};
 pub use shape_morph::{ContourParams, Placement, ShapeMorph};
 pub use similarity::Similarity;
 

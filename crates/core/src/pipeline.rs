@@ -8,18 +8,29 @@ use serde::Serialize;
 use crate::analysis::{Analysis, ShapeAnalysis};
 use crate::assign::{check_assignment, AssignProblem, Assignment, ContourAssigner, ContourPair};
 use crate::contour::{same_kind, Contour};
-use crate::correspondence::{correspond, CorrespondenceParams};
+use crate::correspondence::{correspond, one_to_one, CorrespondenceParams};
 use crate::error::{Error, SpecError};
 use crate::morph::Morph;
 use crate::registry::StageKind;
 use crate::sampling::{SampledContour, SamplingParams};
 use crate::shape::Shape;
+use crate::shape_matching::{ContourMatching, ShapeMatching};
 use crate::shape_morph::{anchor_part, ContourParams, Placement, ShapeMorph};
 use crate::similarity::Similarity;
 use crate::stage::{
     Alignment, CostTables, Descriptor, Feature, FeatureDetector, FeatureKind, MatchProblem,
     Matcher, Matching, PathInterpolator,
 };
+
+/// One contour pair of two shapes, as [`Pipeline::pair_shapes`] leaves it: morphed, or only
+/// matched.
+enum Built {
+    Morph(Box<Morph>),
+    Matched(Box<ContourMatching>),
+}
+
+/// Both shapes' analyses, the contour assignment and every pair, in frame order.
+type PairedShapes = (ShapeAnalysis, ShapeAnalysis, Assignment, Vec<Option<Built>>);
 
 /// Type tag of the default feature detector (IPAN99, paper §2).
 pub const DEFAULT_DETECTOR: &str = "ipan";
@@ -379,6 +390,81 @@ impl Pipeline {
         a: ShapeAnalysis,
         b: ShapeAnalysis,
     ) -> Result<ShapeMorph, Error> {
+        let (a, b, assignment, built) = self.pair_shapes(a, b, true)?;
+        let morphs = built
+            .into_iter()
+            .map(|part| match part {
+                None => Ok(None),
+                Some(Built::Morph(m)) => Ok(Some(*m)),
+                Some(Built::Matched(_)) => Err(Error::Internal(
+                    "a contour pair matched but not morphed".to_owned(),
+                )),
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        ShapeMorph::new(
+            a,
+            b,
+            assignment,
+            morphs,
+            &self.contours,
+            &self.correspondence,
+        )
+    }
+
+    /// Analyses both shapes, pairs their contours and matches the features of every pair,
+    /// without the vertex correspondences and interpolations a morph adds: what
+    /// `shapemorph match` reports. The pairs and matchings are those of
+    /// [`Pipeline::morph_shapes`] (on shapes of several contours, the pairs matched before the
+    /// last are still morphed: their fitted frames and turns guide the pairs after them).
+    /// The `shapemorph` facade's crate docs show two stars matched.
+    pub fn match_shapes(&self, source: &Shape, target: &Shape) -> Result<ShapeMatching, Error> {
+        let a = self.analyze_shape(source)?;
+        let b = self.analyze_shape(target)?;
+        self.match_shape_analyses_valid(a, b)
+    }
+
+    /// The matching of two analysed shapes (see [`Pipeline::match_shapes`]).
+    pub fn match_shape_analyses(
+        &self,
+        source: &ShapeAnalysis,
+        target: &ShapeAnalysis,
+    ) -> Result<ShapeMatching, Error> {
+        self.validate()?;
+        self.match_shape_analyses_valid(source.clone(), target.clone())
+    }
+
+    fn match_shape_analyses_valid(
+        &self,
+        a: ShapeAnalysis,
+        b: ShapeAnalysis,
+    ) -> Result<ShapeMatching, Error> {
+        let (a, b, assignment, built) = self.pair_shapes(a, b, false)?;
+        let parts = built
+            .into_iter()
+            .map(|part| {
+                part.map(|p| match p {
+                    Built::Morph(m) => ContourMatching {
+                        pairs: m.correspondence().pairs.clone(),
+                        source: m.source().clone(),
+                        target: m.target().clone(),
+                        matching: m.matching().clone(),
+                    },
+                    Built::Matched(c) => *c,
+                })
+            })
+            .collect();
+        Ok(ShapeMatching::new(a, b, assignment, parts))
+    }
+
+    /// The contour assignment of two shapes and every pair's morph, in frame order (`None`
+    /// for a contour that appears or vanishes); with `morph_last` false the last pair
+    /// matched (the only one of two single contours) is matched only, no morph built.
+    fn pair_shapes(
+        &self,
+        a: ShapeAnalysis,
+        b: ShapeAnalysis,
+        morph_last: bool,
+    ) -> Result<PairedShapes, Error> {
         // Nothing can pair when every contour of one shape is closed and every contour of the
         // other open: that is an incompatibility, as for two contours.
         let kinds = |s: &ShapeAnalysis| {
@@ -432,7 +518,7 @@ impl Pipeline {
         } else {
             None
         };
-        let mut morphs: Vec<Option<Morph>> = (0..n).map(|_| None).collect();
+        let mut morphs: Vec<Option<Built>> = (0..n).map(|_| None).collect();
         let mut fits: Vec<Option<Similarity>> = vec![None; n];
         let mut turns: Vec<Option<f64>> = vec![None; n];
         for &k in &order {
@@ -482,11 +568,21 @@ impl Pipeline {
                 _ => None,
             };
             let target = anchored.unwrap_or_else(|| b.contour(j).clone());
+            let last = Some(&k) == order.last();
+            if last && !morph_last {
+                morphs[k] = Some(Built::Matched(Box::new(ContourMatching {
+                    pairs: one_to_one(&m.pairs),
+                    source: a.contour(i).clone(),
+                    target,
+                    matching: m,
+                })));
+                continue;
+            }
             let morph = self.morph_turning(a.contour(i).clone(), target, m, turn)?;
             // The fit and the turn only guide the pairs after this one: the last pair (the
             // only one of two single contours) skips them, and their two frames.
-            if Some(&k) == order.last() {
-                morphs[k] = Some(morph);
+            if last {
+                morphs[k] = Some(Built::Morph(Box::new(morph)));
                 continue;
             }
             let c = morph.correspondence();
@@ -503,16 +599,9 @@ impl Pipeline {
                     }
                 }
             };
-            morphs[k] = Some(morph);
+            morphs[k] = Some(Built::Morph(Box::new(morph)));
         }
-        ShapeMorph::new(
-            a,
-            b,
-            assignment,
-            morphs,
-            &self.contours,
-            &self.correspondence,
-        )
+        Ok((a, b, assignment, morphs))
     }
 
     /// The matching of two contours with `weight` times the distance of every feature pair

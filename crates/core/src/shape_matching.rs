@@ -1,0 +1,109 @@
+//! The feature matching of two shapes without their morph: contour pairs and, for each pair,
+//! the one-to-one feature pairs (what `shapemorph match` reports).
+
+use crate::analysis::{Analysis, ShapeAnalysis};
+use crate::assign::{Assignment, ContourPair};
+use crate::stage::{FeaturePair, Matching};
+
+/// The matching of one contour pair.
+#[derive(Clone, Debug)]
+pub struct ContourMatching {
+    /// The source contour's analysis.
+    pub source: Analysis,
+    /// The target analysis the source was matched against: the target contour's, or, for a
+    /// part placed on its reference's frame, that analysis with its virtual features moved to
+    /// where the source's fall (see [`crate::ShapeMorph::analyses`]).
+    pub target: Analysis,
+    /// The matcher's result: its pairs (a feature may appear in several), discarded features,
+    /// cost and alignment.
+    pub matching: Matching,
+    /// The one-to-one feature pairs (paper §4, [`crate::one_to_one`] of the matching's pairs),
+    /// in path order: the pairs a morph's correspondence is built from.
+    pub pairs: Vec<FeaturePair>,
+}
+
+/// The contour pairs of two shapes and the feature matching of each, built by
+/// [`crate::Pipeline::match_shapes`].
+///
+/// Entry `k` is the `k`-th contour pair in frame order, as in [`crate::ShapeMorph`]: the same
+/// pairs and the same matchings as the morph of the two shapes, without the vertex
+/// correspondences and interpolations. The `shapemorph` facade's crate docs show two stars
+/// matched.
+#[derive(Clone, Debug)]
+pub struct ShapeMatching {
+    source: ShapeAnalysis,
+    target: ShapeAnalysis,
+    assignment: Assignment,
+    parts: Vec<Option<ContourMatching>>,
+}
+
+impl ShapeMatching {
+    pub(crate) fn new(
+        source: ShapeAnalysis,
+        target: ShapeAnalysis,
+        assignment: Assignment,
+        parts: Vec<Option<ContourMatching>>,
+    ) -> ShapeMatching {
+        ShapeMatching {
+            source,
+            target,
+            assignment,
+            parts,
+        }
+    }
+
+    /// The source shape's analysis.
+    #[must_use]
+    pub fn source(&self) -> &ShapeAnalysis {
+        &self.source
+    }
+
+    /// The target shape's analysis.
+    #[must_use]
+    pub fn target(&self) -> &ShapeAnalysis {
+        &self.target
+    }
+
+    /// The contour assignment, in frame order.
+    #[must_use]
+    pub fn assignment(&self) -> &Assignment {
+        &self.assignment
+    }
+
+    /// The contour pairs with their costs, in frame order.
+    #[must_use]
+    pub fn pairs(&self) -> &[ContourPair] {
+        &self.assignment.pairs
+    }
+
+    /// The number of contour pairs (each paired, appearing or vanishing contour is one).
+    #[must_use]
+    pub fn contour_count(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// The matching of contour pair `k` when it pairs two contours (`None` for a contour
+    /// that appears or vanishes, or when `k` is out of range).
+    #[must_use]
+    pub fn matching(&self, k: usize) -> Option<&ContourMatching> {
+        self.parts.get(k).and_then(Option::as_ref)
+    }
+
+    /// The analyses of pair `k`'s source and target contours, where it has them: for a pair,
+    /// the two matched (whose features [`ContourMatching::pairs`] names); for a contour that
+    /// appears or vanishes, the shape's analysis; `(None, None)` when `k` is out of range. As
+    /// [`crate::ShapeMorph::analyses`].
+    #[must_use]
+    pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
+        if let Some(m) = self.matching(k) {
+            return (Some(&m.source), Some(&m.target));
+        }
+        let Some(p) = self.assignment.pairs.get(k) else {
+            return (None, None);
+        };
+        (
+            p.source.map(|i| self.source.contour(i)),
+            p.target.map(|j| self.target.contour(j)),
+        )
+    }
+}
