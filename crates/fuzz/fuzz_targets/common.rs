@@ -78,7 +78,8 @@ pub fn partner_shape() -> Shape {
     Shape::from_contours(contours).expect("fixture")
 }
 
-/// Morphs `s` with the fixed shape both ways under `pipeline`; on success every frame has the
+/// Morphs `s` with the fixed shape both ways under `pipeline`; on success the matching alone
+/// ([`Pipeline::match_shapes`]) is the morph's, every frame has the
 /// same contours with the same vertex counts, all finite, contour by contour equal to the
 /// inputs' at `t = 0` and `t = 1` where paired, and the same morph twice gives the same frame.
 pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
@@ -102,6 +103,16 @@ pub fn shape_morph_checked(pipeline: &Pipeline, s: &Shape) {
         let Ok(m) = pipeline.morph_shapes(x, y) else {
             continue;
         };
+        // The matching alone is the morph's.
+        let matched = pipeline
+            .match_shapes(x, y)
+            .expect("the morph succeeded, so its matching does");
+        assert_eq!(matched.pairs(), m.pairs(), "contour pairs of the matching alone");
+        for k in 0..m.contour_count() {
+            let want = m.morph(k).map(|p| (p.matching(), &p.correspondence().pairs));
+            let got = matched.matching(k).map(|c| (&c.matching, &c.pairs));
+            assert_eq!(got, want, "matching alone of contour pair {k}");
+        }
         let counts = m.vertex_counts();
         assert_eq!(counts.len(), m.contour_count());
         for t in [0.0, 0.37, 0.5, 1.0] {
