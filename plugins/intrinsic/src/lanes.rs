@@ -8,6 +8,21 @@ use kurbo::{Point, Vec2};
 
 use crate::Edge;
 
+#[cfg(test)]
+std::thread_local! {
+    /// Tests set this to have the lanes do nothing, so the scalar loops do everything, as on
+    /// a platform without SSE2 lanes.
+    pub(crate) static PLAIN: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether the lanes stand aside (only ever in tests).
+fn plain() -> bool {
+    #[cfg(test)]
+    return PLAIN.with(std::cell::Cell::get);
+    #[cfg(not(test))]
+    false
+}
+
 /// The state of the second pass's two running sums (chain 0 in lane 0, chain 1 in lane 1):
 /// the position reached, the sum of the positions written and the least edge length.
 #[derive(Clone, Copy, Debug)]
@@ -31,6 +46,9 @@ impl Default for Walk {
 /// returns how many it wrote, from the start. Only valid where every heading is in the fast
 /// path's range.
 pub(crate) fn units(a: &[f64], b: &[f64], t: f64, out: &mut [Point]) -> usize {
+    if plain() {
+        return 0;
+    }
     #[cfg(target_arch = "x86_64")]
     return sse2::units(a, b, t, None, out).0;
     #[cfg(not(target_arch = "x86_64"))]
@@ -49,6 +67,9 @@ pub(crate) fn units_and_sums(
     t: f64,
     out: &mut [Point],
 ) -> (usize, [[f64; 2]; 5]) {
+    if plain() {
+        return (0, [[0.0; 2]; 5]);
+    }
     #[cfg(target_arch = "x86_64")]
     return sse2::units(a, b, t, Some(edges), out);
     #[cfg(not(target_arch = "x86_64"))]
@@ -70,6 +91,9 @@ pub(crate) fn walk(
     q: usize,
     state: &mut Walk,
 ) -> usize {
+    if plain() {
+        return 0;
+    }
     #[cfg(target_arch = "x86_64")]
     return sse2::walk(out, edges, t, lambda, q, state);
     #[cfg(not(target_arch = "x86_64"))]

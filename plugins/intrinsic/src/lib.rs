@@ -847,6 +847,62 @@ impl Interpolation for IntrinsicInterpolation {
 mod tests {
     use super::*;
 
+    /// A frame is the same bits with the SSE2 lanes and with the scalar loops alone (as on a
+    /// platform without them): closed and open, counts from 3 to 1001 (every remainder of the
+    /// lanes), frames whose closing pins flipped edges, and headings past the fast range.
+    #[test]
+    fn frames_are_the_same_bits_without_lanes() {
+        use shapemorph_core::fixtures::{random_polygon, Lcg};
+        let mut rng = Lcg(2718);
+        let mut pinned = 0;
+        let mut cases = Vec::new();
+        for n in (3..14).chain([64, 257, 1001]) {
+            let a = random_polygon(&mut rng, n, 40.0);
+            // Squashed: lengths change a lot, so some closings flip edges.
+            let b: Vec<Point> = random_polygon(&mut rng, n, 40.0)
+                .iter()
+                .map(|p| Point::new(3.0 * p.x + 9.0, 0.2 * p.y - 4.0))
+                .collect();
+            cases.push((a, b));
+        }
+        // A coil of 1400 turns: headings past 8192 rad take the checked path.
+        let coil: Vec<Point> = (0..8400)
+            .map(|k| {
+                let a = k as f64 * TAU / 6.0;
+                Point::new(40.0 * a.cos(), 40.0 * a.sin())
+            })
+            .collect();
+        let spun: Vec<Point> = coil.iter().map(|p| Point::new(-p.y, p.x)).collect();
+        cases.push((coil, spun));
+        let bits = |p: &[Point]| -> Vec<(u64, u64)> {
+            p.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect()
+        };
+        for (a, b) in &cases {
+            for closed in [true, false] {
+                for anchor in [Anchor::Centroid, Anchor::FirstVertex] {
+                    let i = IntrinsicInterpolation::new(a, b, closed, anchor).unwrap();
+                    for t in [0.0, 0.13, 0.5, 0.77, 1.0, -0.3, 1.4] {
+                        let (mut lanes_out, mut plain_out) = (Vec::new(), Vec::new());
+                        i.formula_frame_into(t, &mut lanes_out);
+                        lanes::PLAIN.with(|p| p.set(true));
+                        i.formula_frame_into(t, &mut plain_out);
+                        lanes::PLAIN.with(|p| p.set(false));
+                        assert_eq!(
+                            bits(&lanes_out),
+                            bits(&plain_out),
+                            "{} vertices, closed {closed}, t {t}",
+                            a.len()
+                        );
+                        if closed && i.flipped_edges(t).0 > 0 {
+                            pinned += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(pinned > 0, "no frame pinned an edge");
+    }
+
     #[test]
     fn shorter_arc_is_in_range() {
         assert_eq!(shorter_arc(1.5 * PI), -0.5 * PI);
