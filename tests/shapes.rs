@@ -442,6 +442,17 @@ fn round_parts_turn_with_the_whole() {
     }
 }
 
+/// Shapes of several contours: counters, holes, separate parts.
+fn several_contours() -> Vec<Shape> {
+    vec![
+        shape_of(&fixtures::letter_b()),
+        shape_of(&fixtures::letter_p()),
+        shape_of(&fixtures::figure_eight()),
+        shape_of(&fixtures::face()),
+        Shape::from_bezpath(&fixtures::ring()).unwrap(),
+    ]
+}
+
 /// The analyses of a frame contour are the ones its morph matched: every feature pair of
 /// its correspondence names a feature of each, at the point `Morph::pairs` reports; for
 /// parts placed on their reference's frame the target's differ from the shape's own
@@ -449,13 +460,7 @@ fn round_parts_turn_with_the_whole() {
 #[test]
 fn analyses_name_the_features_of_the_correspondence() {
     let p = shapemorph::default_pipeline();
-    let shapes = [
-        shape_of(&fixtures::letter_b()),
-        shape_of(&fixtures::letter_p()),
-        shape_of(&fixtures::figure_eight()),
-        shape_of(&fixtures::face()),
-        Shape::from_bezpath(&fixtures::ring()).unwrap(),
-    ];
+    let shapes = several_contours();
     let mut moved = 0;
     for a in &shapes {
         for b in &shapes {
@@ -493,15 +498,9 @@ fn matching_is_the_morphs_matching() {
     let open =
         |poly: Vec<Point>| Shape::from_contours(vec![Contour::polyline(&poly).unwrap()]).unwrap();
     let mut rng = Lcg(5150);
-    let shapes = [
-        shape_of(&fixtures::letter_b()),
-        shape_of(&fixtures::letter_p()),
-        shape_of(&fixtures::figure_eight()),
-        shape_of(&fixtures::face()),
-        Shape::from_bezpath(&fixtures::ring()).unwrap(),
-        shape_of(&[fixtures::star(5, 50.0, 20.0)]),
-        shape_of(&[fixtures::random_polygon(&mut rng, 300, 40.0)]),
-    ];
+    let mut shapes = several_contours();
+    shapes.push(shape_of(&[fixtures::star(5, 50.0, 20.0)]));
+    shapes.push(shape_of(&[fixtures::random_polygon(&mut rng, 300, 40.0)]));
     let mut pairs = Vec::new();
     for a in &shapes {
         for b in &shapes {
