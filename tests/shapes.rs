@@ -546,3 +546,40 @@ fn matching_is_the_morphs_matching() {
     }
     assert!(morphed >= pairs.len());
 }
+
+/// What only a morph needs is no matching error: polygons whose size overflows double
+/// precision (the intrinsic interpolator refuses them) cannot morph, and still match, alone
+/// and as the part of a shape that is morphed first (the one whose frame guides the others).
+#[test]
+fn matching_needs_no_morph() {
+    let p = shapemorph::default_pipeline();
+    let blob = |cx: f64, r: f64| -> Vec<Point> {
+        (0..40)
+            .map(|k| {
+                let a = 2.0 * PI * k as f64 / 40.0;
+                let s = 1.0 + 0.3 * (k % 3) as f64;
+                Point::new(cx + r * s * a.cos(), r * a.sin())
+            })
+            .collect()
+    };
+    let alone = shape_of(&[blob(0.0, 1e307)]);
+    let Err(e) = p.morph_shapes(&alone, &alone) else {
+        panic!("a polygon of size 1e307 morphed");
+    };
+    assert!(e.to_string().contains("overflows"), "{e}");
+    let m = p.match_shapes(&alone, &alone).unwrap();
+    let pair = m.matching(0).expect("paired");
+    assert!(!pair.pairs.is_empty());
+    assert_eq!(pair.matching.cost, 0.0);
+    // The huge outline is the anchor, morphed before the small part inside it.
+    let two = shape_of(&[blob(0.0, 1e307), blob(2e306, 1e305)]);
+    assert!(p.morph_shapes(&two, &two).is_err());
+    let m = p.match_shapes(&two, &two).unwrap();
+    assert_eq!(m.contour_count(), 2);
+    for k in 0..2 {
+        assert!(
+            m.matching(k).is_some_and(|c| !c.pairs.is_empty()),
+            "pair {k}"
+        );
+    }
+}

@@ -416,6 +416,10 @@ impl Pipeline {
     /// `shapemorph match` reports. The pairs and matchings are those of
     /// [`Pipeline::morph_shapes`] (on shapes of several contours, the pairs matched before the
     /// last are still morphed: their fitted frames and turns guide the pairs after them).
+    /// What only a morph needs is no error here: where the vertex correspondence or the
+    /// interpolation of a pair fails (the intrinsic interpolator refuses polygons whose size
+    /// overflows double precision, say), `morph_shapes` fails and this still matches that
+    /// pair, the pairs after it then matched without its guidance.
     /// The `shapemorph` facade's crate docs show two stars matched.
     pub fn match_shapes(&self, source: &Shape, target: &Shape) -> Result<ShapeMatching, Error> {
         let a = self.analyze_shape(source)?;
@@ -578,7 +582,25 @@ impl Pipeline {
                 })));
                 continue;
             }
-            let morph = self.morph_turning(a.contour(i).clone(), target, m, turn)?;
+            // Matching only: a pair whose morph fails (its vertex correspondence or its
+            // interpolation refuses the two contours) is still matched, and the pairs after it
+            // go without its guidance.
+            let kept = (!morph_last).then(|| (m.clone(), target.clone()));
+            let morph = match self.morph_turning(a.contour(i).clone(), target, m, turn) {
+                Ok(morph) => morph,
+                Err(e) => {
+                    let Some((m, target)) = kept else {
+                        return Err(e);
+                    };
+                    morphs[k] = Some(Built::Matched(Box::new(ContourMatching {
+                        pairs: one_to_one(&m.pairs),
+                        source: a.contour(i).clone(),
+                        target,
+                        matching: m,
+                    })));
+                    continue;
+                }
+            };
             // The fit and the turn only guide the pairs after this one: the last pair (the
             // only one of two single contours) skips them, and their two frames.
             if last {

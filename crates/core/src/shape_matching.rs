@@ -6,7 +6,12 @@ use crate::assign::{Assignment, ContourPair};
 use crate::stage::{FeaturePair, Matching};
 
 /// The matching of one contour pair.
+///
+/// Built by the pipeline only (`#[non_exhaustive]`: fields may be added). Its `pairs` are the
+/// one-to-one pairs a morph uses; `matching.pairs` are the matcher's own, where a feature may
+/// appear more than once.
 #[derive(Clone, Debug)]
+#[non_exhaustive]
 pub struct ContourMatching {
     /// The source contour's analysis.
     pub source: Analysis,
@@ -27,7 +32,8 @@ pub struct ContourMatching {
 ///
 /// Entry `k` is the `k`-th contour pair in frame order, as in [`crate::ShapeMorph`]: the same
 /// pairs and the same matchings as the morph of the two shapes, without the vertex
-/// correspondences and interpolations. The `shapemorph` facade's crate docs show two stars
+/// correspondences and interpolations (and where a morph would fail on those, still matched:
+/// see [`crate::Pipeline::match_shapes`]). The `shapemorph` facade's crate docs show two stars
 /// matched.
 #[derive(Clone, Debug)]
 pub struct ShapeMatching {

@@ -332,8 +332,8 @@ mod sse2 {
     loops!("sse2", units_sse2, walk_sse2);
     loops!("avx", units_avx, walk_avx);
 
-    /// The SSE2 encoding gives the same bits as the AVX one (where the CPU has AVX; the
-    /// other tests run the encoding the CPU picks).
+    /// The SSE2 encoding gives the same bits as the AVX one (where the CPU has AVX: without
+    /// it there is only the SSE2 one, which the other tests run).
     #[cfg(test)]
     #[test]
     #[allow(unsafe_code)]
@@ -378,7 +378,11 @@ mod sse2 {
         };
         assert_eq!(d1, d2);
         assert_eq!(key(&o1), key(&o2));
-        assert_eq!(w1.least.map(f64::to_bits), w2.least.map(f64::to_bits));
+        let state = |w: &Walk| {
+            let v = [w.pos[0], w.pos[1], w.sum[0], w.sum[1]].map(|v| v.to_point());
+            (key(&v), w.least.map(f64::to_bits))
+        };
+        assert_eq!(state(&w1), state(&w2));
     }
 
     /// Whether the CPU has AVX (std caches the answer).
@@ -480,6 +484,8 @@ mod tests {
                 let mut out = vec![Point::ZERO; n];
                 let done = units(&a, &b, t, &mut out);
                 assert!(done <= n && done.is_multiple_of(4));
+                #[cfg(target_arch = "x86_64")]
+                assert_eq!(done, n / 4 * 4, "the lanes did not run");
                 for i in done..n {
                     let (sin, cos) = sincos::reduced(a[i] + t * b[i]);
                     out[i] = Point::new(cos, sin);
@@ -503,6 +509,8 @@ mod tests {
             let t = 0.61;
             let mut out = vec![Point::ZERO; n];
             let (done, got) = units_and_sums(&a, &b, &e, t, &mut out);
+            #[cfg(target_arch = "x86_64")]
+            assert_eq!(done, n / 4 * 4, "the lanes did not run");
             let units = plain_units(&a, &b, t);
             assert_eq!(bits(&out[..done]), bits(&units[..done]));
             let mut want = [[0.0f64; 2]; 5];
@@ -533,6 +541,8 @@ mod tests {
             let mut w = Walk::default();
             let done = walk(&mut got, &e, t, lambda, q, &mut w);
             assert!(done == 0 || done == q);
+            #[cfg(target_arch = "x86_64")]
+            assert_eq!(done, q, "the lanes did not run");
             let mut want = u.clone();
             let mut v = Walk::default();
             for i in 0..done {

@@ -31,7 +31,8 @@
 //! sums, then the running sums that place the vertices. On x86-64 both run two edges at a time
 //! in SSE2 lanes (with the AVX encoding where the CPU has it), doing the same operations in the
 //! same order as the scalar code that every other platform runs, so a frame is the same bits
-//! everywhere.
+//! everywhere, as long as its headings stay below 8192 radians (more than 1300 turns: past
+//! that the frame takes the platform's `sin_cos`).
 
 use std::f64::consts::{PI, TAU};
 
