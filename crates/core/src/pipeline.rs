@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::analysis::{Analysis, ShapeAnalysis};
 use crate::assign::{check_assignment, AssignProblem, Assignment, ContourAssigner, ContourPair};
 use crate::contour::{same_kind, Contour};
-use crate::correspondence::{correspond, one_to_one, CorrespondenceParams};
+use crate::correspondence::{correspond, CorrespondenceParams};
 use crate::error::{Error, SpecError};
 use crate::morph::Morph;
 use crate::registry::StageKind;
@@ -447,12 +447,12 @@ impl Pipeline {
             .into_iter()
             .map(|part| {
                 part.map(|p| match p {
-                    Built::Morph(m) => ContourMatching {
-                        pairs: m.correspondence().pairs.clone(),
-                        source: m.source().clone(),
-                        target: m.target().clone(),
-                        matching: m.matching().clone(),
-                    },
+                    // The correspondence's pairs are the one-to-one pairs of this matching.
+                    Built::Morph(m) => ContourMatching::new(
+                        m.source().clone(),
+                        m.target().clone(),
+                        m.matching().clone(),
+                    ),
                     Built::Matched(c) => *c,
                 })
             })
@@ -574,12 +574,11 @@ impl Pipeline {
             let target = anchored.unwrap_or_else(|| b.contour(j).clone());
             let last = Some(&k) == order.last();
             if last && !morph_last {
-                morphs[k] = Some(Built::Matched(Box::new(ContourMatching {
-                    pairs: one_to_one(&m.pairs),
-                    source: a.contour(i).clone(),
+                morphs[k] = Some(Built::Matched(Box::new(ContourMatching::new(
+                    a.contour(i).clone(),
                     target,
-                    matching: m,
-                })));
+                    m,
+                ))));
                 continue;
             }
             // Matching only: a pair whose morph fails (its vertex correspondence or its
@@ -592,12 +591,11 @@ impl Pipeline {
                     let Some((m, target)) = kept else {
                         return Err(e);
                     };
-                    morphs[k] = Some(Built::Matched(Box::new(ContourMatching {
-                        pairs: one_to_one(&m.pairs),
-                        source: a.contour(i).clone(),
+                    morphs[k] = Some(Built::Matched(Box::new(ContourMatching::new(
+                        a.contour(i).clone(),
                         target,
-                        matching: m,
-                    })));
+                        m,
+                    ))));
                     continue;
                 }
             };

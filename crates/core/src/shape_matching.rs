@@ -3,6 +3,7 @@
 
 use crate::analysis::{Analysis, ShapeAnalysis};
 use crate::assign::{Assignment, ContourPair};
+use crate::correspondence::one_to_one;
 use crate::stage::{FeaturePair, Matching};
 
 /// The matching of one contour pair.
@@ -25,6 +26,36 @@ pub struct ContourMatching {
     /// The one-to-one feature pairs (paper §4, [`crate::one_to_one`] of the matching's pairs),
     /// in path order: the pairs a morph's correspondence is built from.
     pub pairs: Vec<FeaturePair>,
+}
+
+impl ContourMatching {
+    /// The matching of `source` against `target`, its one-to-one pairs derived from it.
+    pub(crate) fn new(source: Analysis, target: Analysis, matching: Matching) -> ContourMatching {
+        ContourMatching {
+            pairs: one_to_one(&matching.pairs),
+            source,
+            target,
+            matching,
+        }
+    }
+}
+
+/// The analyses of entry `k` of `pairs` when it is not a pair that was matched: the shape's
+/// own analysis of each contour it names; `(None, None)` when `k` is out of range. The
+/// fallback of [`ShapeMatching::analyses`] and [`crate::ShapeMorph::analyses`].
+pub(crate) fn shape_analyses<'a>(
+    pairs: &[ContourPair],
+    source: &'a ShapeAnalysis,
+    target: &'a ShapeAnalysis,
+    k: usize,
+) -> (Option<&'a Analysis>, Option<&'a Analysis>) {
+    let Some(p) = pairs.get(k) else {
+        return (None, None);
+    };
+    (
+        p.source.map(|i| source.contour(i)),
+        p.target.map(|j| target.contour(j)),
+    )
 }
 
 /// The contour pairs of two shapes and the feature matching of each, built by
@@ -101,15 +132,9 @@ impl ShapeMatching {
     /// [`crate::ShapeMorph::analyses`].
     #[must_use]
     pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
-        if let Some(m) = self.matching(k) {
-            return (Some(&m.source), Some(&m.target));
+        match self.matching(k) {
+            Some(m) => (Some(&m.source), Some(&m.target)),
+            None => shape_analyses(&self.assignment.pairs, &self.source, &self.target, k),
         }
-        let Some(p) = self.assignment.pairs.get(k) else {
-            return (None, None);
-        };
-        (
-            p.source.map(|i| self.source.contour(i)),
-            p.target.map(|j| self.target.contour(j)),
-        )
     }
 }

@@ -652,16 +652,15 @@ impl ShapeMorph {
     /// shape's analysis; `(None, None)` when `k` is out of range.
     #[must_use]
     pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
-        if let Some(m) = self.morph(k) {
-            return (Some(m.source()), Some(m.target()));
+        match self.morph(k) {
+            Some(m) => (Some(m.source()), Some(m.target())),
+            None => crate::shape_matching::shape_analyses(
+                &self.assignment.pairs,
+                &self.source,
+                &self.target,
+                k,
+            ),
         }
-        let Some(p) = self.assignment.pairs.get(k) else {
-            return (None, None);
-        };
-        (
-            p.source.map(|i| self.source.contour(i)),
-            p.target.map(|j| self.target.contour(j)),
-        )
     }
 
     /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0): one point list per contour.
