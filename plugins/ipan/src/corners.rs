@@ -80,7 +80,7 @@ pub(crate) fn sharpness(
     // An open contour denser than its smoothing grid: side points [`OPEN_SIDE_SPACING`] grid
     // steps apart in arc length, found by search, not by a walk over every sample.
     let spacing = grid
-        .filter(|g| !closed && !g.is_closed() && g.points().len() < n)
+        .filter(|g| !closed && denser(c, g))
         .map(|g| OPEN_SIDE_SPACING * g.step());
     Sharpness::Samples(
         (0..n)
@@ -297,7 +297,13 @@ pub(crate) fn nearest_to_arc(c: &SampledContour, s: f64) -> (usize, f64) {
 /// Whether IPAN runs on `grid`, the grid of `c`'s smoothed curve, rather than on the
 /// smoothed samples: a closed contour with more samples than grid points.
 pub(crate) fn on_grid(c: &SampledContour, grid: &SmoothedGrid) -> bool {
-    grid.is_closed() && c.is_closed() && grid.points().len() < c.len()
+    c.is_closed() && denser(c, grid)
+}
+
+/// Whether `c` has more samples than `grid`, the grid of its smoothed curve, has points
+/// (the grid of a closed contour is closed, of an open one open).
+fn denser(c: &SampledContour, grid: &SmoothedGrid) -> bool {
+    grid.is_closed() == c.is_closed() && grid.points().len() < c.len()
 }
 
 /// The sharpness `π - α` of the triangles with side points `plus` and `minus` (unit
