@@ -7,6 +7,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::pose::Pose;
 use crate::analysis::{Analysis, ShapeAnalysis};
 use crate::error::{Error, SpecError};
 use crate::similarity::Similarity;
@@ -261,6 +262,7 @@ pub struct AssignProblem<'a> {
     fixed: &'a PairOverride,
     matcher: &'a MatchFn<'a>,
     cache: RefCell<BTreeMap<(usize, usize), Result<Matching, Error>>>,
+    pose: Pose,
 }
 
 impl Debug for AssignProblem<'_> {
@@ -288,7 +290,23 @@ impl<'a> AssignProblem<'a> {
             fixed,
             matcher,
             cache: RefCell::new(BTreeMap::new()),
+            pose: Pose::default(),
         }
+    }
+
+    /// The same problem under `pose`: with [`Pose::Keep`] (the default) the two shapes are
+    /// drawn in one frame, and an assigner should prefer a common frame that turns and
+    /// scales them no more than the evidence asks; with [`Pose::Free`] any similarity.
+    #[must_use]
+    pub fn with_pose(mut self, pose: Pose) -> Self {
+        self.pose = pose;
+        self
+    }
+
+    /// The pose the two shapes are matched under (see [`AssignProblem::with_pose`]).
+    #[must_use]
+    pub fn pose(&self) -> Pose {
+        self.pose
     }
 
     /// The source shape and its contours' analyses.

@@ -18,6 +18,7 @@ mod moments;
 mod morph;
 pub mod parallel;
 mod pipeline;
+pub mod pose;
 mod registration;
 mod registry;
 mod sampling;
@@ -35,6 +36,7 @@ pub use morph::{polygon_path, MatchedPair, Morph};
 pub use shape::{FillRule, Shape};
 pub use shape_matching::{ContourMatching, ShapeMatching};
 pub use shape_morph::{ContourParams, Placement, ShapeMorph};
+pub use pose::{ParsePoseError, Pose};
 pub use similarity::Similarity;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};

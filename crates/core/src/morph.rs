@@ -29,6 +29,9 @@ pub struct Morph {
     correspondence: Correspondence,
     /// Shared: a prepared interpolation is read-only, so clones of a morph share it.
     interpolation: std::sync::Arc<dyn Interpolation>,
+    /// The two ends' areas (absolute), when every inner frame is scaled about its vertex
+    /// centroid to the linear blend of them (see [`Morph::blends_area`]).
+    area: Option<(f64, f64)>,
 }
 
 impl Morph {
@@ -45,7 +48,42 @@ impl Morph {
             matching,
             correspondence,
             interpolation: interpolation.into(),
+            area: None,
         }
+    }
+
+    /// The same morph with every inner frame (`0 < t < 1`) of a closed contour scaled about
+    /// its vertex centroid so that its area is the linear blend of the ends' areas (the
+    /// pipeline does it under [`crate::Pose::Keep`]: an intrinsic in-between of a spiky and
+    /// a round outline would otherwise swell to several times either). A frame whose area
+    /// is zero, not finite, or off by more than a factor of 16 is left as the interpolator
+    /// made it.
+    #[must_use]
+    pub(crate) fn with_blended_area(mut self) -> Morph {
+        if self.correspondence.closed {
+            let (a, b) = (
+                polygon_area(&self.correspondence.source).abs(),
+                polygon_area(&self.correspondence.target).abs(),
+            );
+            if a.is_finite() && b.is_finite() && a + b > 0.0 {
+                self.area = Some((a, b));
+            }
+        }
+        self
+    }
+
+    /// Whether inner frames are scaled to the blend of the ends' areas (see the pipeline's
+    /// [`crate::Pose`]).
+    ///
+    /// ```
+    /// use shapemorph_core::Pose;
+    /// // `shapemorph::default_pipeline()` keeps the pose: its morphs of closed contours
+    /// // blend the area; with `pose = "free"` they are the interpolator's own frames.
+    /// assert_eq!(Pose::default(), Pose::Keep);
+    /// ```
+    #[must_use]
+    pub fn blends_area(&self) -> bool {
+        self.area.is_some()
     }
 
     /// The source's analysis.
@@ -112,6 +150,11 @@ impl Morph {
     pub fn frame_into(&self, t: f64, out: &mut Vec<Point>) {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         self.interpolation.frame_into(t, out);
+        if let Some((a, b)) = self.area {
+            if t > 0.0 && t < 1.0 {
+                scale_to_area(out, a + t * (b - a));
+            }
+        }
     }
 
     /// The frame at `t` as a kurbo path (closed with `ClosePath` when the contours are).
@@ -137,6 +180,32 @@ impl Morph {
     pub fn frames_bezpath(&self, ts: &[f64], tolerance: f64) -> Vec<BezPath> {
         let frames: Vec<Vec<Point>> = ts.iter().map(|&t| self.frame(t)).collect();
         crate::curves::fit_compatible(&frames, self.is_closed(), tolerance)
+    }
+}
+
+/// The signed area of a closed polygon (shoelace, about its first vertex).
+fn polygon_area(p: &[Point]) -> f64 {
+    let Some(&o) = p.first() else {
+        return 0.0;
+    };
+    let mut s = 0.0;
+    for w in p.windows(2) {
+        s += (w[0] - o).cross(w[1] - o);
+    }
+    0.5 * s
+}
+
+/// Scales `points` about their vertex centroid to area `target` (see
+/// `Morph::with_blended_area`).
+fn scale_to_area(points: &mut [Point], target: f64) {
+    let now = polygon_area(points).abs();
+    let k = (target / now).sqrt();
+    if !(k.is_finite() && k > 1.0 / 4.0 && k < 4.0) || k == 1.0 {
+        return;
+    }
+    let c = crate::similarity::mean(points);
+    for p in points.iter_mut() {
+        *p = c + (*p - c) * k;
     }
 }
 

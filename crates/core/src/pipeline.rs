@@ -11,6 +11,7 @@ use crate::contour::{same_kind, Contour};
 use crate::correspondence::{correspond, CorrespondenceParams};
 use crate::error::{Error, SpecError};
 use crate::morph::Morph;
+use crate::pose::{self, Pose};
 use crate::registry::StageKind;
 use crate::sampling::{SampledContour, SamplingParams};
 use crate::shape::Shape;
@@ -62,6 +63,10 @@ pub const SECTIONS: [&str; 8] = [
 /// clone is cheap and a pipeline can be used from many threads at once.
 #[derive(Clone, Debug, Serialize)]
 pub struct Pipeline {
+    /// `keep` (default): the two inputs are drawn in one frame, and the morph turns, scales
+    /// and moves them only as far as their features ask; `free`: the paper's matching under
+    /// any rotation, scale and position (see [`Pose`]).
+    pub pose: Pose,
     /// Dense semi-uniform sampling.
     pub sampling: SamplingParams,
     /// Feature points among the samples.
@@ -91,6 +96,7 @@ impl Pipeline {
         assigner: impl ContourAssigner + 'static,
     ) -> Pipeline {
         Pipeline {
+            pose: Pose::default(),
             sampling: SamplingParams::default(),
             detector: Arc::new(detector),
             descriptor: Arc::new(descriptor),
@@ -186,9 +192,71 @@ impl Pipeline {
         Ok(ShapeAnalysis::new(shape.clone(), contours))
     }
 
-    /// Matches the features of two analysed contours.
+    /// Matches the features of two analysed contours, under the pipeline's [`Pose`]: with
+    /// `free` the matcher's best alignment under any rotation and scale; with `keep` the
+    /// alignment whose cost plus the motion it implies is least (see
+    /// [`Pipeline::match_kept`]).
     pub fn match_analyses(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
+        match self.pose {
+            Pose::Free => self.match_free(source, target),
+            Pose::Keep => self.match_kept(source, target),
+        }
+    }
+
+    /// The matcher's own answer: the best alignment under any rotation, scale and position.
+    fn match_free(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
         self.match_tables(source, target, &|_, _| {})
+    }
+
+    /// The matching of two contours drawn in one frame ([`Pose::Keep`]): the matcher's own
+    /// best alignment, and the alignments it finds with a position prior in the upright frame
+    /// (no turn; the two contours' box centres and size ratio) at the weights
+    /// [`KEEP_PRIORS`], each scored by its descriptors' cost plus [`KEEP_WEIGHT`] times the
+    /// motion it implies ([`pose::motion_penalty`] of [`pose::implied_similarity`]) in units
+    /// of the cost of discarding every feature of both contours (half their discard costs'
+    /// sum); the least score wins, ties to the matcher's own. When the matcher's own
+    /// alignment already implies next to no motion (below [`KEEP_AT_REST`]) it is taken
+    /// as it is, without the other runs.
+    pub fn match_kept(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
+        let m0 = self.match_free(source, target)?;
+        let ratio = target.contour.size() / source.contour.size();
+        let penalty =
+            |m: &Matching| pose::implied_similarity(source, target, m).map(|f| pose::motion_penalty(&f, ratio));
+        let Some(p0) = penalty(&m0) else {
+            return Ok(m0);
+        };
+        let upright = upright_frame(source, target);
+        if p0 <= KEEP_AT_REST || !upright.is_finite() {
+            return Ok(m0);
+        }
+        let tables = self
+            .descriptor
+            .costs(&source.descriptors, &target.descriptors)?;
+        let whole = 0.5
+            * (tables.discard_source.iter().sum::<f64>()
+                + tables.discard_target.iter().sum::<f64>());
+        let kw: f64 = std::env::var("SM_KW").ok().and_then(|v| v.parse().ok()).unwrap_or(KEEP_WEIGHT);
+        let unit = if whole.is_finite() && whole > 0.0 {
+            kw * whole
+        } else {
+            KEEP_WEIGHT
+        };
+        let score = |m: &Matching, p: f64| m.cost + unit * p;
+        let mut best_score = score(&m0, p0);
+        let mut best = m0;
+        for w in KEEP_PRIORS {
+            let (m, _) = self.match_with_prior(source, target, &upright, w)?;
+            let Some(p) = penalty(&m) else { continue };
+            let s = score(&m, p);
+            if std::env::var_os("SM_DEBUG").is_some() {
+                eprintln!("kept: m0 cost {:.4} pen {:.4} | w {w} cost {:.4} pen {:.4} unit {unit:.4} -> {:.4} vs {:.4}", best.cost, p0, m.cost, p, s, best_score);
+            }
+            if s < best_score * (1.0 - 1e-9) {
+                best_score = s;
+                best = m;
+            }
+        }
+        Ok(best)
     }
 
     /// Matches with the cost tables changed by `adjust` (told whether the target runs
@@ -311,13 +379,11 @@ impl Pipeline {
                 ),
             ));
         }
-        Ok(Morph::from_parts(
-            a,
-            b,
-            matching,
-            correspondence,
-            interpolation,
-        ))
+        let morph = Morph::from_parts(a, b, matching, correspondence, interpolation);
+        Ok(match self.pose {
+            Pose::Keep => morph.with_blended_area(),
+            Pose::Free => morph,
+        })
     }
 
     /// Which contour of `source` becomes which contour of `target`: the assigner's answer,
@@ -354,13 +420,14 @@ impl Pipeline {
         }
         let multi = source.len() > 1 || target.len() > 1;
         let matcher = |a: &Analysis, b: &Analysis| {
-            if multi {
+            if multi && self.pose == Pose::Free {
                 self.match_least_turn(a, b)
             } else {
                 self.match_analyses(a, b)
             }
         };
-        let problem = AssignProblem::new(source, target, &self.contours.pairs, &matcher);
+        let problem =
+            AssignProblem::new(source, target, &self.contours.pairs, &matcher).with_pose(self.pose);
         let mut assignment = self.assigner.assign(&problem)?;
         check_assignment(&mut assignment, &problem, stage_tag(&*self.assigner))?;
         Ok((assignment, problem.into_matchings()))
@@ -563,7 +630,9 @@ impl Pipeline {
             } else {
                 match matchings.remove(&(i, j)) {
                     Some(m) => m,
-                    None if multi => self.match_least_turn(a.contour(i), b.contour(j))?,
+                    None if multi && self.pose == Pose::Free => {
+                        self.match_least_turn(a.contour(i), b.contour(j))?
+                    }
                     None => self.match_analyses(a.contour(i), b.contour(j))?,
                 }
             };
@@ -744,19 +813,9 @@ impl Pipeline {
     /// outline its descriptors cannot orient (an O, a ring) then turns the least; any other
     /// keeps the paper's rotation-free match. Off when `contours.anchor_prior` is 0.
     fn match_least_turn(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
-        let m0 = self.match_analyses(source, target)?;
+        let m0 = self.match_free(source, target)?;
         let w = self.contours.anchor_prior;
-        let (ca, cb) = (&source.contour, &target.contour);
-        let (ba, bb) = (
-            kurbo::Shape::bounding_box(&ca.to_bezpath()),
-            kurbo::Shape::bounding_box(&cb.to_bezpath()),
-        );
-        let scale = cb.size() / ca.size();
-        let plain = Similarity {
-            scale,
-            rotation: 0.0,
-            translation: bb.center().to_vec2() - ba.center().to_vec2() * scale,
-        };
+        let plain = upright_frame(source, target);
         if w <= 0.0 || !plain.is_finite() {
             return Ok(m0);
         }
@@ -766,6 +825,34 @@ impl Pipeline {
         } else {
             m0
         })
+    }
+}
+
+/// The position-prior weights of the upright alignments [`Pipeline::match_kept`] tries
+/// beside the matcher's own.
+pub const KEEP_PRIORS: [f64; 4] = [0.5, 3.0, 10.0, 40.0];
+
+/// The weight of the implied motion against the descriptors' cost in
+/// [`Pipeline::match_kept`], in units of the cost of discarding both contours' features.
+pub const KEEP_WEIGHT: f64 = 1.0;
+
+/// A matching that implies a motion penalty at most this ([`pose::motion_penalty`]: a turn
+/// of about 2 degrees) is kept without trying upright alignments.
+pub const KEEP_AT_REST: f64 = 0.01;
+
+/// The frame of no turn between two contours: their box centres laid over each other, scaled
+/// by their size ratio.
+fn upright_frame(source: &Analysis, target: &Analysis) -> Similarity {
+    let (ca, cb) = (&source.contour, &target.contour);
+    let (ba, bb) = (
+        kurbo::Shape::bounding_box(&ca.to_bezpath()),
+        kurbo::Shape::bounding_box(&cb.to_bezpath()),
+    );
+    let scale = cb.size() / ca.size();
+    Similarity {
+        scale,
+        rotation: 0.0,
+        translation: bb.center().to_vec2() - ba.center().to_vec2() * scale,
     }
 }
 

@@ -8,6 +8,7 @@ use crate::assign::ContourAssigner;
 use crate::correspondence::CorrespondenceParams;
 use crate::error::SpecError;
 use crate::pipeline::{Pipeline, SECTIONS};
+use crate::pose::Pose;
 use crate::registry::StageKind;
 use crate::sampling::SamplingParams;
 use crate::shape_morph::ContourParams;
@@ -62,15 +63,28 @@ impl Pipeline {
         };
         let mut unknown: Vec<&String> = map
             .keys()
-            .filter(|k| !SECTIONS.contains(&k.as_str()))
+            .filter(|k| !SECTIONS.contains(&k.as_str()) && k.as_str() != "pose")
             .collect();
         unknown.sort();
         if let Some(k) = unknown.first() {
             return Err(SpecError::new(
                 k.as_str(),
-                format!("unknown section; the sections are {}", quoted(&SECTIONS)),
+                format!(
+                    "unknown section; the sections are {} (and the key `pose`)",
+                    quoted(&SECTIONS)
+                ),
             ));
         }
+        let pose = match map.remove("pose") {
+            None => Pose::default(),
+            Some(Value::String(s)) => s.parse::<Pose>().map_err(|e| SpecError::new("pose", e.to_string()))?,
+            Some(other) => {
+                return Err(SpecError::new(
+                    "pose",
+                    format!("must be the string \"keep\" or \"free\", got {other}"),
+                ))
+            }
+        };
         let sampling: SamplingParams = plain_section(&mut map, "sampling")?;
         let correspondence: CorrespondenceParams = plain_section(&mut map, "correspondence")?;
         let contours: ContourParams = plain_section(&mut map, "contours")?;
@@ -81,6 +95,7 @@ impl Pipeline {
             stage_section(&mut map, StageKind::Interpolator)?;
         let assigner: Box<dyn ContourAssigner> = stage_section(&mut map, StageKind::Assigner)?;
         let p = Pipeline {
+            pose,
             sampling,
             detector: detector.into(),
             descriptor: descriptor.into(),

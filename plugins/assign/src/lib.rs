@@ -13,7 +13,7 @@ use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
     check_range, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, ShapeAnalysis,
-    Similarity, SpecError,
+    Similarity, SpecError, pose, Pose,
 };
 
 /// A cost no pairing may take (finite, so the solver always has a feasible answer).
@@ -89,6 +89,11 @@ impl Default for Procrustes {
         }
     }
 }
+
+/// Under [`Pose::Keep`], what a common frame upside down adds to an assignment's total
+/// (in units of the cost of a contour without a partner); a turn of 30 degrees adds a
+/// fifteenth of it.
+pub const KEEP_MOTION_COST: f64 = 2.0;
 
 /// What the assigner needs of each contour.
 #[derive(Clone, Copy, Debug)]
@@ -497,10 +502,19 @@ impl ContourAssigner for Procrustes {
         // And the frame of centres and sizes alone (no turn): the one that holds when no
         // largest contour of one side is the image of a largest of the other (a grid of
         // parts whose sizes vary).
-        transforms.push(plain_transform(&s, &t));
+        let plain = plain_transform(&s, &t);
+        transforms.push(plain);
+        // Two shapes drawn in one frame: a common frame pays for its turn and its change of
+        // scale beyond the shapes' sizes (as much as `KEEP_MOTION_COST` unpaired contours
+        // for a frame upside down).
+        let motion = |tr: &Similarity| match problem.pose() {
+            Pose::Keep => KEEP_MOTION_COST * pose::motion_penalty(tr, plain.scale),
+            Pose::Free => 0.0,
+        };
         let mut best: Option<(Vec<ContourPair>, f64, Similarity)> = None;
         for tr in transforms {
             let (pairs, total) = self.assign_with(problem, &s, &t, &tr)?;
+            let total = total + motion(&tr);
             if best.as_ref().is_none_or(|(_, b, _)| total < *b) {
                 best = Some((pairs, total, tr));
             }

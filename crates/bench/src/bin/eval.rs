@@ -37,7 +37,7 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole|scaling> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|pose|curves|whole|scaling> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
          DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
          --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
@@ -84,6 +84,7 @@ fn main() {
         "strips-multi" => strips_multi(&args),
         "limits" => limits(&args),
         "multi" => multi(&args),
+        "pose" => pose(&args),
         "curves" => curves(&args),
         "whole" => whole(&args),
         "scaling" => scaling(&args),
@@ -1270,6 +1271,24 @@ fn multi(args: &Args) -> Res<()> {
     let md = shapemorph_bench::multi::run(&fonts, &d.join("icons"), &command)?;
     println!("{md}");
     write(args, "multi-contour.md", &md)
+}
+
+// ---------------------------------------------------------------------------------------
+// 7b. The pose (module `shapemorph_bench::pose`).
+
+fn pose(args: &Args) -> Res<()> {
+    let font = args.fonts.clone().map_or_else(
+        || PathBuf::from(shapemorph_bench::pose::DEFAULT_FONT),
+        |d| d.join("DejaVuSans-Bold.ttf"),
+    );
+    let mut command =
+        String::from("cargo run --release -p shapemorph-bench --bin eval -- pose --datasets PATH");
+    if args.fonts.is_some() {
+        command.push_str(" --fonts DIR");
+    }
+    let md = shapemorph_bench::pose::run(&font, args.datasets.as_deref(), &command)?;
+    println!("{md}");
+    write(args, "pose.md", &md)
 }
 
 // ---------------------------------------------------------------------------------------
