@@ -19,9 +19,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use kurbo::Affine;
 use kurbo::{BezPath, Circle, PathEl, Point, Rect, Shape as _};
 use shapemorph::fixtures::Lcg;
-use kurbo::Affine;
 use shapemorph::{one_to_one, Contour, Pipeline, Pose, Shape, Similarity};
 
 use crate::geometry::{perimeter, resample};
@@ -113,7 +113,9 @@ fn glyphs(font: &Path, chars: &str, notes: &mut Vec<String>) -> Vec<(char, BezPa
 fn svg_shape(path: &Path) -> Result<Shape, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let input = shapemorph_svg::read_svg(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-    input.shape().map_err(|e| format!("{}: {e}", path.display()))
+    input
+        .shape()
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// A dot of radius `r` at `c`, as a closed path of cubics.
@@ -147,7 +149,14 @@ pub fn load(font: &Path, datasets: Option<&Path>, notes: &mut Vec<String>) -> Ve
         }
     }
     // Named pairs of the review.
-    for (x, y) in [('a', 'e'), ('B', '8'), ('6', '9'), ('M', 'W'), ('K', 'X'), ('i', 'j')] {
+    for (x, y) in [
+        ('a', 'e'),
+        ('B', '8'),
+        ('6', '9'),
+        ('M', 'W'),
+        ('K', 'X'),
+        ('i', 'j'),
+    ] {
         let g = glyphs(font, &format!("{x}{y}"), notes);
         if g.len() == 2 {
             push_glyphs(&mut pairs, "glyphs", &g[0], &g[1], None, notes);
@@ -209,7 +218,10 @@ pub fn load(font: &Path, datasets: Option<&Path>, notes: &mut Vec<String>) -> Ve
         }
         for k in 0..classes.len() {
             let (a, b) = (&classes[k], &classes[(k + 1) % classes.len()]);
-            let (pa, pb) = (mpeg.join(format!("{a}-1.svg")), mpeg.join(format!("{b}-1.svg")));
+            let (pa, pb) = (
+                mpeg.join(format!("{a}-1.svg")),
+                mpeg.join(format!("{b}-1.svg")),
+            );
             match (svg_shape(&pa), svg_shape(&pb)) {
                 (Ok(x), Ok(y)) => pairs.push(PosePair {
                     set: "mpeg7",
@@ -221,9 +233,7 @@ pub fn load(font: &Path, datasets: Option<&Path>, notes: &mut Vec<String>) -> Ve
             }
         }
     } else {
-        notes.push(
-            "no --datasets PATH: the icon and MPEG-7 pairs are skipped".to_owned(),
-        );
+        notes.push("no --datasets PATH: the icon and MPEG-7 pairs are skipped".to_owned());
     }
     pairs
 }
@@ -252,7 +262,12 @@ fn push_glyphs(
     match (with(&a.1), with(&b.1)) {
         (Ok(x), Ok(y)) => pairs.push(PosePair {
             set,
-            name: format!("{} -> {}{}", a.0, b.0, if extra.is_some() { " (dot)" } else { "" }),
+            name: format!(
+                "{} -> {}{}",
+                a.0,
+                b.0,
+                if extra.is_some() { " (dot)" } else { "" }
+            ),
             source: x,
             target: y,
         }),
@@ -323,8 +338,7 @@ pub fn measure(pipeline: &Pipeline, pair: &PosePair) -> Result<PoseFigures, Stri
         })
         .ok_or("no paired contour")?;
     let (f0, f1) = (&frames[0], &frames[20]);
-    let turn = Similarity::fit(&f0[main], &f1[main])
-        .map_or(0.0, |s| s.rotation.abs().to_degrees());
+    let turn = Similarity::fit(&f0[main], &f1[main]).map_or(0.0, |s| s.rotation.abs().to_degrees());
     let (a0, a1) = (area(&f0[main]).abs(), area(&f1[main]).abs());
     let mut lo = f64::INFINITY;
     let mut hi = 0.0f64;
@@ -338,11 +352,7 @@ pub fn measure(pipeline: &Pipeline, pair: &PosePair) -> Result<PoseFigures, Stri
         }
     }
     let end = diag(bbox(f0)).max(diag(bbox(f1)));
-    let reach = frames
-        .iter()
-        .map(|f| diag(bbox(f)))
-        .fold(0.0, f64::max)
-        / end;
+    let reach = frames.iter().map(|f| diag(bbox(f))).fold(0.0, f64::max) / end;
     let ts = pair.target.contours();
     let mut rest: Option<f64> = None;
     for (k, p) in pairs.iter().enumerate() {
@@ -403,7 +413,9 @@ pub fn copies(pipeline: &Pipeline, outlines: &[Vec<Point>], turn: f64) -> (f64, 
         let (Ok(a), Ok(b)) = (Contour::polygon(src), Contour::polygon(&tgt)) else {
             continue;
         };
-        let Ok((aa, bb)) = pipeline.analyze(&a).and_then(|x| Ok((x, pipeline.analyze(&b)?)))
+        let Ok((aa, bb)) = pipeline
+            .analyze(&a)
+            .and_then(|x| Ok((x, pipeline.analyze(&b)?)))
         else {
             continue;
         };

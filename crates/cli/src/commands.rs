@@ -6,7 +6,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 use shapemorph::{
     kurbo::{BezPath, Point},
-    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Shape, ShapeMatching,
+    Alignment, Error, FeatureKind, FeaturePoint, PairOverride, Pipeline, Pose, Shape,
+    ShapeMatching,
 };
 use shapemorph_svg::{
     animated_svg, correspondence_plot, feature_plot, frame_svgs, frames_json, html_preview, lottie,
@@ -111,6 +112,8 @@ Examples:
         #[arg(long, default_value = "linear", value_parser = parse_ease)]
         ease: Easing,
         #[command(flatten)]
+        pose: PoseFlag,
+        #[command(flatten)]
         common: Common,
     },
     /// The feature correspondence of SRC and TGT (paper Figure 5 with --plot).
@@ -136,6 +139,8 @@ Examples:
         /// Also draw both shapes side by side with corresponding features numbered alike.
         #[arg(long, value_name = "OUT.svg")]
         plot: Option<PathBuf>,
+        #[command(flatten)]
+        pose: PoseFlag,
         #[command(flatten)]
         common: Common,
     },
@@ -208,6 +213,38 @@ struct Common {
     /// `contours.pairs`.
     #[arg(long, value_name = "PAIRS", value_parser = parse_pairs)]
     pair: Option<PairOverride>,
+    /// `--pose` of `morph` and `match`, where given (not a flag of every command).
+    #[arg(skip)]
+    pose: Option<Pose>,
+}
+
+/// `--pose`, on `morph` and `match`.
+#[derive(Debug, Args)]
+struct PoseFlag {
+    /// keep: the two inputs are drawn in one frame (letters on one baseline, icons of one
+    /// set), so the morph keeps them upright, in place and at their size unless their
+    /// features clearly ask for a turn; free: match under any rotation, scale and position
+    /// (the paper's invariance, for a turned copy). Overrides the spec's `pose` [default:
+    /// the spec's, which defaults to keep].
+    #[arg(long, value_enum, value_name = "POSE")]
+    pose: Option<PoseChoice>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum PoseChoice {
+    /// The two inputs are drawn in one frame.
+    Keep,
+    /// Any rotation, scale and position.
+    Free,
+}
+
+impl From<PoseChoice> for Pose {
+    fn from(p: PoseChoice) -> Pose {
+        match p {
+            PoseChoice::Keep => Pose::Keep,
+            PoseChoice::Free => Pose::Free,
+        }
+    }
 }
 
 fn parse_pairs(s: &str) -> Result<PairOverride, String> {
@@ -268,28 +305,36 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             tolerance,
             polyline,
             ease,
-            common,
-        } => morph(
-            &src,
-            &tgt,
-            &out,
-            frames as usize,
-            format,
-            Drawing {
-                duration,
-                tolerance,
-                polyline,
-                ease,
-            },
-            &common,
-        ),
+            pose,
+            mut common,
+        } => {
+            common.pose = pose.pose.map(Pose::from);
+            morph(
+                &src,
+                &tgt,
+                &out,
+                frames as usize,
+                format,
+                Drawing {
+                    duration,
+                    tolerance,
+                    polyline,
+                    ease,
+                },
+                &common,
+            )
+        }
         Command::Match {
             src,
             tgt,
             json,
             plot,
-            common,
-        } => match_cmd(&src, &tgt, json, plot.as_deref(), &common),
+            pose,
+            mut common,
+        } => {
+            common.pose = pose.pose.map(Pose::from);
+            match_cmd(&src, &tgt, json, plot.as_deref(), &common)
+        }
         Command::Features {
             shape,
             json,
@@ -403,6 +448,9 @@ fn pipeline_for(common: &Common) -> Result<Pipeline, Failure> {
     let mut p = pipeline(common.spec.as_deref())?;
     if let Some(pairs) = &common.pair {
         p.contours.pairs = pairs.clone();
+    }
+    if let Some(pose) = common.pose {
+        p.pose = pose;
     }
     Ok(p)
 }
@@ -684,6 +732,10 @@ struct JsonContourPair {
     cost: f64,
     /// The feature matching's total cost (`null` without a partner).
     match_cost: Option<f64>,
+    /// The turn (degrees, counter-clockwise in y-up terms) and scale of the similarity the
+    /// matching implies (`null` without a partner or without two pairs).
+    turn: Option<f64>,
+    scale: Option<f64>,
     pairs: Vec<JsonPair>,
 }
 
@@ -697,6 +749,11 @@ struct MatchJson {
     source_features: usize,
     target_features: usize,
     alignment: Option<Alignment>,
+    /// `keep` or `free`.
+    pose: Pose,
+    /// The main contour pair's implied turn (degrees) and scale.
+    turn: Option<f64>,
+    scale: Option<f64>,
 }
 
 fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
@@ -820,6 +877,27 @@ fn match_cmd(
     let match_cost: f64 = (0..morph.contour_count())
         .filter_map(|k| morph.matching(k).map(|m| m.matching.cost))
         .sum();
+    // The similarity each pair's matching implies, and the main pair's (the paired contour
+    // of largest source area).
+    let implied: Vec<Option<shapemorph::Similarity>> = (0..morph.contour_count())
+        .map(|k| {
+            morph.matching(k).and_then(|m| {
+                shapemorph::pose::implied_similarity(&m.source, &m.target, &m.matching)
+            })
+        })
+        .collect();
+    let main = (0..morph.contour_count())
+        .filter(|&k| implied[k].is_some())
+        .max_by(|&x, &y| {
+            let area = |k: usize| {
+                morph.pairs()[k].source.map_or(0.0, |i| {
+                    morph.source().shape().contour(i).signed_area().abs()
+                })
+            };
+            area(x).total_cmp(&area(y)).then(y.cmp(&x))
+        });
+    let turn_of = |k: usize| implied[k].map(|s| s.rotation.to_degrees());
+    let scale_of = |k: usize| implied[k].map(|s| s.scale);
     let output = if json {
         let contours = morph
             .pairs()
@@ -830,6 +908,8 @@ fn match_cmd(
                 target: p.target,
                 cost: p.cost,
                 match_cost: morph.matching(k).map(|m| m.matching.cost),
+                turn: turn_of(k),
+                scale: scale_of(k),
                 pairs: pairs
                     .iter()
                     .filter(|&&(u, v, _)| {
@@ -865,6 +945,9 @@ fn match_cmd(
             source_features: a_points.len(),
             target_features: b_points.len(),
             alignment: morph.matching(0).map(|m| m.matching.alignment),
+            pose: pipe.pose,
+            turn: main.and_then(turn_of),
+            scale: main.and_then(scale_of),
         })?
     } else {
         let f = |x: f64| shapemorph_svg::fmt_num(x, prec);
@@ -918,6 +1001,16 @@ fn match_cmd(
             used_a.iter().filter(|u| !**u).count(),
             used_b.iter().filter(|u| !**u).count()
         ));
+        if let Some(k) = main {
+            if let (Some(t), Some(sc)) = (turn_of(k), scale_of(k)) {
+                s.push_str(&format!(
+                    "pose {}: the main outline turns {} degrees and scales by {}\n",
+                    pipe.pose,
+                    f(t),
+                    f(sc)
+                ));
+            }
+        }
         s
     };
     if let (Some(p), Some(a_path), Some(b_path)) = (plot, a_outline, b_outline) {

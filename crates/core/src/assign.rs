@@ -7,9 +7,9 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::pose::Pose;
 use crate::analysis::{Analysis, ShapeAnalysis};
 use crate::error::{Error, SpecError};
+use crate::pose::Pose;
 use crate::similarity::Similarity;
 use crate::stage::Matching;
 

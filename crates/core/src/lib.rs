@@ -15,7 +15,7 @@ mod error;
 #[doc(hidden)]
 pub mod fixtures;
 mod moments;
-mod morph;
+pub mod morph;
 pub mod parallel;
 mod pipeline;
 pub mod pose;
@@ -33,10 +33,10 @@ mod stage;
 pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
 pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};
 pub use morph::{polygon_path, MatchedPair, Morph};
+pub use pose::{ParsePoseError, Pose};
 pub use shape::{FillRule, Shape};
 pub use shape_matching::{ContourMatching, ShapeMatching};
 pub use shape_morph::{ContourParams, Placement, ShapeMorph};
-pub use pose::{ParsePoseError, Pose};
 pub use similarity::Similarity;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};

@@ -72,6 +72,34 @@ impl Morph {
         self
     }
 
+    /// Whether the two ends are the same polygon, vertex for vertex, within [`AT_REST`] of
+    /// the larger bounding-box diagonal: a part that does not change (the dot of an i into
+    /// the dot of a j).
+    ///
+    /// ```
+    /// // `shapemorph::default_pipeline().morph(&c, &c)?.is_at_rest()` is true for any
+    /// // contour `c`; the `shapemorph` facade's tests show it.
+    /// assert!(shapemorph_core::morph::AT_REST < 1e-3);
+    /// ```
+    #[must_use]
+    pub fn is_at_rest(&self) -> bool {
+        let c = &self.correspondence;
+        let diag = |p: &[Point]| {
+            let b = p
+                .iter()
+                .fold(kurbo::Rect::from_points(p[0], p[0]), |r, q| r.union_pt(*q));
+            b.width().hypot(b.height())
+        };
+        if c.source.is_empty() || c.source.len() != c.target.len() {
+            return false;
+        }
+        let tol = AT_REST * diag(&c.source).max(diag(&c.target));
+        c.source
+            .iter()
+            .zip(&c.target)
+            .all(|(p, q)| (*p - *q).hypot() <= tol)
+    }
+
     /// Whether inner frames are scaled to the blend of the ends' areas (see the pipeline's
     /// [`crate::Pose`]).
     ///
@@ -182,6 +210,10 @@ impl Morph {
         crate::curves::fit_compatible(&frames, self.is_closed(), tolerance)
     }
 }
+
+/// How near the two ends of a morph must be, vertex for vertex, per bounding-box diagonal,
+/// for [`Morph::is_at_rest`].
+pub const AT_REST: f64 = 1e-4;
 
 /// The signed area of a closed polygon (shoelace, about its first vertex).
 fn polygon_area(p: &[Point]) -> f64 {

@@ -220,8 +220,9 @@ impl Pipeline {
     pub fn match_kept(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
         let m0 = self.match_free(source, target)?;
         let ratio = target.contour.size() / source.contour.size();
-        let penalty =
-            |m: &Matching| pose::implied_similarity(source, target, m).map(|f| pose::motion_penalty(&f, ratio));
+        let penalty = |m: &Matching| {
+            pose::implied_similarity(source, target, m).map(|f| pose::motion_penalty(&f, ratio))
+        };
         let Some(p0) = penalty(&m0) else {
             return Ok(m0);
         };
@@ -235,9 +236,8 @@ impl Pipeline {
         let whole = 0.5
             * (tables.discard_source.iter().sum::<f64>()
                 + tables.discard_target.iter().sum::<f64>());
-        let kw: f64 = std::env::var("SM_KW").ok().and_then(|v| v.parse().ok()).unwrap_or(KEEP_WEIGHT);
         let unit = if whole.is_finite() && whole > 0.0 {
-            kw * whole
+            KEEP_WEIGHT * whole
         } else {
             KEEP_WEIGHT
         };
@@ -248,9 +248,6 @@ impl Pipeline {
             let (m, _) = self.match_with_prior(source, target, &upright, w)?;
             let Some(p) = penalty(&m) else { continue };
             let s = score(&m, p);
-            if std::env::var_os("SM_DEBUG").is_some() {
-                eprintln!("kept: m0 cost {:.4} pen {:.4} | w {w} cost {:.4} pen {:.4} unit {unit:.4} -> {:.4} vs {:.4}", best.cost, p0, m.cost, p, s, best_score);
-            }
             if s < best_score * (1.0 - 1e-9) {
                 best_score = s;
                 best = m;
@@ -475,6 +472,7 @@ impl Pipeline {
             morphs,
             &self.contours,
             &self.correspondence,
+            self.pose,
         )
     }
 
@@ -585,7 +583,7 @@ impl Pipeline {
                     Some((&a.contour(p.source?).sampled, &b.contour(p.target?).sampled))
                 })
                 .collect();
-            crate::registration::refine(&pairs, assignment.transform)
+            crate::registration::refine(&pairs, assignment.transform, self.pose == Pose::Free)
         } else {
             None
         };
@@ -614,7 +612,12 @@ impl Pipeline {
                 .or(reference.and_then(|q| fits[q]))
                 .unwrap_or(assignment.transform);
             let mut anchored = None;
-            let m = if multi && prior > 0.0 && (Some(k) != anchor || overlaid.is_some()) {
+            // Drawn in one frame, a part that is the very same contour at both ends (the dot
+            // of an i into the dot of a j) is matched with itself, and stays where it is.
+            let same = self.pose == Pose::Keep && a.contour(i).contour == b.contour(j).contour;
+            let m = if same {
+                self.match_free(a.contour(i), b.contour(j))?
+            } else if multi && prior > 0.0 && (Some(k) != anchor || overlaid.is_some()) {
                 let local = local_frame(&frame, a.contour(i), b.contour(j));
                 let t = self.anchored_target(a.contour(i), b.contour(j), &local)?;
                 let m = self
@@ -834,7 +837,10 @@ pub const KEEP_PRIORS: [f64; 4] = [0.5, 3.0, 10.0, 40.0];
 
 /// The weight of the implied motion against the descriptors' cost in
 /// [`Pipeline::match_kept`], in units of the cost of discarding both contours' features.
-pub const KEEP_WEIGHT: f64 = 1.0;
+/// Measured by `eval pose` (weights 1, 2, 4, 8): glyph pairs turning at most 15 degrees
+/// 52, 67, 74, 83%; MPEG-7 copies turned by up to 30 degrees still 98-100% of feature
+/// pairs within 2.5% of their true image (97.4% under `free`).
+pub const KEEP_WEIGHT: f64 = 8.0;
 
 /// A matching that implies a motion penalty at most this ([`pose::motion_penalty`]: a turn
 /// of about 2 degrees) is kept without trying upright alignments.

@@ -15,6 +15,7 @@ use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::Analysis;
+use crate::correspondence::one_to_one;
 use crate::similarity::Similarity;
 use crate::stage::Matching;
 
@@ -30,7 +31,9 @@ use crate::stage::Matching;
 /// assert_eq!(p, Pose::Free);
 /// # Ok::<(), serde_json::Error>(())
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Pose {
     /// The two shapes are drawn in one frame (letters on one baseline, icons of one set):
@@ -94,16 +97,20 @@ impl FromStr for Pose {
         Pose::ALL
             .into_iter()
             .find(|p| p.name() == s)
-            .ok_or_else(|| ParsePoseError { given: s.to_owned() })
+            .ok_or_else(|| ParsePoseError {
+                given: s.to_owned(),
+            })
     }
 }
 
 /// The similarity a matching implies between two analysed contours: the least-squares fit
-/// (rotation and translation; scale from the spreads, see [`Similarity::fit`]) of its
-/// feature pairs' positions, source onto target. `None` when fewer than two pairs, or the
-/// points of one side have no spread.
+/// (rotation and translation; scale from the spreads, see [`Similarity::fit`]) of
+/// [`IMPLIED_POINTS`] source points evenly spaced by arc length onto the points the
+/// matching takes them to (the arcs between matched features mapped by proportional
+/// length, as the vertex correspondence maps them). `None` when fewer than two one-to-one
+/// pairs, or the points of one side have no spread.
 ///
-/// The `shapemorph` facade's `pose` tests check it against the rotation of turned copies;
+/// The `shapemorph` facade's tests check it against the rotation of turned copies;
 /// `shapemorph match` reports it.
 #[must_use]
 pub fn implied_similarity(
@@ -111,19 +118,108 @@ pub fn implied_similarity(
     target: &Analysis,
     matching: &Matching,
 ) -> Option<Similarity> {
-    let (sp, tp): (Vec<Point>, Vec<Point>) = matching
-        .pairs
+    let (ss, ts) = (&source.sampled, &target.sampled);
+    let closed = ss.is_closed();
+    let mut pairs: Vec<(f64, f64)> = one_to_one(&matching.pairs)
         .iter()
-        .filter(|p| p.source < source.features.len() && p.target < target.features.len())
-        .map(|p| {
-            (
-                source.feature_point(p.source).point,
-                target.feature_point(p.target).point,
-            )
+        .filter_map(|p| {
+            let fs = source.features.get(p.source)?;
+            let ft = target.features.get(p.target)?;
+            Some((ss.samples().get(fs.index)?.u, ts.samples().get(ft.index)?.u))
         })
-        .unzip();
+        .collect();
+    if pairs.len() < 2 {
+        return None;
+    }
+    // Unwrap both sides into monotone runs: the source ascending, the target ascending or
+    // descending as the path runs (a closed path wraps once on each side).
+    let descending = {
+        let mut up = 0usize;
+        for w in pairs.windows(2) {
+            if w[1].1 > w[0].1 {
+                up += 1;
+            }
+        }
+        2 * up < pairs.len() - 1
+    };
+    if closed {
+        // Start the run at the pair of least source position.
+        let k0 = (0..pairs.len())
+            .min_by(|&x, &y| pairs[x].0.total_cmp(&pairs[y].0))
+            .unwrap_or(0);
+        pairs.rotate_left(k0);
+        for k in 1..pairs.len() {
+            let (ps, pt) = pairs[k - 1];
+            let (s, t) = &mut pairs[k];
+            while *s < ps {
+                *s += 1.0;
+            }
+            if descending {
+                while *t > pt {
+                    *t -= 1.0;
+                }
+            } else {
+                while *t < pt {
+                    *t += 1.0;
+                }
+            }
+        }
+        let (s0, t0) = pairs[0];
+        pairs.push((s0 + 1.0, if descending { t0 - 1.0 } else { t0 + 1.0 }));
+    }
+    let at = |c: &crate::sampling::SampledContour, u: f64| -> Point {
+        let u = if c.is_closed() {
+            u.rem_euclid(1.0)
+        } else {
+            u.clamp(0.0, 1.0)
+        };
+        let samples = c.samples();
+        let k = samples.partition_point(|x| x.u <= u).saturating_sub(1);
+        let k2 = if k + 1 < samples.len() {
+            k + 1
+        } else if c.is_closed() {
+            0
+        } else {
+            k
+        };
+        let (u0, u1) = (
+            samples[k].u,
+            if k2 == 0 && k != 0 {
+                1.0
+            } else {
+                samples[k2].u
+            },
+        );
+        let f = if u1 > u0 {
+            ((u - u0) / (u1 - u0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        c.input_point(k).lerp(c.input_point(k2), f)
+    };
+    let (lo, hi) = (pairs[0].0, pairs[pairs.len() - 1].0);
+    let mut sp = Vec::with_capacity(IMPLIED_POINTS);
+    let mut tp = Vec::with_capacity(IMPLIED_POINTS);
+    let mut seg = 0usize;
+    for k in 0..IMPLIED_POINTS {
+        let u = lo + (hi - lo) * (k as f64 + 0.5) / IMPLIED_POINTS as f64;
+        while seg + 2 < pairs.len() && pairs[seg + 1].0 <= u {
+            seg += 1;
+        }
+        let ((s0, t0), (s1, t1)) = (pairs[seg], pairs[seg + 1]);
+        let f = if s1 > s0 {
+            ((u - s0) / (s1 - s0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        sp.push(at(ss, u));
+        tp.push(at(ts, t0 + f * (t1 - t0)));
+    }
     Similarity::fit(&sp, &tp)
 }
+
+/// The source points [`implied_similarity`] follows.
+pub const IMPLIED_POINTS: usize = 64;
 
 /// The motion a similarity implies, beyond what the shapes explain: its turn as
 /// `|rotation| / π` (0 upright, 1/6 for 30 degrees, 1 upside down) plus the squared log of its scale

@@ -32,10 +32,11 @@ const TRIM: f64 = 2.5;
 /// nearly symmetric shape (an o, a #) that its features matched at a symmetric turn is set
 /// right by its whole outline. "Lie over each other" is a mean distance of the mapped
 /// source samples to their partners' outlines within [`OVERLAY`] of the largest target
-/// perimeter.
+/// perimeter. Without `turned` (two shapes drawn in one frame), only `start` is refined.
 pub(crate) fn refine(
     pairs: &[(&SampledContour, &SampledContour)],
     start: Similarity,
+    turned: bool,
 ) -> Option<Similarity> {
     if !start.is_finite() || pairs.is_empty() {
         return None;
@@ -50,7 +51,8 @@ pub(crate) fn refine(
             .map(|(_, t)| t.frame().scale)
             .fold(0.0, f64::max);
     // The turned starts run coarse; the best few of them are then refined like `start`.
-    let mut rough: Vec<(Similarity, f64)> = (1..TURNS)
+    let turns = if turned { TURNS } else { 1 };
+    let mut rough: Vec<(Similarity, f64)> = (1..turns)
         .map(|k| {
             let theta = std::f64::consts::TAU * k as f64 / TURNS as f64;
             let lin = Similarity {
@@ -320,7 +322,7 @@ mod tests {
             translation: truth.translation + Vec2::new(0.3, 0.1),
             ..truth
         };
-        let r = refine(&[(&a, &b)], rough).unwrap();
+        let r = refine(&[(&a, &b)], rough, true).unwrap();
         assert!((r.rotation - 0.7).abs() < 2e-3, "{r:?}");
         assert!((r.translation - truth.translation).hypot() < 5e-3, "{r:?}");
         assert_eq!(r.scale, 1.5);
@@ -335,7 +337,7 @@ mod tests {
         };
         let a = sampled(&blob(&Similarity::default(), 300, 0.0));
         let b = sampled(&blob(&truth, 300, 0.0));
-        let r = refine(&[(&a, &b)], truth).unwrap();
+        let r = refine(&[(&a, &b)], truth, true).unwrap();
         assert!((r.rotation - truth.rotation).abs() < 1e-6, "{r:?}");
     }
 }

@@ -28,6 +28,7 @@ use crate::assign::{Assignment, ContourPair, PairOverride};
 use crate::correspondence::{outline_vertices, CorrespondenceParams};
 use crate::error::Error;
 use crate::morph::{polygon_path, MatchedPair, Morph};
+use crate::pose::Pose;
 use crate::shape::{FillRule, Shape};
 use crate::similarity::mean;
 
@@ -324,6 +325,7 @@ impl ShapeMorph {
         morphs: Vec<Option<Morph>>,
         params: &ContourParams,
         correspondence: &CorrespondenceParams,
+        pose: Pose,
     ) -> Result<ShapeMorph, Error> {
         let (ss, ts) = (source.shape(), target.shape());
         let n = assignment.pairs.len();
@@ -364,9 +366,15 @@ impl ShapeMorph {
         // References: the nearest paired part up the parent chain, else the anchor, else the
         // whole.
         let follow = params.placement == Placement::Follow;
+        // Two shapes drawn in one frame: a part that is the same at both ends stays where it
+        // is, whatever its reference does.
+        let at_rest: Vec<bool> = kinds
+            .iter()
+            .map(|k| pose == Pose::Keep && matches!(k, PartKind::Paired(m) if m.is_at_rest()))
+            .collect();
         let mut references: Vec<Reference> = Vec::with_capacity(n);
         for (k, p) in assignment.pairs.iter().enumerate() {
-            if !follow || Some(k) == anchor {
+            if !follow || Some(k) == anchor || at_rest[k] {
                 references.push(Reference::Own);
                 continue;
             }

@@ -77,7 +77,9 @@ impl Pipeline {
         }
         let pose = match map.remove("pose") {
             None => Pose::default(),
-            Some(Value::String(s)) => s.parse::<Pose>().map_err(|e| SpecError::new("pose", e.to_string()))?,
+            Some(Value::String(s)) => s
+                .parse::<Pose>()
+                .map_err(|e| SpecError::new("pose", e.to_string()))?,
             Some(other) => {
                 return Err(SpecError::new(
                     "pose",

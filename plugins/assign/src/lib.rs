@@ -12,8 +12,8 @@
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 use shapemorph_core::{
-    check_range, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, ShapeAnalysis,
-    Similarity, SpecError, pose, Pose,
+    check_range, pose, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, Pose,
+    ShapeAnalysis, Similarity, SpecError,
 };
 
 /// A cost no pairing may take (finite, so the solver always has a feasible answer).
