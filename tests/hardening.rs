@@ -23,10 +23,29 @@ fn morph(a: &Contour, b: &Contour) -> Result<Morph, Error> {
     shapemorph::default_pipeline().morph(a, b)
 }
 
+/// The morph under `pose = "free"`: the paper's invariance to rotation, scale and position
+/// (`keep`, the default, prefers the upright alignment on purpose).
+fn free_morph(a: &Contour, b: &Contour) -> Result<Morph, Error> {
+    let p = shapemorph::Pipeline {
+        pose: shapemorph::Pose::Free,
+        ..shapemorph::default_pipeline()
+    };
+    p.morph(a, b)
+}
+
 /// A morph that must succeed: its frames are finite at every t, frame(0) and frame(1) are the
 /// correspondence's polygons, and every input vertex of a polygon appears exactly in them.
 fn sound_morph(a_pts: &[Point], a: &Contour, b: &Contour) -> Morph {
-    let m = morph(a, b).unwrap_or_else(|e| panic!("legal input rejected: {e}"));
+    sound(a_pts, morph(a, b))
+}
+
+/// As [`sound_morph`], under `pose = "free"`.
+fn sound_free_morph(a_pts: &[Point], a: &Contour, b: &Contour) -> Morph {
+    sound(a_pts, free_morph(a, b))
+}
+
+fn sound(a_pts: &[Point], m: Result<Morph, Error>) -> Morph {
+    let m = m.unwrap_or_else(|e| panic!("legal input rejected: {e}"));
     for k in 0..=10 {
         let f = m.frame(k as f64 / 10.0);
         assert_eq!(f.len(), m.vertex_count());
@@ -321,7 +340,7 @@ fn cyc(a: f64, b: f64) -> f64 {
 fn scaled_by_1e300_and_1e_300_gives_the_same_correspondence() {
     let src = fixtures::random_polygon(&mut fixtures::Lcg(5), 9, 50.0);
     let tgt = fixtures::animal();
-    let base = morph(
+    let base = free_morph(
         &Contour::polygon(&src).unwrap(),
         &Contour::polygon(&tgt).unwrap(),
     )
@@ -350,7 +369,7 @@ fn scaled_by_1e300_and_1e_300_gives_the_same_correspondence() {
                 Contour::polygon(&tgt).unwrap().is_reversed(),
                 "{s:e} {which}"
             );
-            let m = sound_morph(&a, &ca, &cb);
+            let m = sound_free_morph(&a, &ca, &cb);
             let got = fractions(&m);
             assert_eq!(got.len(), want.len(), "{s:e} {which}");
             for (g, w) in got.iter().zip(&want) {
@@ -361,7 +380,7 @@ fn scaled_by_1e300_and_1e_300_gives_the_same_correspondence() {
             }
         }
         // Both scaled: every frame is the unscaled frame scaled.
-        let m = morph(
+        let m = free_morph(
             &Contour::polygon(&scale(&src)).unwrap(),
             &Contour::polygon(&scale(&tgt)).unwrap(),
         )
@@ -816,7 +835,7 @@ fn polygon_case(
 ) -> Result<(), TestCaseError> {
     let p = star_polygon(n, jit, rad);
     let b = target();
-    let base = morph(&Contour::polygon(&p).unwrap(), &b).unwrap();
+    let base = free_morph(&Contour::polygon(&p).unwrap(), &b).unwrap();
     let aff =
         Affine::translate((tx, ty)) * Affine::rotate(rot) * Affine::scale(10f64.powf(log_scale));
     let k = start % n;
@@ -824,7 +843,7 @@ fn polygon_case(
         .iter()
         .map(|q| aff * *q)
         .collect();
-    let m = morph(&Contour::polygon(&moved).unwrap(), &b).unwrap();
+    let m = free_morph(&Contour::polygon(&moved).unwrap(), &b).unwrap();
     same_pairs(&m, &base, vertex_fraction(&p, k), 0.01)
 }
 
@@ -890,7 +909,7 @@ fn curve_case(
         let path = star_curve(&p);
         let b = target();
         let c = Contour::from_bezpath(&path).unwrap();
-        let base = morph(&c, &b).unwrap();
+        let base = free_morph(&c, &b).unwrap();
         let k = start % n;
         let segs: Vec<_> = path.segments().collect();
         let aff = Affine::translate((tx, ty))
@@ -907,7 +926,7 @@ fn curve_case(
         let cm = Contour::from_bezpath(&moved).unwrap();
         // The start shift: arc length of the first k segments over the perimeter.
         let shift = c.segment_start(k) / c.perimeter();
-        let m = morph(&cm, &b).unwrap();
+        let m = free_morph(&cm, &b).unwrap();
         same_pairs(&m, &base, shift, 0.01)
     }
 }

@@ -17,6 +17,8 @@ use shapemorph::{
 /// The default pipeline's analysis with `samples` uniform samples.
 fn analyze(c: &Contour, samples: usize) -> Analysis {
     let mut p = shapemorph::default_pipeline();
+    // Rotated copies: the paper's invariance (`keep` prefers the upright alignment).
+    p.pose = shapemorph::Pose::Free;
     p.sampling = SamplingParams { samples };
     p.analyze(c).unwrap()
 }
@@ -153,7 +155,9 @@ fn worst_error(case: &Case, a: &Analysis, b: &Analysis, m: &Matching) -> f64 {
 
 #[test]
 fn self_match_pairs_every_feature_with_its_image() {
-    let pipeline = shapemorph::default_pipeline();
+    let mut pipeline = shapemorph::default_pipeline();
+    // Rotated copies: the paper's invariance (`keep` prefers the upright alignment).
+    pipeline.pose = shapemorph::Pose::Free;
     let cases = self_match_cases();
     assert!(cases.len() >= 20);
     for case in &cases {
@@ -229,6 +233,8 @@ fn leg_errors(leg: usize, teeth: usize, amplitude: f64, max_skip: usize) -> Vec<
     let noisy = with_noise(&src, &edges, teeth, amplitude * source.perimeter());
     let target = Contour::polygon(&noisy.iter().map(|p| map * *p).collect::<Vec<_>>()).unwrap();
     let mut p = shapemorph::default_pipeline();
+    // Rotated copies: the paper's invariance (`keep` prefers the upright alignment).
+    p.pose = shapemorph::Pose::Free;
     p.matcher = std::sync::Arc::new(SkipDp {
         max_skip,
         lambda: 1.0,

@@ -148,7 +148,9 @@ fn one_contour_shapes_morph_exactly_as_contours() {
 /// resampled, pairs every contour with its true image.
 #[test]
 fn assignment_is_invariant_to_order_rotation_and_sampling() {
-    let pipe = shapemorph::default_pipeline();
+    let mut pipe = shapemorph::default_pipeline();
+    // Rotated copies: the paper's invariance (`keep` prefers the upright alignment).
+    pipe.pose = shapemorph::Pose::Free;
     let mut rng = Lcg(7);
     for (name, polys) in [
         ("eight", fixtures::figure_eight()),
@@ -223,6 +225,8 @@ fn rotation_morphs_keep_holes_inside() {
 #[test]
 fn independent_placement_cuts_across() {
     let mut pipe = shapemorph::default_pipeline();
+    // Rotated copies: the paper's invariance (`keep` prefers the upright alignment).
+    pipe.pose = shapemorph::Pose::Free;
     pipe.contours.placement = shapemorph::Placement::Independent;
     let polys = fixtures::figure_eight();
     let a = shape_of(&polys);
