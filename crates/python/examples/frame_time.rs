@@ -22,7 +22,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("usage: frame_time SRC.json TGT.json [ITERS]".into());
     };
     let iters: usize = match rest.first() {
-        Some(n) => n.parse().map_err(|_| format!("ITERS `{n}` is not a count"))?,
+        Some(n) => n
+            .parse()
+            .map_err(|_| format!("ITERS `{n}` is not a count"))?,
         None => 2000,
     };
     let morph = shapemorph::default_pipeline().morph_shapes(&shape(src)?, &shape(tgt)?)?;

@@ -96,6 +96,14 @@ pub(crate) fn spec_error(e: shapemorph::SpecError) -> PyErr {
     to_py(shapemorph::Error::Spec(e))
 }
 
+/// A spec error read from file `what`, as the CLI reports it: `what: invalid spec: ...`.
+pub(crate) fn spec_error_in(e: shapemorph::SpecError, what: &str) -> PyErr {
+    Python::attach(|py| {
+        let message = format!("{what}: {}", shapemorph::Error::Spec(e.clone()));
+        with_attr::<SpecError>(py, message, "field", e.field)
+    })
+}
+
 /// A shape error as `ShapeError`.
 pub(crate) fn shape_error(e: shapemorph::ShapeError) -> PyErr {
     to_py(shapemorph::Error::Shape(e))

@@ -59,6 +59,10 @@ fn stages(py: Python<'_>) -> PyResult<Vec<Bound<'_, pyo3::types::PyDict>>> {
 fn _shapemorph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("Error", py.get_type::<Error>())?;
+    // The attributes' values where an error names nothing.
+    py.get_type::<SpecError>().setattr("field", "")?;
+    py.get_type::<ShapeError>().setattr("contour", py.None())?;
+    py.get_type::<StageError>().setattr("stage", "")?;
     m.add("SpecError", py.get_type::<SpecError>())?;
     m.add("ShapeError", py.get_type::<ShapeError>())?;
     m.add("InputError", py.get_type::<InputError>())?;

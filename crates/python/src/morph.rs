@@ -165,7 +165,11 @@ impl Morph {
                 1e-3 * b.width().hypot(b.height())
             });
             // A frame of one point (every contour vanished) has no size: any tolerance fits.
-            let tol = if tol > 0.0 && tol.is_finite() { tol } else { 1e-9 };
+            let tol = if tol > 0.0 && tol.is_finite() {
+                tol
+            } else {
+                1e-9
+            };
             let path = m.frame_bezpath(t, tol);
             Ok(shapemorph_svg::bezpath_d(
                 &path,
@@ -244,7 +248,11 @@ impl Morph {
         format!(
             "Morph({} contour{}, {} vertices)",
             self.inner.contour_count(),
-            if self.inner.contour_count() == 1 { "" } else { "s" },
+            if self.inner.contour_count() == 1 {
+                ""
+            } else {
+                "s"
+            },
             self.inner.vertex_count()
         )
     }

@@ -512,7 +512,11 @@ impl Matching {
         format!(
             "Matching({} contour pair{}, cost {})",
             self.inner.contour_count(),
-            if self.inner.contour_count() == 1 { "" } else { "s" },
+            if self.inner.contour_count() == 1 {
+                ""
+            } else {
+                "s"
+            },
             self.cost()
         )
     }

@@ -13,7 +13,7 @@ use shapemorph::kurbo::{Point, Shape as _};
 use shapemorph::{Contour, FillRule};
 use shapemorph_svg::Color;
 
-use crate::errors::{input_error, shape_error};
+use crate::errors::{input_error, shape_error, ShapeError};
 
 /// A shape and where it came from: its fill colour (SVG) and its file, which the outputs use
 /// (Lottie fills, titles, never overwriting an input).
@@ -52,7 +52,7 @@ fn fill_rule(name: &str) -> PyResult<FillRule> {
 fn array_points(a: &PyReadonlyArray2<'_, f64>, k: usize) -> PyResult<Vec<Point>> {
     let shape = a.shape();
     if shape[1] != 2 {
-        return Err(PyValueError::new_err(format!(
+        return Err(ShapeError::new_err(format!(
             "contour {k}: a contour is an array of shape (N, 2), got ({}, {})",
             shape[0], shape[1]
         )));
@@ -106,14 +106,16 @@ fn contour_lists(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<Poi
         let mut out = Vec::new();
         for (k, c) in obj.try_iter()?.enumerate() {
             let c = c?;
-            let arr = np.call_method("asarray", (&c,), Some(&kwargs)).map_err(|e| {
-                PyValueError::new_err(format!(
-                    "contour {k}: not an array of shape (N, 2) of numbers: {e}"
-                ))
-            })?;
+            let arr = np
+                .call_method("asarray", (&c,), Some(&kwargs))
+                .map_err(|e| {
+                    ShapeError::new_err(format!(
+                        "contour {k}: not an array of shape (N, 2) of numbers: {e}"
+                    ))
+                })?;
             let ndim: usize = arr.getattr("ndim")?.extract()?;
             if ndim != 2 {
-                return Err(PyValueError::new_err(format!(
+                return Err(ShapeError::new_err(format!(
                     "contour {k}: a contour is an array of shape (N, 2), got {} dimension{}",
                     ndim,
                     if ndim == 1 { "" } else { "s" }
@@ -124,7 +126,7 @@ fn contour_lists(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<Poi
         }
         return Ok(out);
     }
-    Err(PyValueError::new_err(
+    Err(ShapeError::new_err(
         "a shape is an array of shape (N, 2) (one contour) or (K, N, 2), or a list of (N, 2) arrays",
     ))
 }
@@ -148,10 +150,10 @@ fn geo_points(coords: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point>> {
     let mut out = Vec::new();
     for (i, c) in coords.try_iter()?.enumerate() {
         let c: Vec<f64> = c?.extract().map_err(|_| {
-            PyValueError::new_err(format!("{what}, point {i}: not a coordinate pair"))
+            ShapeError::new_err(format!("{what}, point {i}: not a coordinate pair"))
         })?;
         if c.len() < 2 {
-            return Err(PyValueError::new_err(format!(
+            return Err(ShapeError::new_err(format!(
                 "{what}, point {i}: not a coordinate pair"
             )));
         }
@@ -205,7 +207,7 @@ fn geo_contours(geo: &Bound<'_, PyAny>, out: &mut Vec<(Vec<Point>, bool)>) -> Py
             }
         }
         other => {
-            return Err(PyValueError::new_err(format!(
+            return Err(ShapeError::new_err(format!(
                 "a {other} geometry has no contour: give a Polygon, MultiPolygon, LinearRing, LineString or MultiLineString"
             )))
         }
@@ -233,8 +235,8 @@ pub(crate) fn read_file(path: &Path, open: bool, largest: bool) -> PyResult<Sour
         Some("svg") => Some(shapemorph_svg::InputKind::Svg),
         _ => None,
     };
-    let input = shapemorph_svg::read_shape(&data, kind, open)
-        .map_err(|e| input_error(e, Some(&shown)))?;
+    let input =
+        shapemorph_svg::read_shape(&data, kind, open).map_err(|e| input_error(e, Some(&shown)))?;
     let shape = if largest {
         input.contour().map(shapemorph::Shape::from)
     } else {

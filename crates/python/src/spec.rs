@@ -20,7 +20,10 @@ fn to_json(value: &Bound<'_, PyAny>, at: &str) -> Result<Value, SpecError> {
         }
     };
     if value.is_none() {
-        return Err(SpecError::new(at, "None is not a spec value (leave the field out for its default)"));
+        return Err(SpecError::new(
+            at,
+            "None is not a spec value (leave the field out for its default)",
+        ));
     }
     if let Ok(b) = value.cast::<PyBool>() {
         return Ok(Value::Bool(b.is_true()));
@@ -50,7 +53,10 @@ fn to_json(value: &Bound<'_, PyAny>, at: &str) -> Result<Value, SpecError> {
         let mut map = Map::new();
         for (k, v) in d.iter() {
             let Ok(k) = k.extract::<String>() else {
-                return Err(SpecError::new(at, "the keys of a spec table must be strings"));
+                return Err(SpecError::new(
+                    at,
+                    "the keys of a spec table must be strings",
+                ));
             };
             let v = to_json(&v, &join(&k))?;
             map.insert(k, v);
@@ -100,21 +106,17 @@ pub(crate) fn pipeline(spec: Option<&Bound<'_, PyAny>>) -> PyResult<shapemorph::
     if spec.is_instance(&py.import("os")?.getattr("PathLike")?)? {
         let path: PathBuf = spec.extract()?;
         let text = std::fs::read_to_string(&path).map_err(|e| {
-            pyo3::exceptions::PyOSError::new_err(format!(
-                "cannot read {}: {e}",
-                path.display()
-            ))
+            pyo3::exceptions::PyOSError::new_err(format!("cannot read {}: {e}", path.display()))
         })?;
-        let json = match path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()) {
+        let json = match path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        {
             Some(e) => e == "json",
             None => text.trim_start().starts_with('{'),
         };
-        return text_spec(&text, json).map_err(|e| {
-            spec_error(SpecError::new(
-                e.field.clone(),
-                format!("{}: {}", path.display(), e.message),
-            ))
-        });
+        return text_spec(&text, json)
+            .map_err(|e| crate::errors::spec_error_in(e, &path.display().to_string()));
     }
     if spec.is_instance_of::<PyDict>() {
         let value = to_json(spec, "").map_err(spec_error)?;

@@ -331,7 +331,12 @@ fn render(m: &Morph, drawing: &Drawing, name: &str) -> Result<Output, String> {
 }
 
 /// `Morph.write`.
-pub(crate) fn write_morph(py: Python<'_>, m: &Morph, path: &Path, drawing: &Drawing) -> PyResult<()> {
+pub(crate) fn write_morph(
+    py: Python<'_>,
+    m: &Morph,
+    path: &Path,
+    drawing: &Drawing,
+) -> PyResult<()> {
     let inputs: Vec<&Path> = m.files.iter().flatten().map(PathBuf::as_path).collect();
     if drawing.format != Format::Frames {
         refuse_overwrite(path, &inputs)?;
@@ -350,7 +355,9 @@ pub(crate) fn write_morph(py: Python<'_>, m: &Morph, path: &Path, drawing: &Draw
         _ => "shapemorph".to_owned(),
     });
     let out = py
-        .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| render(m, drawing, &name))))
+        .detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| render(m, drawing, &name)))
+        })
         .map_err(crate::errors::panic_error)?
         .map_err(InternalError::new_err)?;
     match out {
