@@ -41,20 +41,26 @@ pub struct Analysis {
 /// float64 positions in the input's coordinates, `s` (F,) the arc-length fraction from the
 /// start of the feature's contour, `contour` (F,) int64 the contour's index, `index` (F,)
 /// int64 the feature's index within its contour, `kind` a list of 'corner', 'endpoint' or
-/// 'virtual', and `strength` (F,) float64 (the detector's sharpness; NaN where not known).
+/// 'virtual', and `strength` (F,) float64 the detector's sharpness.
 #[pyclass(frozen, module = "shapemorph")]
 #[derive(Debug)]
 pub struct Features {
+    /// (F, 2) float64 positions in the input's coordinates.
     #[pyo3(get)]
     points: Py<PyArray2<f64>>,
+    /// (F,) float64 arc-length fractions from the start of each feature's contour.
     #[pyo3(get)]
     s: Py<PyArray1<f64>>,
+    /// (F,) int64 contour indices.
     #[pyo3(get)]
     contour: Py<PyArray1<i64>>,
+    /// (F,) int64 feature indices within their contours.
     #[pyo3(get)]
     index: Py<PyArray1<i64>>,
+    /// The kind of each feature: 'corner', 'endpoint' or 'virtual'.
     #[pyo3(get)]
     kind: Vec<&'static str>,
+    /// (F,) float64 the detector's sharpness of each feature.
     #[pyo3(get)]
     strength: Py<PyArray1<f64>>,
 }
@@ -67,22 +73,31 @@ pub struct Features {
 #[pyclass(frozen, module = "shapemorph")]
 #[derive(Debug)]
 pub struct FeaturePairs {
+    /// (P, 2) float64 source feature positions.
     #[pyo3(get)]
     source: Py<PyArray2<f64>>,
+    /// (P, 2) float64 target feature positions.
     #[pyo3(get)]
     target: Py<PyArray2<f64>>,
+    /// (P,) float64 arc-length fractions of the source features.
     #[pyo3(get)]
     source_s: Py<PyArray1<f64>>,
+    /// (P,) float64 arc-length fractions of the target features.
     #[pyo3(get)]
     target_s: Py<PyArray1<f64>>,
+    /// (P,) int64 source contour indices.
     #[pyo3(get)]
     source_contour: Py<PyArray1<i64>>,
+    /// (P,) int64 target contour indices.
     #[pyo3(get)]
     target_contour: Py<PyArray1<i64>>,
+    /// (P,) int64 source feature indices within their contours.
     #[pyo3(get)]
     source_index: Py<PyArray1<i64>>,
+    /// (P,) int64 target feature indices within their contours.
     #[pyo3(get)]
     target_index: Py<PyArray1<i64>>,
+    /// (P,) float64 the matcher's cost of each pair.
     #[pyo3(get)]
     cost: Py<PyArray1<f64>>,
     len: usize,
@@ -427,12 +442,11 @@ impl Matching {
                 rows.push((i, a, j, b, fp.cost));
             }
         }
-        let pts = |f: &dyn Fn(&(usize, FeaturePoint, usize, FeaturePoint, f64)) -> _| {
-            rows.iter().map(f).collect::<Vec<_>>()
-        };
+        let source: Vec<_> = rows.iter().map(|r| r.1.point).collect();
+        let target: Vec<_> = rows.iter().map(|r| r.3.point).collect();
         FeaturePairs {
-            source: points_array(py, &pts(&|r| r.1.point)).unbind(),
-            target: points_array(py, &pts(&|r| r.3.point)).unbind(),
+            source: points_array(py, &source).unbind(),
+            target: points_array(py, &target).unbind(),
             source_s: f64s(py, rows.iter().map(|r| r.1.s).collect()),
             target_s: f64s(py, rows.iter().map(|r| r.3.s).collect()),
             source_contour: i64s(py, rows.iter().map(|r| r.0)),
