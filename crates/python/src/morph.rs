@@ -231,11 +231,7 @@ impl Morph {
     /// a contour that vanishes or appears.
     #[getter]
     fn contour_pairs(&self) -> Vec<(Option<usize>, Option<usize>, f64)> {
-        self.inner
-            .pairs()
-            .iter()
-            .map(|p| (p.source, p.target, p.cost))
-            .collect()
+        crate::pipeline::pair_tuples(self.inner.pairs())
     }
 
     /// The fill rule of the frames: 'nonzero' or 'evenodd'.

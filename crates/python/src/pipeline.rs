@@ -112,6 +112,13 @@ pub struct Matching {
     inner: Arc<shapemorph::ShapeMatching>,
 }
 
+/// Contour pairs as Python takes them: (source, target, cost), None for no partner.
+pub(crate) fn pair_tuples(
+    pairs: &[shapemorph::ContourPair],
+) -> Vec<(Option<usize>, Option<usize>, f64)> {
+    pairs.iter().map(|p| (p.source, p.target, p.cost)).collect()
+}
+
 fn kind_name(k: FeatureKind) -> &'static str {
     match k {
         FeatureKind::Corner => "corner",
@@ -465,11 +472,7 @@ impl Matching {
     /// or target None for a contour that vanishes or appears; cost is the assigner's.
     #[getter]
     fn contour_pairs(&self) -> Vec<(Option<usize>, Option<usize>, f64)> {
-        self.inner
-            .pairs()
-            .iter()
-            .map(|p| (p.source, p.target, p.cost))
-            .collect()
+        pair_tuples(self.inner.pairs())
     }
 
     /// The total cost of the feature matchings of every contour pair.
