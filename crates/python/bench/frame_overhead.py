@@ -1,9 +1,10 @@
-"""The calling overhead of the Python bindings: `Morph.frame(t)` of a 2000-vertex morph
-against the Rust library's `ShapeMorph::frame_into` for the same morph, side by side.
+"""The calling overhead of the Python bindings: `Morph.frame(t)` of a 2000-vertex morph (two
+1000-vertex polygons) against the Rust library's `ShapeMorph::frame_into` for the same
+morph, side by side.
 
     python crates/python/bench/frame_overhead.py [--iters N] [--rust-bin PATH]
 
-Builds two 2000-vertex polygons (closed-form, no data needed), writes them as JSON point
+Builds the two polygons (closed-form, no data needed), writes them as JSON point
 lists, morphs them here with the default pipeline and runs the Rust side
 (`examples/frame_time.rs`, built with `cargo build --release -p shapemorph-python --example
 frame_time` unless --rust-bin names it) on the same files; both time 15 rounds of N frames
@@ -25,7 +26,7 @@ import numpy as np
 import shapemorph as sm
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
-VERTICES = 2000
+VERTICES = 1000
 
 
 def polygons(n=VERTICES):

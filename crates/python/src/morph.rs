@@ -1,17 +1,17 @@
 //! `shapemorph.Morph`: frames as numpy arrays, curve frames as SVG path data, and the CLI's
 //! outputs.
 
+use std::cell::RefCell;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use numpy::{PyArray2, PyArray3, PyReadonlyArray1};
+use numpy::{PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use shapemorph::kurbo::{Point, Shape as _};
 use shapemorph::ShapeMorph;
 use shapemorph_svg::Color;
 
-use crate::shape::points_array;
 use crate::write::{write_morph, Drawing};
 
 /// The most points `Morph.frames` returns in one call (1.6 GB of float64).
@@ -43,6 +43,26 @@ impl Morph {
             files,
         }
     }
+}
+
+thread_local! {
+    /// Each thread's frame buffer: a frame is computed into it without allocating once it
+    /// holds room for the morph's vertices, then copied into the arrays.
+    static SCRATCH: RefCell<Vec<Vec<Point>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Writes the frame at `t` into `out`, one slice of `2 * N` coordinates per contour.
+fn write_frame(m: &ShapeMorph, t: f64, out: &mut [&mut [f64]]) {
+    SCRATCH.with(|buf| {
+        let mut buf = buf.borrow_mut();
+        m.frame_into(t, &mut buf);
+        for (dst, contour) in out.iter_mut().zip(buf.iter()) {
+            for (d, p) in dst.chunks_exact_mut(2).zip(contour) {
+                d[0] = p.x;
+                d[1] = p.y;
+            }
+        }
+    });
 }
 
 /// `t` if it is a finite number in `[0, 1]`.
@@ -97,9 +117,25 @@ impl Morph {
     /// per contour.
     fn frame<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
         let t = check_t(t)?;
-        let m = &self.inner;
-        let frame = crate::detached(py, || Ok(m.frame(t)))?;
-        Ok(frame.iter().map(|c| points_array(py, c)).collect())
+        let arrays: Vec<_> = self
+            .inner
+            .vertex_counts()
+            .into_iter()
+            .map(|n| PyArray2::<f64>::zeros(py, [n, 2], false))
+            .collect();
+        {
+            let mut views: Vec<_> = arrays.iter().map(PyArrayMethods::readwrite).collect();
+            let mut out = views
+                .iter_mut()
+                .map(|v| v.as_slice_mut())
+                .collect::<Result<Vec<_>, _>>()?;
+            let m = &self.inner;
+            crate::detached(py, || {
+                write_frame(m, t, &mut out);
+                Ok(())
+            })?;
+        }
+        Ok(arrays)
     }
 
     /// The frames at every `t` of `ts` (a sequence or 1-D array), computed in parallel in one
@@ -120,28 +156,34 @@ impl Morph {
                 self.inner.vertex_count()
             )));
         }
-        let m = &self.inner;
-        let flat = crate::detached(py, || {
-            use rayon::prelude::*;
-            let frames: Vec<Vec<Vec<Point>>> = ts.par_iter().map(|&t| m.frame(t)).collect();
-            Ok((0..counts.len())
-                .map(|k| {
-                    let mut v = Vec::with_capacity(ts.len() * counts[k] * 2);
-                    for f in &frames {
-                        v.extend(f[k].iter().flat_map(|p| [p.x, p.y]));
-                    }
-                    v
-                })
-                .collect::<Vec<Vec<f64>>>())
-        })?;
-        flat.into_iter()
-            .zip(&counts)
-            .map(|(v, &n)| {
-                let a = numpy::ndarray::Array3::from_shape_vec((ts.len(), n, 2), v)
-                    .map_err(|e| crate::errors::InternalError::new_err(e.to_string()))?;
-                Ok(PyArray3::from_owned_array(py, a))
-            })
-            .collect()
+        let arrays: Vec<_> = counts
+            .iter()
+            .map(|&n| PyArray3::<f64>::zeros(py, [ts.len(), n, 2], false))
+            .collect();
+        {
+            let mut views: Vec<_> = arrays.iter().map(PyArrayMethods::readwrite).collect();
+            let whole = views
+                .iter_mut()
+                .map(|v| v.as_slice_mut())
+                .collect::<Result<Vec<_>, _>>()?;
+            // Frame i's slice of every contour's array.
+            let mut per_frame: Vec<Vec<&mut [f64]>> = (0..ts.len()).map(|_| Vec::new()).collect();
+            for (slice, &n) in whole.into_iter().zip(&counts) {
+                for (f, chunk) in per_frame.iter_mut().zip(slice.chunks_mut((2 * n).max(1))) {
+                    f.push(chunk);
+                }
+            }
+            let m = &self.inner;
+            crate::detached(py, || {
+                use rayon::prelude::*;
+                per_frame
+                    .par_iter_mut()
+                    .zip(&ts)
+                    .for_each(|(out, &t)| write_frame(m, t, out));
+                Ok(())
+            })?;
+        }
+        Ok(arrays)
     }
 
     /// The frame at `t` as SVG path data of cubic Béziers within `tolerance` (input units;
