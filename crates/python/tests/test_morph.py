@@ -171,3 +171,30 @@ def test_frames_release_the_gil():
         t.join()
     # With the GIL held by the Rust call the spinning thread could not run at all meanwhile.
     assert during > 1000, during
+
+
+def test_frames_take_any_sequence_of_times():
+    m = sm.morph(circle(50), circle(9, 3.0))
+    want = m.frames([0.0, 0.25, 1.0])
+    for ts in (np.array([0.0, 0.25, 1.0]), np.array([0.0, 0.25, 1.0], dtype=np.float32),
+               (0.0, 0.25, 1.0), [np.float64(0.0), 0.25, 1]):
+        got = m.frames(ts)
+        assert all(np.array_equal(x, y) for x, y in zip(got, want))
+    (empty,) = m.frames([])
+    assert empty.shape == (0, m.vertex_counts[0], 2)
+    with pytest.raises(ValueError, match="ts must be a sequence of numbers"):
+        m.frames("0.5")
+
+
+def test_open_polylines_morph():
+    a = np.column_stack([np.linspace(0, 10, 40), np.sin(np.linspace(0, 3, 40))])
+    b = np.array([[0.0, 0.0], [5.0, 4.0], [10.0, 0.0]])
+    m = sm.morph(sm.Shape(a, closed=False), sm.Shape(b, closed=False))
+    assert m.closed == [False]
+    (start,) = m.frame(0.0)
+    (end,) = m.frame(1.0)
+    # The ends stay ends.
+    assert np.array_equal(start[0], a[0]) and np.array_equal(start[-1], a[-1])
+    assert np.allclose(end[0], b[0], atol=1e-9) and np.allclose(end[-1], b[-1], atol=1e-9)
+    d = m.frame_path(0.5)
+    assert not d.rstrip().endswith(("Z", "z"))
