@@ -296,14 +296,115 @@ pub(crate) fn points_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py,
     PyArray2::from_owned_array(py, a)
 }
 
-/// A contour's vertices: the start of every segment, and the end of the last one for an open
-/// contour.
+/// A contour as GeoJSON coordinates in the input's direction: its vertices, each curved
+/// segment flattened within 1e-4 of the contour's size, a closed contour's first point
+/// repeated at its end.
+fn geo_coords(c: &Contour) -> Vec<(f64, f64)> {
+    use shapemorph::kurbo::{ParamCurve, PathSeg};
+    let tolerance = 1e-4 * c.size();
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut push = |p: Point| {
+        if out.last() != Some(&(p.x, p.y)) {
+            out.push((p.x, p.y));
+        }
+    };
+    let path = c.to_bezpath();
+    for seg in path.segments() {
+        push(seg.start());
+        if !matches!(seg, PathSeg::Line(_)) {
+            let mut piece = shapemorph::kurbo::BezPath::new();
+            piece.move_to(seg.start());
+            piece.push(seg.as_path_el());
+            shapemorph::kurbo::flatten(piece, tolerance, |el| {
+                if let shapemorph::kurbo::PathEl::LineTo(p) = el {
+                    push(p);
+                }
+            });
+        }
+    }
+    if let Some(last) = path.segments().last() {
+        push(last.end());
+    }
+    if c.is_closed() && out.first() != out.last() {
+        if let Some(&first) = out.first() {
+            out.push(first);
+        }
+    }
+    out
+}
+
+/// The shape as a GeoJSON geometry: each outer contour a polygon with its holes, open
+/// contours lines; closed contours that neither bound nor cut the filled area are left out.
+fn geo_interface<'py>(py: Python<'py>, s: &shapemorph::Shape) -> PyResult<Bound<'py, PyDict>> {
+    let mut polygons = Vec::new();
+    let mut lines = Vec::new();
+    for i in 0..s.len() {
+        let c = s.contour(i);
+        if !c.is_closed() {
+            lines.push(geo_coords(c));
+        } else if s.is_outer(i) {
+            let mut rings = vec![geo_coords(c)];
+            rings.extend(
+                s.children(i)
+                    .into_iter()
+                    .filter(|&j| s.is_hole(j))
+                    .map(|j| geo_coords(s.contour(j))),
+            );
+            polygons.push(rings);
+        }
+    }
+    let d = PyDict::new(py);
+    let geometry = |kind: &str, coords: Bound<'py, PyAny>| -> PyResult<Bound<'py, PyDict>> {
+        let g = PyDict::new(py);
+        g.set_item("type", kind)?;
+        g.set_item("coordinates", coords)?;
+        Ok(g)
+    };
+    let polys = match polygons.len() {
+        1 => Some(geometry(
+            "Polygon",
+            polygons.remove(0).into_pyobject(py)?.into_any(),
+        )?),
+        0 => None,
+        _ => Some(geometry(
+            "MultiPolygon",
+            polygons.into_pyobject(py)?.into_any(),
+        )?),
+    };
+    let strokes = match lines.len() {
+        1 => Some(geometry(
+            "LineString",
+            lines.remove(0).into_pyobject(py)?.into_any(),
+        )?),
+        0 => None,
+        _ => Some(geometry(
+            "MultiLineString",
+            lines.into_pyobject(py)?.into_any(),
+        )?),
+    };
+    match (polys, strokes) {
+        (Some(g), None) | (None, Some(g)) => Ok(g),
+        (Some(a), Some(b)) => {
+            d.set_item("type", "GeometryCollection")?;
+            d.set_item("geometries", vec![a, b])?;
+            Ok(d)
+        }
+        (None, None) => {
+            d.set_item("type", "GeometryCollection")?;
+            d.set_item("geometries", Vec::<Bound<'py, PyDict>>::new())?;
+            Ok(d)
+        }
+    }
+}
+
+/// A contour's vertices in the input's direction: the start of every segment, and the end
+/// of the last one for an open contour.
 fn vertices(c: &Contour) -> Vec<Point> {
     use shapemorph::kurbo::ParamCurve;
-    let segs = c.segments();
-    let mut v: Vec<Point> = segs.iter().map(|s| s.start()).collect();
+    let path = c.to_bezpath();
+    let mut v: Vec<Point> = path.segments().map(|s| s.start()).collect();
     if !c.is_closed() {
-        if let Some(s) = segs.last() {
+        if let Some(s) = path.segments().last() {
             v.push(s.end());
         }
     }
@@ -407,6 +508,14 @@ impl Shape {
     fn bounds(&self) -> (f64, f64, f64, f64) {
         let b = self.inner.shape.to_bezpath().bounding_box();
         (b.x0, b.y0, b.x1, b.y1)
+    }
+
+    /// The shape as a GeoJSON geometry (`shapely.geometry.shape(s)` reads it): each outer
+    /// contour a Polygon with its holes (a MultiPolygon for several), open contours
+    /// LineStrings, curves flattened within 1e-4 of each contour's size.
+    #[getter]
+    fn __geo_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        geo_interface(py, &self.inner.shape)
     }
 
     /// The SVG or JSON file the shape was read from, or None.

@@ -189,3 +189,24 @@ def test_never_overwrites_an_input(shapes, tmp_path):
     with pytest.raises(FileNotFoundError):
         m.write(tmp_path / "missing" / "out.svg")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cat.svg"]
+
+
+def test_bad_inputs_raise_errors_never_panics():
+    """Seeded random inputs (tiny, huge, degenerate, non-finite, repeated points): every call
+    either works or raises a shapemorph.Error; nothing else escapes."""
+    rng = np.random.default_rng(31)
+    specials = [np.nan, np.inf, -np.inf, 0.0, 1e-320, 1e308, -1e308]
+    for k in range(60):
+        n = int(rng.integers(1, 12))
+        pts = rng.normal(size=(n, 2)) * 10.0 ** rng.integers(-300, 300)
+        if k % 3 == 0:
+            pts[rng.integers(0, n)] = rng.choice(specials, 2)
+        if k % 5 == 0:
+            pts[:] = pts[0]
+        other = rng.normal(size=(int(rng.integers(3, 9)), 2))
+        for call in (lambda: sm.morph(pts, other), lambda: sm.match(other, pts),
+                     lambda: sm.analyze([pts, other])):
+            try:
+                call()
+            except sm.Error as e:
+                assert str(e)

@@ -23,6 +23,9 @@ def test_array_round_trip_is_exact():
     assert back.dtype == np.float64 and back.shape == pts.shape
     assert np.array_equal(back, pts)
     assert s.closed == [True] and s.holes == [False] and s.parents == [None]
+    # Clockwise: the same points in the same order (the library processes it reversed).
+    cw = pts[::-1]
+    assert np.array_equal(sm.Shape(cw).contours[0], cw)
 
 
 def test_int_arrays_lists_and_views():
@@ -135,3 +138,33 @@ def test_shape_of_shape_and_repr():
     s = sm.Shape(star())
     assert sm.Shape(s).contours[0].tolist() == s.contours[0].tolist()
     assert repr(s) == "Shape(1 contour, 0 holes, fill_rule='nonzero')"
+
+
+def test_geo_interface_round_trip():
+    poly = shapely.Polygon(
+        [(0, 0), (20, 0), (20, 10), (0, 10)],
+        [[(2, 2), (2, 8), (8, 8), (8, 2)], [(12, 2), (18, 2), (18, 8), (12, 8)]],
+    )
+    back = shapely.geometry.shape(sm.Shape(poly))
+    assert back.geom_type == "Polygon"
+    assert back.equals_exact(poly, 0.0)
+    # An island inside a hole is a polygon of its own.
+    island = shapely.Polygon([(4, 4), (6, 4), (6, 6), (4, 6)])
+    both = shapely.MultiPolygon([poly, island])
+    s = sm.Shape(both)
+    assert s.holes == [False, True, True, False] and s.parents == [None, 0, 0, 1]
+    again = shapely.geometry.shape(s)
+    assert again.geom_type == "MultiPolygon" and again.equals(both)
+    assert again.area == pytest.approx(both.area)
+    line = shapely.geometry.shape(sm.Shape([[0, 0], [1, 2], [3, 1]], closed=False))
+    assert line.geom_type == "LineString" and list(line.coords) == [(0, 0), (1, 2), (3, 1)]
+    # Curves are flattened: a circle's area within the flattening tolerance.
+    circle = sm.Shape.from_svg_path("M -10 0 A 10 10 0 1 0 10 0 A 10 10 0 1 0 -10 0 Z")
+    disc = shapely.geometry.shape(circle)
+    assert disc.area == pytest.approx(np.pi * 100, rel=1e-3)
+    # A shape of both kinds is a collection.
+    given = shapely.GeometryCollection([poly, shapely.LineString([(30, 0), (31, 1)])])
+    mixed = shapely.geometry.shape(sm.Shape(given))
+    assert mixed.geom_type == "GeometryCollection"
+    assert [g.geom_type for g in mixed.geoms] == ["Polygon", "LineString"]
+    assert mixed.equals(given)

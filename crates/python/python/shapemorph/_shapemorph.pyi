@@ -97,6 +97,9 @@ class Shape:
     def bounds(self) -> tuple[float, float, float, float]:
         """The bounding box (x0, y0, x1, y1)."""
     @property
+    def __geo_interface__(self) -> dict[str, Any]:
+        """The shape as a GeoJSON geometry (Polygon, MultiPolygon, LineString, ...)."""
+    @property
     def file(self) -> Optional[pathlib.Path]:
         """The file the shape was read from, or None."""
 
