@@ -209,9 +209,12 @@ impl Pipeline {
     }
 
     /// The matching of two contours drawn in one frame ([`Pose::Keep`]): the matcher's own
-    /// best alignment, and the alignments it finds with a position prior in the upright frame
+    /// best alignment, the alignments it finds with a position prior in the upright frame
     /// (no turn; the two contours' box centres and size ratio) at the weights
-    /// [`KEEP_PRIORS`], each scored by its descriptors' cost plus [`KEEP_WEIGHT`] times the
+    /// [`KEEP_PRIORS`], and for closed contours the features paired along the cyclic offset
+    /// that lays the two outlines nearest each other in that frame (flubber's alignment), each
+    /// scored by its descriptors' cost (pairs' similarity and discards, as the skip DP counts
+    /// them at `λ = 1`) plus [`KEEP_WEIGHT`] times the
     /// motion it implies ([`pose::motion_penalty`] of [`pose::implied_similarity`]) in units
     /// of the cost of discarding every feature of both contours (half their discard costs'
     /// sum); the least score wins, ties to the matcher's own. When the matcher's own
@@ -233,6 +236,7 @@ impl Pipeline {
         let tables = self
             .descriptor
             .costs(&source.descriptors, &target.descriptors)?;
+        tables.check()?;
         let whole = 0.5
             * (tables.discard_source.iter().sum::<f64>()
                 + tables.discard_target.iter().sum::<f64>());
@@ -241,17 +245,29 @@ impl Pipeline {
         } else {
             KEEP_WEIGHT
         };
-        let score = |m: &Matching, p: f64| m.cost + unit * p;
+        let score = |m: &Matching, p: f64| pose::descriptor_cost(m, &tables) + unit * p;
         let mut best_score = score(&m0, p0);
         let mut best = m0;
-        for w in KEEP_PRIORS {
-            let (m, _) = self.match_with_prior(source, target, &upright, w)?;
-            let Some(p) = penalty(&m) else { continue };
-            let s = score(&m, p);
-            if s < best_score * (1.0 - 1e-9) {
-                best_score = s;
-                best = m;
+        let mut consider = |m: Matching| {
+            if let Some(p) = penalty(&m) {
+                let s = score(&m, p);
+                if s < best_score * (1.0 - 1e-9) {
+                    best_score = s;
+                    best = m;
+                }
             }
+        };
+        for w in KEEP_PRIORS {
+            consider(self.match_with_prior(source, target, &upright, w)?.0);
+        }
+        if let Some(m) = pose::offset_matching(source, target, &upright, &tables) {
+            check_matching(
+                &m,
+                source.features.len(),
+                target.features.len(),
+                &*self.matcher,
+            )?;
+            consider(m);
         }
         Ok(best)
     }

@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::Analysis;
 use crate::correspondence::one_to_one;
+use crate::sampling::SampledContour;
 use crate::similarity::Similarity;
-use crate::stage::Matching;
+use crate::stage::{Alignment, CostTables, FeaturePair, Matching};
 
 /// How the correspondence treats the two inputs' frames.
 ///
@@ -167,36 +168,7 @@ pub fn implied_similarity(
         let (s0, t0) = pairs[0];
         pairs.push((s0 + 1.0, if descending { t0 - 1.0 } else { t0 + 1.0 }));
     }
-    let at = |c: &crate::sampling::SampledContour, u: f64| -> Point {
-        let u = if c.is_closed() {
-            u.rem_euclid(1.0)
-        } else {
-            u.clamp(0.0, 1.0)
-        };
-        let samples = c.samples();
-        let k = samples.partition_point(|x| x.u <= u).saturating_sub(1);
-        let k2 = if k + 1 < samples.len() {
-            k + 1
-        } else if c.is_closed() {
-            0
-        } else {
-            k
-        };
-        let (u0, u1) = (
-            samples[k].u,
-            if k2 == 0 && k != 0 {
-                1.0
-            } else {
-                samples[k2].u
-            },
-        );
-        let f = if u1 > u0 {
-            ((u - u0) / (u1 - u0)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        c.input_point(k).lerp(c.input_point(k2), f)
-    };
+    let at = point_at;
     let (lo, hi) = (pairs[0].0, pairs[pairs.len() - 1].0);
     let mut sp = Vec::with_capacity(IMPLIED_POINTS);
     let mut tp = Vec::with_capacity(IMPLIED_POINTS);
@@ -216,6 +188,164 @@ pub fn implied_similarity(
         tp.push(at(ts, t0 + f * (t1 - t0)));
     }
     Similarity::fit(&sp, &tp)
+}
+
+/// The point of a sampled contour at arc-length fraction `u` (processing order), in input
+/// coordinates: between the two samples around it, by their fractions.
+fn point_at(c: &SampledContour, u: f64) -> Point {
+    let u = if c.is_closed() {
+        u.rem_euclid(1.0)
+    } else {
+        u.clamp(0.0, 1.0)
+    };
+    let samples = c.samples();
+    let k = samples.partition_point(|x| x.u <= u).saturating_sub(1);
+    let k2 = if k + 1 < samples.len() {
+        k + 1
+    } else if c.is_closed() {
+        0
+    } else {
+        k
+    };
+    let (u0, u1) = (
+        samples[k].u,
+        if k2 == 0 && k != 0 {
+            1.0
+        } else {
+            samples[k2].u
+        },
+    );
+    let f = if u1 > u0 {
+        ((u - u0) / (u1 - u0)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    c.input_point(k).lerp(c.input_point(k2), f)
+}
+
+/// Points a closed contour is compared at by [`offset_matching`].
+const OFFSET_POINTS: usize = 256;
+
+/// Farthest (arc-length fraction) a target feature may lie from a source feature's image
+/// and still be paired with it by [`offset_matching`].
+const OFFSET_REACH: f64 = 0.04;
+
+/// The alignment today's tools take, as a matching of two closed contours: the target's
+/// start moved to the cyclic offset (by arc length) whose points come nearest the source's
+/// mapped by `frame`, in least squares (flubber's offset search, at [`OFFSET_POINTS`]
+/// points); then every source feature paired with the target feature nearest its image
+/// under that offset, when within [`OFFSET_REACH`], in path order, each target feature
+/// once. Costs from `tables` (the similarity of each pair and the discard costs of the
+/// rest). `None` for open contours or fewer than two pairs.
+pub(crate) fn offset_matching(
+    source: &Analysis,
+    target: &Analysis,
+    frame: &Similarity,
+    tables: &CostTables,
+) -> Option<Matching> {
+    let (ss, ts) = (&source.sampled, &target.sampled);
+    if !ss.is_closed() || !ts.is_closed() || !frame.is_finite() {
+        return None;
+    }
+    let n = OFFSET_POINTS;
+    let sp: Vec<Point> = (0..n)
+        .map(|k| frame.apply(point_at(ss, k as f64 / n as f64)))
+        .collect();
+    let tp: Vec<Point> = (0..n).map(|k| point_at(ts, k as f64 / n as f64)).collect();
+    let mut best: Option<(f64, usize)> = None;
+    for j in 0..n {
+        let d: f64 = (0..n).map(|k| (sp[k] - tp[(k + j) % n]).hypot2()).sum();
+        if d.is_finite() && best.is_none_or(|(b, _)| d < b) {
+            best = Some((d, j));
+        }
+    }
+    let delta = best?.1 as f64 / n as f64;
+    let tu: Vec<f64> = target
+        .features
+        .iter()
+        .map(|f| ts.samples()[f.index].u)
+        .collect();
+    let cyc = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(1.0);
+        d.min(1.0 - d)
+    };
+    // Each source feature's nearest target feature, in source order.
+    let mut cand: Vec<(usize, usize, f64)> = Vec::new();
+    for (i, f) in source.features.iter().enumerate() {
+        let image = ss.samples()[f.index].u + delta;
+        let nearest =
+            (0..tu.len()).min_by(|&x, &y| cyc(tu[x], image).total_cmp(&cyc(tu[y], image)));
+        if let Some(j) = nearest {
+            let d = cyc(tu[j], image);
+            if d <= OFFSET_REACH {
+                cand.push((i, j, d));
+            }
+        }
+    }
+    // Each target feature once (the nearest source), then the targets cyclically ascending
+    // from the first pair's.
+    let mut taken: Vec<Option<usize>> = vec![None; tu.len()];
+    for (k, &(_, j, d)) in cand.iter().enumerate() {
+        if taken[j].is_none_or(|q| d < cand[q].2) {
+            taken[j] = Some(k);
+        }
+    }
+    let kept: Vec<(usize, usize)> = cand
+        .iter()
+        .enumerate()
+        .filter(|(k, c)| taken[c.1] == Some(*k))
+        .map(|(_, c)| (c.0, c.1))
+        .collect();
+    let first = kept.first()?.1;
+    let nt = tu.len();
+    let mut pairs: Vec<FeaturePair> = Vec::new();
+    let mut last = 0usize;
+    for (k, &(i, j)) in kept.iter().enumerate() {
+        let rel = (j + nt - first) % nt;
+        if k > 0 && rel <= last {
+            continue;
+        }
+        last = rel;
+        let cost = tables.similarity.get(i, j);
+        pairs.push(FeaturePair {
+            source: i,
+            target: j,
+            cost,
+        });
+    }
+    if pairs.len() < 2 {
+        return None;
+    }
+    let alignment = Alignment::Cyclic {
+        source_start: pairs[0].source,
+        target_start: pairs[0].target,
+    };
+    let mut m = Matching::from_pairs(
+        pairs,
+        source.features.len(),
+        target.features.len(),
+        0.0,
+        alignment,
+    );
+    m.cost = descriptor_cost(&m, tables);
+    m.cost.is_finite().then_some(m)
+}
+
+/// What a matching costs by the descriptors alone: the similarity cost of every pair and
+/// the discard cost of every feature it leaves out (the skip DP's total at `λ = 1`).
+pub(crate) fn descriptor_cost(m: &Matching, tables: &CostTables) -> f64 {
+    let pairs: f64 = m.pairs.iter().map(|p| p.cost).sum();
+    let ds: f64 = m
+        .discarded_source
+        .iter()
+        .filter_map(|&i| tables.discard_source.get(i))
+        .sum();
+    let dt: f64 = m
+        .discarded_target
+        .iter()
+        .filter_map(|&j| tables.discard_target.get(j))
+        .sum();
+    pairs + ds + dt
 }
 
 /// The source points [`implied_similarity`] follows.
