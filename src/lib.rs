@@ -67,8 +67,18 @@
 
 pub use shapemorph_core::*;
 
-/// The core crate, for paths that name it.
-pub use shapemorph_core as core;
+/// The core crate under its own name, for code written against `shapemorph_core` (everything
+/// in it is also at this crate's root). It is not called `core`: `use shapemorph::*` would
+/// then hide the standard library's `core`.
+///
+/// ```
+/// use shapemorph::*;
+/// let (mut x, mut y) = (1, 2);
+/// core::mem::swap(&mut x, &mut y); // the standard `core`, not shadowed
+/// assert_eq!((x, y), (2, 1));
+/// assert_eq!(shapemorph_core::MAX_SEGMENTS, shapemorph::MAX_SEGMENTS);
+/// ```
+pub use shapemorph_core;
 
 /// Contour assigners for shapes of several contours: `procrustes` (default) and `index`.
 #[doc(inline)]

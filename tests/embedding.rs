@@ -137,3 +137,14 @@ fn errors_are_std_errors_with_sources() {
         .unwrap_err();
     assert!(e.source().is_some());
 }
+
+/// A glob import of the facade hides nothing of the standard library's: `core` is still the
+/// standard `core`, and the core crate goes by its own name.
+#[test]
+fn a_glob_import_keeps_the_standard_core() {
+    use shapemorph::*;
+    let (mut x, mut y) = (1, 2);
+    core::mem::swap(&mut x, &mut y);
+    assert_eq!((x, y), (2, 1));
+    assert_eq!(shapemorph_core::MAX_SEGMENTS, MAX_SEGMENTS);
+}
