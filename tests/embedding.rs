@@ -114,28 +114,49 @@ fn frame_vertex_zero_is_the_source_start() {
     }
 }
 
-/// Every public error type is a standard error that crosses threads, and the wrapping ones
-/// give their cause as `source()`.
+/// Every public error type is a standard error that crosses threads, and each message is
+/// printed once: a wrapping error's message holds its cause's, so it gives no `source()`
+/// (anyhow's `{:#}` and `{:?}` walk the chain and would print the cause twice).
 #[test]
-fn errors_are_std_errors_with_sources() {
+fn errors_are_std_errors_printed_once() {
     fn std_error<E: std::error::Error + Send + Sync + 'static>() {}
     std_error::<shapemorph::Error>();
     std_error::<shapemorph::ContourError>();
     std_error::<shapemorph::ShapeError>();
     std_error::<shapemorph::SpecError>();
     std_error::<shapemorph::Incompatibility>();
-    use std::error::Error as _;
-    let e = shapemorph::Error::from(shapemorph::Incompatibility::Kinds {
-        source_closed: false,
-        target_closed: true,
-    });
-    assert!(e.source().is_some());
-    let e = shapemorph::Error::from(shapemorph::ContourError::Empty);
-    assert_eq!(e.source().unwrap().to_string(), "the shape is empty");
-    let e = Pipeline::from_json("{")
-        .map_err(shapemorph::Error::from)
-        .unwrap_err();
-    assert!(e.source().is_some());
+    let once = |e: shapemorph::Error, inner: &str| {
+        let report = anyhow::Error::new(e.clone());
+        for text in [format!("{report:#}"), format!("{report:?}"), e.to_string()] {
+            assert_eq!(text.matches(inner).count(), 1, "{text}");
+        }
+    };
+    let pairs = Pipeline::from_toml("[contours]\npairs = \"0=7\"\n").unwrap();
+    let square = Shape::from_contours(vec![Contour::polygon(&fixtures::star(4, 2.0, 1.0)).unwrap()]).unwrap();
+    let e = pairs.morph_shapes(&square, &square).unwrap_err();
+    assert!(matches!(e, shapemorph::Error::Spec(_)), "{e}");
+    once(e, "target contour 7");
+    once(
+        shapemorph::Error::from(shapemorph::Incompatibility::Kinds {
+            source_closed: false,
+            target_closed: true,
+        }),
+        "the source is open",
+    );
+    once(
+        shapemorph::ContourError::Empty.into(),
+        "the shape is empty",
+    );
+    let mut path = shapemorph::kurbo::BezPath::new();
+    path.move_to((0.0, 0.0));
+    path.line_to((1.0, 0.0));
+    path.close_path();
+    let e = Shape::from_bezpath(&path).unwrap_err();
+    once(e.into(), "needs at least 3 distinct points");
+    once(
+        Pipeline::from_json("{").map_err(shapemorph::Error::from).unwrap_err(),
+        "not valid JSON",
+    );
 }
 
 /// A glob import of the facade hides nothing of the standard library's: `core` is still the

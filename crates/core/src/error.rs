@@ -163,7 +163,7 @@ pub enum ContourError {
 /// let e = Shape::from_bezpath(&p).unwrap_err();
 /// assert!(matches!(e, ShapeError::Contour { index: 1, error: ContourError::TooFewPoints { .. } }), "{e}");
 /// assert_eq!(e.to_string(), "contour 1: an open contour needs at least 2 distinct points, found 1");
-/// assert!(std::error::Error::source(&e).is_some());
+/// assert!(std::error::Error::source(&e).is_none()); // the message holds the contour's
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -303,25 +303,21 @@ impl fmt::Display for SpecError {
     }
 }
 
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::Contour(e) => Some(e),
-            Error::Shape(e) => Some(e),
-            Error::Spec(e) => Some(e),
-            Error::Incompatible(e) => Some(e),
-            _ => None,
-        }
-    }
-}
-impl std::error::Error for ShapeError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            ShapeError::Contour { error, .. } | ShapeError::Path { error } => Some(error),
-            ShapeError::Empty => None,
-        }
-    }
-}
+/// The message of every error already holds the message of the error it wraps (an
+/// [`Error::Spec`] prints its [`SpecError`], a [`ShapeError::Contour`] its [`ContourError`]),
+/// so `source()` is `None`: a report that walks the chain (anyhow's `{:#}`, `{:?}`) prints
+/// each message once. Match on the variant for the wrapped error itself.
+///
+/// ```
+/// use shapemorph_core::{ContourError, Error};
+/// let e = Error::from(ContourError::Empty);
+/// assert_eq!(e.to_string(), "invalid contour: the shape is empty");
+/// assert!(std::error::Error::source(&e).is_none());
+/// assert!(matches!(e, Error::Contour(ContourError::Empty)));
+/// ```
+impl std::error::Error for Error {}
+/// As [`Error`]: the message holds the contour's, so `source()` is `None`.
+impl std::error::Error for ShapeError {}
 impl std::error::Error for ContourError {}
 impl std::error::Error for SpecError {}
 

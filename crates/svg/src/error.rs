@@ -116,15 +116,10 @@ impl fmt::Display for InputError {
     }
 }
 
-impl std::error::Error for InputError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            InputError::Contour(e) => Some(e),
-            InputError::Shape(e) => Some(e),
-            _ => None,
-        }
-    }
-}
+/// The message of a wrapping variant ([`InputError::Contour`], [`InputError::Shape`]) holds
+/// the wrapped error's, so `source()` is `None`: a report that walks the chain prints each
+/// message once.
+impl std::error::Error for InputError {}
 
 impl From<ContourError> for InputError {
     fn from(e: ContourError) -> Self {

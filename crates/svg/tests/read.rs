@@ -390,10 +390,13 @@ fn fuzz_svg_far_arc_end_is_refused() {
 }
 
 #[test]
-fn input_errors_are_std_errors_with_sources() {
+fn input_errors_are_std_errors_printed_once() {
     fn std_error<E: std::error::Error + Send + Sync + 'static>() {}
     std_error::<shapemorph_svg::InputError>();
     use std::error::Error as _;
+    // The message holds the wrapped error's, so the chain ends there: a report that walks
+    // it prints the contour's message once.
     let e = shapemorph_svg::InputError::from(shapemorph::ContourError::Empty);
-    assert!(e.source().is_some());
+    assert_eq!(e.to_string(), "not a usable contour: the shape is empty");
+    assert!(e.source().is_none());
 }
