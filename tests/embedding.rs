@@ -132,7 +132,9 @@ fn errors_are_std_errors_printed_once() {
         }
     };
     let pairs = Pipeline::from_toml("[contours]\npairs = \"0=7\"\n").unwrap();
-    let square = Shape::from_contours(vec![Contour::polygon(&fixtures::star(4, 2.0, 1.0)).unwrap()]).unwrap();
+    let square =
+        Shape::from_contours(vec![Contour::polygon(&fixtures::star(4, 2.0, 1.0)).unwrap()])
+            .unwrap();
     let e = pairs.morph_shapes(&square, &square).unwrap_err();
     assert!(matches!(e, shapemorph::Error::Spec(_)), "{e}");
     once(e, "target contour 7");
@@ -143,10 +145,7 @@ fn errors_are_std_errors_printed_once() {
         }),
         "the source is open",
     );
-    once(
-        shapemorph::ContourError::Empty.into(),
-        "the shape is empty",
-    );
+    once(shapemorph::ContourError::Empty.into(), "the shape is empty");
     let mut path = shapemorph::kurbo::BezPath::new();
     path.move_to((0.0, 0.0));
     path.line_to((1.0, 0.0));
@@ -154,7 +153,9 @@ fn errors_are_std_errors_printed_once() {
     let e = Shape::from_bezpath(&path).unwrap_err();
     once(e.into(), "needs at least 3 distinct points");
     once(
-        Pipeline::from_json("{").map_err(shapemorph::Error::from).unwrap_err(),
+        Pipeline::from_json("{")
+            .map_err(shapemorph::Error::from)
+            .unwrap_err(),
         "not valid JSON",
     );
 }

@@ -28,6 +28,7 @@ mod similarity;
 pub mod smoothing;
 mod spec;
 mod stage;
+mod stage_checks;
 
 pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
 pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};
@@ -44,8 +45,8 @@ pub use error::{
 };
 pub use moments::{Covariance, Moments, PolylineMoments};
 pub use pipeline::{
-    stage_tag, Pipeline, DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR,
-    DEFAULT_INTERPOLATOR, DEFAULT_MATCHER, SECTIONS,
+    Pipeline, DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR, DEFAULT_INTERPOLATOR,
+    DEFAULT_MATCHER, SECTIONS,
 };
 pub use registry::{stages, unlisted_stages, StageInfo, StageKind, UNLISTED};
 pub use sampling::{NormalFrame, Sample, SampleKind, SampledContour, SamplingParams, MAX_SAMPLES};
@@ -54,8 +55,9 @@ pub use smoothing::{
     next_sample, smooth_dense, smooth_marked, smooth_points, smooth_with_grid, SmoothedGrid,
 };
 pub use stage::{
-    Alignment, CostMatrix, CostTables, Descriptor, Descriptors, Feature, FeatureDetector,
-    FeatureKind, FeaturePair, Interpolation, MatchProblem, Matcher, Matching, PathInterpolator,
+    stage_tag, Alignment, CostMatrix, CostTables, CostTablesError, Descriptor, Descriptors,
+    Feature, FeatureDetector, FeatureKind, FeaturePair, Interpolation, MatchProblem, Matcher,
+    Matching, PathInterpolator, Tagged,
 };
 
 #[doc(hidden)]

@@ -18,8 +18,11 @@ use crate::shape_matching::{ContourMatching, ShapeMatching};
 use crate::shape_morph::{anchor_part, ContourParams, Placement, ShapeMorph};
 use crate::similarity::Similarity;
 use crate::stage::{
-    Alignment, CostTables, Descriptor, Feature, FeatureDetector, FeatureKind, MatchProblem,
-    Matcher, Matching, PathInterpolator,
+    stage_tag, Alignment, CostTables, Descriptor, Descriptors, Feature, FeatureDetector,
+    FeatureKind, MatchProblem, Matcher, Matching, PathInterpolator,
+};
+use crate::stage_checks::{
+    by_stage, check_costs, check_descriptors, check_features, check_interpolation, check_matching,
 };
 
 /// One contour pair of two shapes, as [`Pipeline::pair_shapes`] leaves it: morphed, or only
@@ -146,19 +149,9 @@ impl Pipeline {
 
     fn analyze_valid(&self, contour: &Contour) -> Result<Analysis, Error> {
         let sampled = SampledContour::new(contour, &self.sampling)?;
-        let features = self.detector.detect(&sampled)?;
+        let features = by_stage(&*self.detector, self.detector.detect(&sampled))?;
         check_features(&features, &sampled, &*self.detector)?;
-        let descriptors = self.descriptor.describe(&sampled, &features)?;
-        if descriptors.len() != features.len() {
-            return Err(stage_error(
-                &*self.descriptor,
-                format!(
-                    "described {} features, there are {}",
-                    descriptors.len(),
-                    features.len()
-                ),
-            ));
-        }
+        let descriptors = self.describe(&sampled, &features)?;
         Ok(Analysis {
             contour: contour.clone(),
             sampled,
@@ -201,17 +194,16 @@ impl Pipeline {
     ) -> Result<Matching, Error> {
         let closed = source.sampled.is_closed();
         same_kind(closed, target.sampled.is_closed())?;
-        let mut forward = self
-            .descriptor
-            .costs(&source.descriptors, &target.descriptors)?;
-        forward.check()?;
+        let (ns, nt) = (source.features.len(), target.features.len());
+        let mut forward = self.costs(&source.descriptors, &target.descriptors, ns, nt)?;
         adjust(&mut forward, false);
         let reversed_tables = if closed {
             None
         } else {
-            let rev = self.descriptor.reversed(&target.descriptors)?;
-            let mut t = self.descriptor.costs(&source.descriptors, &rev)?;
-            t.check()?;
+            let d = &*self.descriptor;
+            let rev = by_stage(d, d.reversed(&target.descriptors))?;
+            check_descriptors(&rev, nt, d, "reversed")?;
+            let mut t = self.costs(&source.descriptors, &rev, ns, nt)?;
             adjust(&mut t, true);
             Some(t)
         };
@@ -220,14 +212,35 @@ impl Pipeline {
             forward: &forward,
             reversed: reversed_tables.as_ref(),
         };
-        let m = self.matcher.match_features(&problem)?;
-        check_matching(
-            &m,
-            source.features.len(),
-            target.features.len(),
-            &*self.matcher,
-        )?;
+        let m = by_stage(&*self.matcher, self.matcher.match_features(&problem))?;
+        check_matching(&m, ns, nt, closed, &*self.matcher)?;
         Ok(m)
+    }
+
+    /// The descriptor's rows for `features`, checked.
+    fn describe(
+        &self,
+        sampled: &SampledContour,
+        features: &[Feature],
+    ) -> Result<Descriptors, Error> {
+        let d = &*self.descriptor;
+        let descriptors = by_stage(d, d.describe(sampled, features))?;
+        check_descriptors(&descriptors, features.len(), d, "described")?;
+        Ok(descriptors)
+    }
+
+    /// The descriptor's cost tables for `ns` source and `nt` target features, checked.
+    fn costs(
+        &self,
+        source: &Descriptors,
+        target: &Descriptors,
+        ns: usize,
+        nt: usize,
+    ) -> Result<CostTables, Error> {
+        let d = &*self.descriptor;
+        let t = by_stage(d, d.costs(source, target))?;
+        check_costs(&t, ns, nt, d)?;
+        Ok(t)
     }
 
     /// Analyses both contours, matches them, builds the vertex correspondence and prepares the
@@ -294,23 +307,19 @@ impl Pipeline {
                 &correspondence.target,
                 correspondence.closed,
                 t,
-            )?,
+            ),
             None => self.interpolator.prepare(
                 &correspondence.source,
                 &correspondence.target,
                 correspondence.closed,
-            )?,
+            ),
         };
-        if interpolation.vertex_count() != correspondence.source.len() {
-            return Err(stage_error(
-                &*self.interpolator,
-                format!(
-                    "prepared {} vertices for a correspondence of {}",
-                    interpolation.vertex_count(),
-                    correspondence.source.len()
-                ),
-            ));
-        }
+        let interpolation = by_stage(&*self.interpolator, interpolation)?;
+        check_interpolation(
+            &*interpolation,
+            correspondence.source.len(),
+            &*self.interpolator,
+        )?;
         Ok(Morph::from_parts(
             a,
             b,
@@ -361,8 +370,12 @@ impl Pipeline {
             }
         };
         let problem = AssignProblem::new(source, target, &self.contours.pairs, &matcher);
-        let mut assignment = self.assigner.assign(&problem)?;
-        check_assignment(&mut assignment, &problem, stage_tag(&*self.assigner))?;
+        let mut assignment = by_stage(&*self.assigner, self.assigner.assign(&problem))?;
+        check_assignment(
+            &mut assignment,
+            &problem,
+            stage_tag(&*self.assigner).to_owned(),
+        )?;
         Ok((assignment, problem.into_matchings()))
     }
 
@@ -726,10 +739,7 @@ impl Pipeline {
             return Ok(None);
         }
         check_features(&features, ts, &*self.detector)?;
-        let descriptors = self.descriptor.describe(ts, &features)?;
-        if descriptors.len() != features.len() {
-            return Ok(None);
-        }
+        let descriptors = self.describe(ts, &features)?;
         Ok(Some(Analysis {
             contour: target.contour.clone(),
             sampled: target.sampled.clone(),
@@ -872,64 +882,4 @@ type Matchings = std::collections::BTreeMap<(usize, usize), Matching>;
 /// `h + 2πk` nearest `near`.
 fn unwrap_near(h: f64, near: f64) -> f64 {
     h + std::f64::consts::TAU * ((near - h) / std::f64::consts::TAU).round()
-}
-
-fn check_features(
-    features: &[Feature],
-    sampled: &SampledContour,
-    detector: &dyn FeatureDetector,
-) -> Result<(), Error> {
-    let n = sampled.len();
-    let err = |m: String| stage_error(detector, m);
-    if features.is_empty() {
-        return Err(err("found no feature points".into()));
-    }
-    for w in features.windows(2) {
-        if w[1].index <= w[0].index {
-            return Err(err(format!(
-                "feature indices must be strictly ascending, got {} then {}",
-                w[0].index, w[1].index
-            )));
-        }
-    }
-    if let Some(f) = features.iter().find(|f| f.index >= n) {
-        return Err(err(format!("feature at sample {} of {n}", f.index)));
-    }
-    if !sampled.is_closed()
-        && (features[0].index != 0 || features[features.len() - 1].index != n - 1)
-    {
-        return Err(err("an open contour's two ends must be features".into()));
-    }
-    Ok(())
-}
-
-fn check_matching(m: &Matching, ns: usize, nt: usize, matcher: &dyn Matcher) -> Result<(), Error> {
-    if let Some(p) = m.pairs.iter().find(|p| p.source >= ns || p.target >= nt) {
-        return Err(stage_error(
-            matcher,
-            format!(
-                "pair ({}, {}) is out of range ({ns} source, {nt} target features)",
-                p.source, p.target
-            ),
-        ));
-    }
-    if m.pairs.is_empty() {
-        return Err(stage_error(matcher, "matched no feature".into()));
-    }
-    Ok(())
-}
-
-fn stage_error<S: serde::Serialize + ?Sized>(stage: &S, message: String) -> Error {
-    Error::Stage {
-        stage: stage_tag(stage),
-        message,
-    }
-}
-
-/// The type tag a boxed stage serializes with.
-pub fn stage_tag<S: serde::Serialize + ?Sized>(stage: &S) -> String {
-    serde_json::to_value(stage)
-        .ok()
-        .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_owned))
-        .unwrap_or_else(|| "?".into())
 }

@@ -5,6 +5,7 @@ use std::fmt::Debug;
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
+use crate::assign::ContourAssigner;
 use crate::error::{Error, SpecError};
 use crate::sampling::SampledContour;
 
@@ -105,33 +106,105 @@ pub struct CostTables {
 
 impl CostTables {
     /// Checks the shapes agree and every cost is a number that is not negative.
-    pub fn check(&self) -> Result<(), Error> {
+    ///
+    /// ```
+    /// use shapemorph_core::{CostMatrix, CostTables, CostTablesError};
+    /// let mut t = CostTables {
+    ///     similarity: CostMatrix::from_fn(2, 3, |i, j| (i + j) as f64),
+    ///     discard_source: vec![1.0; 2],
+    ///     discard_target: vec![1.0; 3],
+    /// };
+    /// assert!(t.check().is_ok());
+    /// t.similarity.data[4] = f64::NAN;
+    /// let e = t.check().unwrap_err();
+    /// assert!(matches!(e, CostTablesError::BadCost { table: "similarity", index: 4, .. }));
+    /// assert_eq!(t.check().unwrap_err().to_string(), "similarity cost 4 is NaN, not a number >= 0");
+    /// ```
+    pub fn check(&self) -> Result<(), CostTablesError> {
         let m = self.discard_source.len();
         let n = self.discard_target.len();
         if self.similarity.rows != m
             || self.similarity.cols != n
-            || self.similarity.data.len() != m * n
+            || self.similarity.data.len() != m.saturating_mul(n)
         {
-            return Err(Error::Internal(format!(
-                "cost tables disagree: similarity {}x{} ({} values), {m} source and {n} target discard costs",
-                self.similarity.rows,
-                self.similarity.cols,
-                self.similarity.data.len()
-            )));
+            return Err(CostTablesError::Shape {
+                rows: self.similarity.rows,
+                cols: self.similarity.cols,
+                values: self.similarity.data.len(),
+                sources: m,
+                targets: n,
+            });
         }
-        let bad = self
-            .similarity
-            .data
-            .iter()
-            .chain(&self.discard_source)
-            .chain(&self.discard_target)
-            .any(|c| c.is_nan() || *c < 0.0);
-        if bad {
-            return Err(Error::Internal("a cost is NaN or negative".into()));
+        let tables: [(&'static str, &[f64]); 3] = [
+            ("similarity", &self.similarity.data),
+            ("source discard", &self.discard_source),
+            ("target discard", &self.discard_target),
+        ];
+        for (table, costs) in tables {
+            if let Some(index) = costs.iter().position(|c| c.is_nan() || *c < 0.0) {
+                return Err(CostTablesError::BadCost {
+                    table,
+                    index,
+                    value: costs[index],
+                });
+            }
         }
         Ok(())
     }
 }
+
+/// What is wrong with a [`CostTables`] ([`CostTables::check`]): a descriptor's output, so
+/// the pipeline reports it as that descriptor's failure, naming its type tag.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum CostTablesError {
+    /// The similarity matrix and the discard costs disagree in size.
+    Shape {
+        /// Rows of the similarity matrix.
+        rows: usize,
+        /// Columns of the similarity matrix.
+        cols: usize,
+        /// Values it holds.
+        values: usize,
+        /// Source discard costs.
+        sources: usize,
+        /// Target discard costs.
+        targets: usize,
+    },
+    /// A cost is NaN or negative.
+    BadCost {
+        /// `"similarity"`, `"source discard"` or `"target discard"`.
+        table: &'static str,
+        /// Index of the cost in its table (row-major for the similarity matrix).
+        index: usize,
+        /// The cost.
+        value: f64,
+    },
+}
+
+impl std::fmt::Display for CostTablesError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            CostTablesError::Shape {
+                rows,
+                cols,
+                values,
+                sources,
+                targets,
+            } => write!(
+                f,
+                "cost tables disagree: similarity {rows}x{cols} ({values} values), {sources} source and {targets} target discard costs"
+            ),
+            CostTablesError::BadCost {
+                table,
+                index,
+                value,
+            } => write!(f, "{table} cost {index} is {value}, not a number >= 0"),
+        }
+    }
+}
+
+impl std::error::Error for CostTablesError {}
 
 /// What the matcher is asked to solve.
 #[derive(Clone, Copy, Debug)]
@@ -375,4 +448,98 @@ pub trait Interpolation: Debug + Send + Sync {
     /// its contents. Does not allocate once `out` has room for [`Interpolation::vertex_count`]
     /// points.
     fn frame_into(&self, t: f64, out: &mut Vec<Point>);
+}
+
+/// A stage as the spec names it: its type tag (`#[typetag::serde(name = ..)]`), read from
+/// the type itself (nothing is serialized). Implemented for every stage trait object and
+/// for boxes, `Arc`s and references to one; a concrete stage answers through its trait
+/// object (`&stage as &dyn FeatureDetector`).
+///
+/// ```
+/// use std::sync::Arc;
+/// use shapemorph_core::{stage_tag, Descriptor, Descriptors, CostTables, Error, Feature, SampledContour, Tagged};
+///
+/// #[derive(Debug, serde::Serialize, serde::Deserialize)]
+/// struct Flat;
+///
+/// #[typetag::serde(name = "mycrate/flat")]
+/// impl Descriptor for Flat {
+///     fn describe(&self, _: &SampledContour, f: &[Feature]) -> Result<Descriptors, Error> {
+///         Ok(Descriptors { names: vec![], rows: vec![vec![]; f.len()] })
+///     }
+///     fn reversed(&self, d: &Descriptors) -> Result<Descriptors, Error> {
+///         Ok(d.clone())
+///     }
+///     fn costs(&self, s: &Descriptors, t: &Descriptors) -> Result<CostTables, Error> {
+///         Ok(CostTables::default())
+///     }
+/// }
+/// shapemorph_core::register_stage!(Descriptor, "mycrate/flat", "every feature alike");
+///
+/// let d: Arc<dyn Descriptor> = Arc::new(Flat);
+/// assert_eq!(stage_tag(&d), "mycrate/flat");
+/// assert_eq!((&Flat as &dyn Descriptor).type_tag(), "mycrate/flat");
+/// ```
+pub trait Tagged {
+    /// The type tag a spec names the stage by.
+    fn type_tag(&self) -> &'static str;
+}
+
+macro_rules! tagged {
+    ($($t:ident),*) => {$(
+        impl Tagged for dyn $t + '_ {
+            fn type_tag(&self) -> &'static str {
+                self.typetag_name()
+            }
+        }
+    )*};
+}
+tagged!(
+    FeatureDetector,
+    Descriptor,
+    Matcher,
+    PathInterpolator,
+    ContourAssigner
+);
+
+impl<T: Tagged + ?Sized> Tagged for Box<T> {
+    fn type_tag(&self) -> &'static str {
+        (**self).type_tag()
+    }
+}
+
+impl<T: Tagged + ?Sized> Tagged for std::sync::Arc<T> {
+    fn type_tag(&self) -> &'static str {
+        (**self).type_tag()
+    }
+}
+
+impl<T: Tagged + ?Sized> Tagged for &T {
+    fn type_tag(&self) -> &'static str {
+        (**self).type_tag()
+    }
+}
+
+/// The type tag of a stage (see [`Tagged`]): what a spec names it by, and what an error of
+/// the stage names.
+///
+/// ```
+/// use shapemorph_core::{stage_tag, Error, Feature, FeatureDetector, SampledContour};
+/// # #[derive(Debug, serde::Serialize, serde::Deserialize)]
+/// # struct Ends;
+/// # shapemorph_core::register_stage!(Detector, "mycrate/ends", "the first sample");
+/// #[typetag::serde(name = "mycrate/ends")]
+/// impl FeatureDetector for Ends {
+///     fn detect(&self, _: &SampledContour) -> Result<Vec<Feature>, Error> {
+///         Ok(vec![])
+///     }
+/// }
+/// let d: Box<dyn FeatureDetector> = Box::new(Ends);
+/// assert_eq!(stage_tag(&d), "mycrate/ends");
+/// // With the `shapemorph` facade: `stage_tag(&shapemorph::default_pipeline().matcher)` is
+/// // "skip-dp".
+/// ```
+#[must_use]
+pub fn stage_tag<S: Tagged + ?Sized>(stage: &S) -> &'static str {
+    stage.type_tag()
 }

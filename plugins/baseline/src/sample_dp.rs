@@ -475,7 +475,7 @@ fn nothing_paired() -> Error {
 
 impl SampleDp {
     fn check(&self, t: &CostTables) -> Result<(), Error> {
-        t.check()?;
+        t.check().map_err(|e| stage_error(e.to_string()))?;
         if t.similarity.rows == 0 || t.similarity.cols == 0 {
             return Err(stage_error("nothing to match".into()));
         }
