@@ -163,3 +163,68 @@ fn stage_list_is_sorted_and_complete() {
     sorted.sort_by(|a, b| (a.kind, a.tag).cmp(&(b.kind, b.tag)));
     assert_eq!(stages, sorted);
 }
+
+#[test]
+fn pipelines_compare_by_spec_and_default_to_the_papers() {
+    let d = shapemorph::default_pipeline();
+    assert_eq!(Pipeline::default(), d);
+    assert_eq!(d.clone(), d);
+    assert_ne!(d, shapemorph::flubber_pipeline());
+    let mut p = d.clone();
+    p.sampling.samples = 300;
+    assert_ne!(p, d);
+    assert_eq!(
+        p,
+        Pipeline::from_toml("[sampling]\nsamples = 300\n").unwrap()
+    );
+}
+
+/// The minimal form writes what a user's partial spec set, as it set it, and reads back as
+/// the same pipeline.
+#[test]
+fn the_minimal_spec_writes_only_what_differs_from_the_defaults() {
+    assert_eq!(Pipeline::default().to_minimal_toml().unwrap(), "");
+    assert_eq!(
+        Pipeline::default().minimal_spec().unwrap(),
+        serde_json::json!({})
+    );
+    let written = "[sampling]\nsamples = 300\n\n[detector]\nd_max = 0.05\n\n\
+                   [interpolator]\ntype = \"linear\"\n\n[contours]\npairs = \"0=1,1=0\"\nplacement = \"independent\"\n";
+    let p = Pipeline::from_toml(written).unwrap();
+    assert_eq!(p.to_minimal_toml().unwrap(), written);
+    assert_eq!(
+        Pipeline::from_toml(&p.to_minimal_toml().unwrap()).unwrap(),
+        p
+    );
+    // A field set to its default value is not written.
+    let p =
+        Pipeline::from_toml("[sampling]\nsamples = 300\n[matcher]\ntype = \"skip-dp\"\n").unwrap();
+    assert_eq!(p.to_minimal_toml().unwrap(), "[sampling]\nsamples = 300\n");
+    let flubber = shapemorph::flubber_pipeline();
+    let text = flubber.to_minimal_toml().unwrap();
+    assert_eq!(Pipeline::from_toml(&text).unwrap(), flubber, "{text}");
+    assert_eq!(
+        text,
+        "[detector]\ntype = \"every-sample\"\n\n[descriptor]\ntype = \"position\"\n\n\
+         [matcher]\ntype = \"cyclic-offset\"\n\n[interpolator]\ntype = \"linear\"\n\n\
+         [assigner]\ntype = \"index\"\n\n\
+         [contours]\nanchor_prior = 0.0\nplacement = \"independent\"\nposition_prior = 0.0\n"
+    );
+}
+
+/// Every linked stage type, as the only change from the default pipeline: its minimal spec
+/// is its `type` alone, and reads back as the same pipeline.
+#[test]
+fn every_stage_types_minimal_spec_reads_back() {
+    for s in shapemorph::stages() {
+        let spec = format!("[{}]\ntype = \"{}\"\n", s.kind.section(), s.tag);
+        let p = Pipeline::from_toml(&spec).unwrap();
+        let minimal = p.to_minimal_toml().unwrap();
+        if s.tag == s.kind.default_tag() {
+            assert_eq!(minimal, "", "{}", s.tag);
+        } else {
+            assert_eq!(minimal, spec, "{}", s.tag);
+        }
+        assert_eq!(Pipeline::from_toml(&minimal).unwrap(), p, "{}", s.tag);
+    }
+}

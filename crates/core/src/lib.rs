@@ -27,6 +27,7 @@ mod shape_morph;
 mod similarity;
 pub mod smoothing;
 mod spec;
+mod spec_write;
 mod stage;
 mod stage_checks;
 
