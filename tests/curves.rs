@@ -168,3 +168,36 @@ fn compatible_frames_share_one_structure_within_the_tolerance() {
         assert_eq!(structure(p), structure(&paths[0]));
     }
 }
+
+/// What the frame methods document for the values they replace: `t` clamped to `[0, 1]`
+/// with NaN as 0, and a tolerance that is not a positive finite number as the finest fit.
+#[test]
+fn non_finite_t_and_tolerances_behave_as_documented() {
+    let a = Contour::from_bezpath(&fixtures::fish()).unwrap();
+    let b = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    let m = shapemorph::morph(&a, &b).unwrap();
+    assert_eq!(m.frame(f64::NAN), m.frame(0.0));
+    assert_eq!(m.frame(f64::NEG_INFINITY), m.frame(0.0));
+    assert_eq!(m.frame(7.0), m.frame(1.0));
+    let finest = m.frame_bezpath(0.5, 1e-9 * extent(&m.frame(0.5)));
+    for tol in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(m.frame_bezpath(0.5, tol), finest, "{tol}");
+        assert_eq!(m.frame_bezpath(f64::NAN, tol), m.frame_bezpath(0.0, tol));
+    }
+    let (sa, sb) = (
+        Shape::from_contours(vec![a]).unwrap(),
+        Shape::from_contours(vec![b]).unwrap(),
+    );
+    let sm = shapemorph::default_pipeline()
+        .morph_shapes(&sa, &sb)
+        .unwrap();
+    assert_eq!(sm.frame(f64::NAN), sm.frame(0.0));
+    assert_eq!(sm.frame(f64::INFINITY), sm.frame(1.0));
+    assert_eq!(sm.frame_bezpath(0.5, f64::NAN), sm.frame_bezpath(0.5, 0.0));
+}
+
+fn extent(points: &[shapemorph::kurbo::Point]) -> f64 {
+    points
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+}

@@ -98,8 +98,23 @@ impl Morph {
         self.interpolation.vertex_count()
     }
 
-    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0). Vertex 0 of a closed frame
-    /// is at the source's own start point (of an open one, at one of the source's ends).
+    /// The frame at `t`. Vertex 0 of a closed frame is at the source's own start point (of an
+    /// open one, at one of the source's ends).
+    ///
+    /// Every `t` is accepted: one outside `[0, 1]` is clamped to it (`-1` and `-∞` give the
+    /// source, `2` and `+∞` the target), and NaN is taken as 0, the source. The same holds
+    /// for every frame method of [`Morph`] and [`crate::ShapeMorph`].
+    ///
+    /// ```
+    /// use shapemorph_core::{Morph, Pipeline};
+    /// fn check(morph: &Morph) {
+    ///     assert_eq!(morph.frame(f64::NAN), morph.frame(0.0));
+    ///     assert_eq!(morph.frame(-3.0), morph.frame(0.0));
+    ///     assert_eq!(morph.frame(f64::INFINITY), morph.frame(1.0));
+    /// }
+    /// // With the `shapemorph` facade: `check(&shapemorph::morph(&a, &b)?)`.
+    /// # let _ = check;
+    /// ```
     #[must_use]
     pub fn frame(&self, t: f64) -> Vec<Point> {
         let mut out = Vec::with_capacity(self.vertex_count());
@@ -108,13 +123,15 @@ impl Morph {
     }
 
     /// Writes the frame at `t` into `out` (replacing its contents); no allocation once `out`
-    /// has room for [`Morph::vertex_count`] points.
+    /// has room for [`Morph::vertex_count`] points. `t` is clamped to `[0, 1]` and NaN taken
+    /// as 0, as in [`Morph::frame`].
     pub fn frame_into(&self, t: f64, out: &mut Vec<Point>) {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         self.interpolation.frame_into(t, out);
     }
 
-    /// The frame at `t` as a kurbo path (closed with `ClosePath` when the contours are).
+    /// The frame at `t` as a kurbo path (closed with `ClosePath` when the contours are); `t`
+    /// as in [`Morph::frame`].
     #[must_use]
     pub fn frame_path(&self, t: f64) -> BezPath {
         polygon_path(&self.frame(t), self.is_closed())
@@ -124,6 +141,11 @@ impl Morph {
     /// curve through the frame's vertices, corners kept as corners (see
     /// [`crate::curves::fit_polyline`], whose example shows the fit of a circle); it starts
     /// at the frame's vertex 0. The `shapemorph` crate's docs show it on a morph.
+    ///
+    /// `t` as in [`Morph::frame`]. A `tolerance` that is not a positive finite number (0, a
+    /// negative one, NaN, an infinity) is taken as 1e-9 of the frame's extent (its largest
+    /// coordinate magnitude): the finest fit, which keeps every vertex. Pass a large finite
+    /// number for the coarsest fit.
     #[must_use]
     pub fn frame_bezpath(&self, t: f64, tolerance: f64) -> BezPath {
         crate::curves::fit_polyline(&self.frame(t), self.is_closed(), tolerance)
@@ -132,7 +154,8 @@ impl Morph {
     /// The frames at `ts` as cubic Béziers of one command structure (the same commands in
     /// every frame, only the points differ; see [`crate::curves::fit_compatible`]), each
     /// within `tolerance` (input units) of its frame's vertices: what an animated SVG needs
-    /// for the browser to interpolate between keyframes rather than step.
+    /// for the browser to interpolate between keyframes rather than step. `ts` and
+    /// `tolerance` as in [`Morph::frame`] and [`Morph::frame_bezpath`].
     #[must_use]
     pub fn frames_bezpath(&self, ts: &[f64], tolerance: f64) -> Vec<BezPath> {
         let frames: Vec<Vec<Point>> = ts.iter().map(|&t| self.frame(t)).collect();

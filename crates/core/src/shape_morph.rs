@@ -663,7 +663,8 @@ impl ShapeMorph {
         }
     }
 
-    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0): one point list per contour.
+    /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0, the source; see
+    /// [`Morph::frame`]): one point list per contour.
     #[must_use]
     pub fn frame(&self, t: f64) -> Vec<Vec<Point>> {
         let mut out = Vec::new();
@@ -773,8 +774,9 @@ impl ShapeMorph {
     }
 
     /// The frame at `t` as cubic Béziers within `tolerance` (input units), every contour a
-    /// subpath in frame order, corners kept as corners (see [`Morph::frame_bezpath`]). A
-    /// vanished contour is a degenerate subpath (`MoveTo`, `ClosePath`).
+    /// subpath in frame order, corners kept as corners (see [`Morph::frame_bezpath`], also for
+    /// a `tolerance` that is not a positive finite number). A vanished contour is a
+    /// degenerate subpath (`MoveTo`, `ClosePath`).
     #[must_use]
     pub fn frame_bezpath(&self, t: f64, tolerance: f64) -> BezPath {
         let mut path = BezPath::new();
