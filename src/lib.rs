@@ -101,6 +101,33 @@ pub use shapemorph_linear as linear;
 /// The skip dynamic program (paper §3.3-§3.5).
 #[doc(inline)]
 pub use shapemorph_skip_dp as skip_dp;
+/// SVG and JSON point lists in, and the outputs (animated SVG, one SVG per frame, an HTML
+/// preview, JSON frames, Lottie, plots) out: feature `svg`, on by default.
+///
+/// ```
+/// use shapemorph::svg::{animated_svg, read_svg, Frames, WriteOptions};
+///
+/// // Every filled element and subpath is a contour (transforms applied); the hole of the
+/// // ring runs against its outline under the non-zero rule.
+/// let ring = br#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+///   <path d="M10 50A40 40 0 1 0 90 50A40 40 0 1 0 10 50Z M30 50A20 20 0 1 1 70 50A20 20 0 1 1 30 50Z"/>
+/// </svg>"#;
+/// let square = br#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+///   <rect x="20" y="20" width="60" height="60" fill="teal"/>
+/// </svg>"#;
+/// let (source, target) = (read_svg(ring)?.shape()?, read_svg(square)?.shape()?);
+/// assert_eq!((source.len(), target.len()), (2, 1));
+/// let morph = shapemorph::default_pipeline().morph_shapes(&source, &target)?;
+///
+/// let closed = (0..morph.contour_count()).map(|k| morph.is_closed(k)).collect();
+/// let frames = Frames::uniform(30, closed, morph.fill_rule(), |t| morph.frame(t));
+/// let svg = animated_svg(&frames, &WriteOptions::default());
+/// assert!(svg.starts_with("<?xml") && svg.contains("<animate"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[cfg(feature = "svg")]
+#[doc(inline)]
+pub use shapemorph_svg as svg;
 
 /// The paper's pipeline with its default parameters: `"ipan"`, `"covariance"`, `"skip-dp"`,
 /// `"intrinsic"`. The same as an empty spec.

@@ -1,11 +1,15 @@
 //! SVG and JSON in and out for shapemorph.
 //!
 //! Reading: SVG files through usvg (transforms, CSS, `use` and basic shapes resolved, arcs
-//! turned into curves), of which the outer outline is taken, and JSON point lists
-//! `[[x, y], ...]`. Writing: an animated SVG (SMIL), one SVG per frame, a self-contained HTML
+//! turned into curves), every filled element and subpath a contour of one shape
+//! ([`Input::shape`]; [`Input::contour`] takes the largest outline alone), and JSON point
+//! lists `[[x, y], ...]` of one contour or `[[[x, y], ...], ...]` of several. Writing: an animated SVG (SMIL), one SVG per frame, a self-contained HTML
 //! preview, JSON frames, a Lottie animation, and the paper's feature and correspondence plots. Every writer is a
 //! pure function: the same input gives the same bytes, coordinates rounded to a chosen
 //! number of decimals.
+//!
+//! The `shapemorph` crate re-exports this one as `shapemorph::svg` (its default feature
+//! `svg`), whose docs show a whole morph from SVG to an animated SVG.
 
 mod ease;
 mod error;
