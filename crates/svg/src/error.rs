@@ -47,6 +47,26 @@ pub enum InputError {
     Contour(ContourError),
     /// A subpath of the shape is not a usable contour.
     Shape(ShapeError),
+    /// A subpath of an SVG element is not a usable contour (and no other subpath of the
+    /// file is, or it is not merely degenerate).
+    Element {
+        /// The element, named: `<path id="leaf">`, or `<rect> (element 4)` by its index in
+        /// document order, from 0.
+        element: String,
+        /// The subpath's index among the file's subpaths, from 0.
+        subpath: usize,
+        /// Why.
+        error: ContourError,
+    },
+    /// Nothing is drawn because path data stops at an error (SVG draws path data up to its
+    /// first error): `NaN` or another token that is not a number, a missing coordinate.
+    PathData {
+        /// The first element whose path data has an error, named as in
+        /// [`InputError::Element`].
+        element: String,
+        /// The error, with its position in the path data.
+        message: String,
+    },
     /// Path data holds an arc whose radius is over [`crate::MAX_ARC_RADIUS`].
     ArcTooLarge {
         /// The element's tag name.
@@ -103,6 +123,18 @@ impl fmt::Display for InputError {
             }
             InputError::Contour(e) => write!(f, "not a usable contour: {e}"),
             InputError::Shape(e) => write!(f, "not a usable shape: {e}"),
+            InputError::Element {
+                element,
+                subpath,
+                error,
+            } => write!(
+                f,
+                "{element} (subpath {subpath}) is not a usable contour: {error}"
+            ),
+            InputError::PathData { element, message } => write!(
+                f,
+                "the SVG has no shape to morph: the path data of {element} is drawn only up to its first error ({message})"
+            ),
             InputError::ArcTooLarge {
                 element,
                 index,

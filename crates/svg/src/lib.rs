@@ -12,6 +12,7 @@
 //! `svg`), whose docs show a whole morph from SVG to an animated SVG.
 
 mod ease;
+mod elements;
 mod error;
 mod fixed;
 mod lottie;

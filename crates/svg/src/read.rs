@@ -53,6 +53,10 @@ pub struct Input {
     pub taken: Subpath,
     /// Every other subpath, in document order.
     pub left_out: Vec<Subpath>,
+    /// For SVG input, the element each subpath comes from, named for messages
+    /// (`<path id="leaf">`, or `<rect> (element 4)` by the element's index in document
+    /// order, from 0), where it could be traced; empty for point lists.
+    pub elements: Vec<Option<String>>,
 }
 
 /// Whether a contour error only says the subpath draws nothing worth morphing (a point, a
@@ -110,17 +114,52 @@ impl Input {
                 Ok(c) => contours.push(c),
                 Err(e) if is_degenerate(&e) => dropped.push((k, e)),
                 Err(error) => {
-                    return Err(InputError::Shape(ShapeError::Contour { index: k, error }))
+                    return Err(match self.element(k) {
+                        Some(element) => InputError::Element {
+                            element: element.to_owned(),
+                            subpath: k,
+                            error,
+                        },
+                        None => InputError::Shape(ShapeError::Contour { index: k, error }),
+                    })
                 }
             }
         }
         if contours.is_empty() {
-            let first = dropped.into_iter().next().map(|(_, e)| e);
-            return Err(InputError::Contour(first.unwrap_or(ContourError::Empty)));
+            return Err(match dropped.into_iter().next() {
+                Some((k, error)) => match self.element(k) {
+                    Some(element) => InputError::Element {
+                        element: element.to_owned(),
+                        subpath: k,
+                        error,
+                    },
+                    None => InputError::Contour(error),
+                },
+                None => InputError::Contour(ContourError::Empty),
+            });
         }
         let shape =
             Shape::from_contours_with_rule(contours, self.fill_rule).map_err(InputError::Shape)?;
         Ok((shape, dropped))
+    }
+
+    /// The name of the SVG element subpath `k` comes from (see [`Input::elements`]).
+    ///
+    /// ```
+    /// let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><rect width="9" height="9"/><path id="leaf" d="M0 0L5 0L0 5Z"/></svg>"#;
+    /// let input = shapemorph_svg::read_svg(svg.as_bytes()).unwrap();
+    /// assert_eq!(input.element(0), Some("<rect> (element 1)"));
+    /// assert_eq!(input.element(1), Some("<path id=\"leaf\">"));
+    /// ```
+    #[must_use]
+    pub fn element(&self, k: usize) -> Option<&str> {
+        self.elements.get(k).and_then(Option::as_deref)
+    }
+
+    /// ` in <element>` for subpath `k`, when known.
+    fn in_element(&self, k: usize) -> String {
+        self.element(k)
+            .map_or(String::new(), |e| format!(" in {e}"))
     }
 
     /// The degenerate subpaths [`Input::shape`] leaves out, by index, with why.
@@ -146,7 +185,10 @@ impl Input {
         if d.is_empty() {
             return None;
         }
-        let what: Vec<String> = d.iter().map(|(k, e)| format!("#{k}: {e}")).collect();
+        let what: Vec<String> = d
+            .iter()
+            .map(|(k, e)| format!("#{k}{}: {e}", self.in_element(*k)))
+            .collect();
         Some(format!(
             "left out {} degenerate subpath{} of {} ({})",
             d.len(),
@@ -203,18 +245,24 @@ impl Input {
             .iter()
             .map(|s| {
                 if s.closed {
-                    format!("#{} area {}", s.index, crate::number::fmt_num(s.area, 3))
+                    format!(
+                        "#{} area {}{}",
+                        s.index,
+                        crate::number::fmt_num(s.area, 3),
+                        self.in_element(s.index)
+                    )
                 } else {
                     format!(
-                        "#{} open, length {}",
+                        "#{} open, length {}{}",
                         s.index,
-                        crate::number::fmt_num(s.length, 3)
+                        crate::number::fmt_num(s.length, 3),
+                        self.in_element(s.index)
                     )
                 }
             })
             .collect();
         Some(format!(
-            "left out {} of {} subpaths ({}); took #{} ({}, {} {})",
+            "left out {} of {} subpaths ({}); took #{} ({}, {} {}){}",
             self.left_out.len(),
             self.subpath_count(),
             what.join(", "),
@@ -229,6 +277,7 @@ impl Input {
                 },
                 3
             ),
+            self.in_element(self.taken.index),
         ))
     }
 }
@@ -284,14 +333,25 @@ pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let text = utf8(data)?;
     check_arcs(text)?;
     let opts = usvg::Options::default();
-    let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
+    // Every shape element named, so that errors and notes can say which one.
+    let marked = crate::elements::mark(text);
+    let tree =
+        usvg::Tree::from_str(&marked.text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
     let to_user = viewport_to_user(text, tree.size());
     let mut subpaths: Vec<(BezPath, bool)> = Vec::new();
     let mut fill: Option<(FillRule, Option<Color>)> = None;
     collect_group(tree.root(), &to_user, &mut subpaths, &mut fill);
+    let elements = crate::elements::origins(tree.root(), &marked.names, subpaths.len());
     let (rule, color) = fill.unwrap_or_default();
-    let mut input = choose(subpaths, None, rule)?;
+    let mut input = match (choose(subpaths, None, rule), marked.bad_data) {
+        // Path data is drawn up to its first error: one that leaves nothing explains why.
+        (Err(InputError::NoShape), Some((element, message))) => {
+            return Err(InputError::PathData { element, message })
+        }
+        (r, _) => r?,
+    };
     input.fill = color;
+    input.elements = elements;
     Ok(input)
 }
 
@@ -344,6 +404,7 @@ fn choose(
         closed,
         taken,
         left_out,
+        elements: Vec::new(),
     })
 }
 
@@ -492,7 +553,7 @@ fn pt(p: usvg::tiny_skia_path::Point, m: Affine) -> Point {
     }
 }
 
-fn split_subpaths(
+pub(crate) fn split_subpaths(
     data: &usvg::tiny_skia_path::Path,
     m: Affine,
     filled: bool,

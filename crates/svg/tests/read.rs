@@ -142,7 +142,8 @@ fn largest_closed_subpath_is_taken_and_the_rest_reported() {
     let note = s.left_out_note().unwrap();
     assert_eq!(
         note,
-        "left out 3 of 4 subpaths (#0 area 100, #2 area 25, #3 open, length 190); took #1 (closed, area 1600)"
+        "left out 3 of 4 subpaths (#0 area 100 in <path> (element 1), #2 area 25 in <rect> (element 2), \
+         #3 open, length 190 in <path> (element 3)); took #1 (closed, area 1600) in <path> (element 1)"
     );
     // A single subpath: nothing to say.
     assert_eq!(
@@ -399,4 +400,38 @@ fn input_errors_are_std_errors_printed_once() {
     let e = shapemorph_svg::InputError::from(shapemorph::ContourError::Empty);
     assert_eq!(e.to_string(), "not a usable contour: the shape is empty");
     assert!(e.source().is_none());
+}
+
+/// Every SVG error and note about a subpath names its element: by id, or by tag and index.
+#[test]
+fn svg_errors_and_notes_name_the_element() {
+    // Path data that stops at NaN draws nothing: the error says so, not "no shape".
+    let nan = svg(r#"<path id="blob" d="M0 0 L NaN 0 L 5 5 Z"/>"#);
+    let e = read_svg(nan.as_bytes()).unwrap_err();
+    assert!(
+        matches!(e, shapemorph_svg::InputError::PathData { .. }),
+        "{e}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("<path id=\"blob\">") && text.contains("path data"),
+        "{text}"
+    );
+    // A degenerate outline, the only one: named by its tag and index.
+    let flat = svg(r#"<g><polygon points="0,0 5,0 0,0"/></g>"#);
+    let e = read_svg(flat.as_bytes()).unwrap().shape().unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.starts_with("<polygon> (element 2) (subpath 0) is not a usable contour: "),
+        "{text}"
+    );
+    // A degenerate subpath left out beside a good one: the note names it.
+    let two = svg(r#"<rect width="9" height="9"/><path id="speck" d="M20 20 L20 20 Z"/>"#);
+    let input = read_svg(two.as_bytes()).unwrap();
+    let note = input.dropped_note().unwrap();
+    assert!(note.contains("#1 in <path id=\"speck\">: "), "{note}");
+    assert_eq!(input.element(0), Some("<rect> (element 1)"));
+    // An element of the file's own id pattern or none at all still reads the same shape.
+    let plain = read_svg(svg(r#"<rect width="9" height="9"/>"#).as_bytes()).unwrap();
+    assert!((plain.taken.area - 81.0).abs() < 1e-9);
 }
