@@ -1,12 +1,15 @@
 //! An embedder's own stage: a feature detector that takes every k-th sample, registered with
-//! typetag here in the example alone, and selected from a spec by its tag.
+//! typetag here in the example alone, and selected from a spec by its tag. The tag follows
+//! the convention for stages of other crates, `crate-name/stage-name` (a bare tag could
+//! collide with a bundled stage's, and two linked stages with one tag make it unusable);
+//! `deny_unknown_fields` makes a misspelt parameter an error, as for the bundled stages.
 //!
 //! Run with `cargo run --example custom_stage`.
 
 use serde::{Deserialize, Serialize};
+use shapemorph::kurbo::Point;
 use shapemorph::{
-    fixtures, Contour, Error, Feature, FeatureDetector, FeatureKind, Pipeline, SampledContour,
-    SpecError,
+    Contour, Error, Feature, FeatureDetector, FeatureKind, Pipeline, SampledContour, SpecError,
 };
 
 /// Every `k`-th sample is a feature (and both ends of an open contour).
@@ -25,11 +28,11 @@ impl Default for EveryKth {
 
 shapemorph::register_stage!(
     Detector,
-    "every-kth",
+    "custom-stage-example/every-kth",
     "every k-th sample (the custom-stage example)"
 );
 
-#[typetag::serde(name = "every-kth")]
+#[typetag::serde(name = "custom-stage-example/every-kth")]
 impl FeatureDetector for EveryKth {
     fn validate(&self) -> Result<(), SpecError> {
         if self.k == 0 {
@@ -61,14 +64,46 @@ pub const SPEC: &str = r#"
 samples = 256
 
 [detector]
-type = "every-kth"
+type = "custom-stage-example/every-kth"
 k = 32
 "#;
 
+/// A five-pointed star: tips at radius 50, notches at 20.
+fn star() -> Vec<Point> {
+    (0..10)
+        .map(|k| {
+            let r = if k % 2 == 0 { 50.0 } else { 20.0 };
+            let a = std::f64::consts::PI * k as f64 / 5.0;
+            Point::new(r * a.cos(), r * a.sin())
+        })
+        .collect()
+}
+
+/// A plus sign of arms 20 wide and 60 long.
+fn cross() -> Vec<Point> {
+    [
+        (-10.0, -30.0),
+        (10.0, -30.0),
+        (10.0, -10.0),
+        (30.0, -10.0),
+        (30.0, 10.0),
+        (10.0, 10.0),
+        (10.0, 30.0),
+        (-10.0, 30.0),
+        (-10.0, 10.0),
+        (-30.0, 10.0),
+        (-30.0, -10.0),
+        (-10.0, -10.0),
+    ]
+    .into_iter()
+    .map(|(x, y)| Point::new(x, y))
+    .collect()
+}
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let pipeline = Pipeline::from_toml(SPEC)?;
-    let star = Contour::polygon(&fixtures::star(5, 50.0, 20.0))?;
-    let cross = Contour::polygon(&fixtures::cross())?;
+    let star = Contour::polygon(&star())?;
+    let cross = Contour::polygon(&cross())?;
     let morph = pipeline.morph(&star, &cross)?;
     println!(
         "every-kth found {} features on the star and {} on the cross; {} pairs; {} vertices a frame",
@@ -77,7 +112,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         morph.pairs().len(),
         morph.vertex_count()
     );
-    println!("spec in use:\n{}", pipeline.to_toml()?);
+    println!(
+        "spec in use (what differs from the defaults):\n{}",
+        pipeline.to_minimal_toml()?
+    );
     Ok(())
 }
 
@@ -95,19 +133,34 @@ mod tests {
     #[test]
     fn custom_stage_is_loaded_from_the_spec_and_used() {
         let pipeline = Pipeline::from_toml(SPEC).unwrap();
-        assert_eq!(shapemorph::stage_tag(&pipeline.detector), "every-kth");
-        let star = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+        assert_eq!(
+            shapemorph::stage_tag(&pipeline.detector),
+            "custom-stage-example/every-kth"
+        );
+        let star = Contour::polygon(&star()).unwrap();
         let a = pipeline.analyze(&star).unwrap();
         // 256 uniform samples, the 10 vertices on top; every 32nd of them.
         let n = a.sampled.len();
         assert_eq!(a.features.len(), n.div_ceil(32));
         assert!(a.features.iter().all(|f| f.index % 32 == 0));
         // It is listed, and a bad parameter names its field.
-        assert!(shapemorph::stages().iter().any(|s| s.tag == "every-kth"));
-        let e = Pipeline::from_toml("[detector]\ntype = \"every-kth\"\nk = 0\n").unwrap_err();
+        assert!(shapemorph::stages()
+            .iter()
+            .any(|s| s.tag == "custom-stage-example/every-kth"));
+        assert!(shapemorph::unlisted_stages().is_empty());
+        let spec = |field: &str| {
+            format!("[detector]\ntype = \"custom-stage-example/every-kth\"\n{field}\n")
+        };
+        let e = Pipeline::from_toml(&spec("k = 0")).unwrap_err();
         assert_eq!(e.field, "detector.k");
-        // It round-trips through the spec.
+        // A misspelt field is an error, not silently the default.
+        let e = Pipeline::from_toml(&spec("kk = 9")).unwrap_err();
+        assert!(e.to_string().contains("unknown field `kk`"), "{e}");
+        // It round-trips through the spec, in full and as written.
         let again = Pipeline::from_toml(&pipeline.to_toml().unwrap()).unwrap();
-        assert_eq!(again.to_toml().unwrap(), pipeline.to_toml().unwrap());
+        assert_eq!(again, pipeline);
+        let minimal = pipeline.to_minimal_toml().unwrap();
+        assert_eq!(minimal, SPEC.trim_start());
+        assert_eq!(Pipeline::from_toml(&minimal).unwrap(), pipeline);
     }
 }
