@@ -334,6 +334,11 @@ fn pipeline(spec: Option<&Path>) -> Result<Pipeline, Failure> {
 /// Sorts a pipeline error into bad input (exit 2) or another failure (exit 1).
 fn failure(e: Error) -> Failure {
     match e {
+        // Fixed pairs that do not fit the shapes come from `--pair` as often as from a spec.
+        Error::Spec(s) if s.field == "contours.pairs" => Failure::BadInput(format!(
+            "the fixed contour pairs (`--pair`, or `contours.pairs` of the spec) do not fit the shapes: {}",
+            s.message
+        )),
         Error::Contour(_) | Error::Shape(_) | Error::Spec(_) | Error::Incompatible(_) => {
             Failure::BadInput(e.to_string())
         }

@@ -222,6 +222,12 @@ fn json_lists_of_contours_and_pairs_override() {
         let o = m(&["--pair", arg]);
         assert_eq!(o.status.code(), Some(2), "{arg}: {}", stderr(&o));
         assert!(stderr(&o).contains(needle), "{arg}: {}", stderr(&o));
+        // No spec was given: the message does not say the spec is invalid.
+        assert!(
+            !stderr(&o).contains("invalid spec"),
+            "{arg}: {}",
+            stderr(&o)
+        );
     }
     // --largest: one contour each, as before.
     let v = json(&ok(&m(&["--largest"])));
