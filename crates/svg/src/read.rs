@@ -114,27 +114,15 @@ impl Input {
                 Ok(c) => contours.push(c),
                 Err(e) if is_degenerate(&e) => dropped.push((k, e)),
                 Err(error) => {
-                    return Err(match self.element(k) {
-                        Some(element) => InputError::Element {
-                            element: element.to_owned(),
-                            subpath: k,
-                            error,
-                        },
-                        None => InputError::Shape(ShapeError::Contour { index: k, error }),
-                    })
+                    return Err(self.subpath_error(k, error, |index, error| {
+                        InputError::Shape(ShapeError::Contour { index, error })
+                    }))
                 }
             }
         }
         if contours.is_empty() {
             return Err(match dropped.into_iter().next() {
-                Some((k, error)) => match self.element(k) {
-                    Some(element) => InputError::Element {
-                        element: element.to_owned(),
-                        subpath: k,
-                        error,
-                    },
-                    None => InputError::Contour(error),
-                },
+                Some((k, error)) => self.subpath_error(k, error, |_, e| InputError::Contour(e)),
                 None => InputError::Contour(ContourError::Empty),
             });
         }
@@ -154,6 +142,24 @@ impl Input {
     #[must_use]
     pub fn element(&self, k: usize) -> Option<&str> {
         self.elements.get(k).and_then(Option::as_deref)
+    }
+
+    /// Why subpath `k` is not a usable contour: naming its element when known, else as
+    /// `unnamed` words it.
+    fn subpath_error(
+        &self,
+        k: usize,
+        error: ContourError,
+        unnamed: impl FnOnce(usize, ContourError) -> InputError,
+    ) -> InputError {
+        match self.element(k) {
+            Some(element) => InputError::Element {
+                element: element.to_owned(),
+                subpath: k,
+                error,
+            },
+            None => unnamed(k, error),
+        }
     }
 
     /// ` in <element>` for subpath `k`, when known.
