@@ -18,6 +18,7 @@ use crate::files::{
     ext, is_stdio, read_bytes, read_input, read_input_quietly, refuse_overwrite, write_atomic,
     write_atomic_with, write_dir_atomic,
 };
+use crate::style::{styled, SideStyle, Style};
 use crate::Failure;
 
 /// The most points (frames times vertices) `morph` writes: about 320 MB in memory.
@@ -65,7 +66,7 @@ Formats:
           contour of every frame, the same count and vertex counts in every frame
   lottie  a Lottie (Bodymovin) animation for lottie-web, lottie-ios, lottie-android and
           Skottie: one shape layer, its paths keyframed with the frames, source to target
-          once in --duration seconds at 60 frames a second, filled with the inputs' colours
+          once in --duration seconds at 60 frames a second, in the inputs' paints
 
 A progress bar shows on standard error when it is a terminal and the run has gone on for a
 second (SHAPEMORPH_PROGRESS_DELAY_MS sets the delay); pipes, files and CI logs get none.
@@ -110,6 +111,12 @@ Examples:
         /// every format: the animation, the preview's playback, the frames' and JSON's t).
         #[arg(long, default_value = "linear", value_parser = parse_ease)]
         ease: Easing,
+        /// How svg, frames, html and lottie draw the frames: `input` in the paint of the
+        /// element each contour came from (fill, stroke, widths, caps, joins, dashes,
+        /// currentColor), interpolated from source to target; `preview` in a blue fill with a
+        /// dark outline.
+        #[arg(long, value_enum, default_value_t = Style::Input)]
+        style: Style,
         #[command(flatten)]
         common: Common,
     },
@@ -268,6 +275,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             tolerance,
             polyline,
             ease,
+            style,
             common,
         } => morph(
             &src,
@@ -280,6 +288,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 tolerance,
                 polyline,
                 ease,
+                style,
             },
             &common,
         ),
@@ -432,6 +441,7 @@ struct Drawing {
     tolerance: Option<f64>,
     polyline: bool,
     ease: Easing,
+    style: Style,
 }
 
 /// Frames computed together (in parallel) before the progress bar moves and, for JSON, before
@@ -473,11 +483,14 @@ fn morph(
         ));
     }
     let pipe = pipeline_for(common)?;
-    let ((a_fill, a_analysis), (b_fill, b_analysis)) =
+    let ((a_fill, a_style, a_analysis), (b_fill, b_style, b_analysis)) =
         both_sides(src, tgt, common, |path, input, whole| {
             let shape = shape(path, (&input, whole), common)?;
-            Ok((input.fill, pipe.analyze_shape(&shape)))
+            let style = SideStyle::of(&input, drawing.style, common.largest);
+            Ok((input.fill, style, pipe.analyze_shape(&shape)))
         })?;
+    a_style.print_notes(src);
+    b_style.print_notes(tgt);
     let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
     let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
     drop((a, b));
@@ -592,6 +605,7 @@ fn morph(
             tolerance = Some(tol);
         }
     }
+    let frames = styled(frames, &morph, &a_style, &b_style);
     let opts = WriteOptions {
         precision: common.precision.unwrap_or(DEFAULT_PRECISION),
         duration: drawing.duration,

@@ -3,6 +3,7 @@
 
 mod commands;
 mod files;
+mod style;
 
 use std::process::ExitCode;
 

@@ -56,6 +56,14 @@ pub enum InputError {
         /// The larger of the arc's two radii.
         radius: f64,
     },
+    /// An element's `stroke-width` is negative or not a finite number.
+    StrokeWidth {
+        /// The element, as `<path id="x"> (element 3)`: its tag, its id if it has one, and
+        /// its index among the document's elements in document order from 0.
+        element: String,
+        /// The width as written.
+        value: String,
+    },
 }
 
 impl fmt::Display for InputError {
@@ -111,6 +119,10 @@ impl fmt::Display for InputError {
                 f,
                 "<{element}> (element {index}) has an arc of radius {radius:e}, more than the {:e} accepted (it would become billions of curve pieces)",
                 crate::MAX_ARC_RADIUS
+            ),
+            InputError::StrokeWidth { element, value } => write!(
+                f,
+                "{element} has stroke-width \"{value}\": a stroke width must be a finite number, 0 or more"
             ),
         }
     }

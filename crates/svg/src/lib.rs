@@ -13,6 +13,7 @@ mod fixed;
 mod lottie;
 mod number;
 mod output;
+mod paint;
 mod plot;
 #[cfg(feature = "progress")]
 mod progress;
@@ -26,8 +27,9 @@ pub use number::{
 };
 pub use output::{
     animated_svg, frame_svgs, frames_json, html_preview, push_frame_json, write_frames_json,
-    write_frames_json_text, Color, Frame, Frames, WriteOptions,
+    write_frames_json_text, Color, Frame, Frames, Viewport, WriteOptions,
 };
+pub use paint::{ContourPaint, Fill, LineCap, LineJoin, Paint, PaintColor, Stroke};
 pub use plot::{correspondence_plot, feature_plot, PlotShape};
 #[cfg(feature = "progress")]
 pub use progress::{Progress, PROGRESS_DELAY};

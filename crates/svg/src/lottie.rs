@@ -5,6 +5,7 @@ use shapemorph::kurbo::{BezPath, PathEl, Point, Vec2};
 
 use crate::number::push_exact;
 use crate::output::{Color, Frames, View, WriteOptions};
+use crate::paint::{LineCap, LineJoin, Paint, PaintColor, PaintGroup};
 
 /// Frames per second of the Lottie timeline.
 pub const LOTTIE_FRAME_RATE: u32 = 60;
@@ -250,11 +251,15 @@ fn opacity(c: Color) -> [f64; 1] {
 /// keyframes (an easing is already in the frames' `t`). It plays from the source to the
 /// target once; players loop or bounce it as asked.
 ///
-/// Closed frames are filled with the source's colour, moving to the target's (from
+/// With [`Frames::paints`], each path of the SVG writers is a group of its own with a Lottie
+/// stroke and fill (colours, opacities and widths keyframed at every frame, exactly
+/// interpolated; caps, joins and dashes as in the first frame; `currentColor` as black).
+/// Without, closed frames are filled with the source's colour, moving to the target's (from
 /// [`Frames::fills`]; a blue with a dark outline, as the SVG writers draw, where an input
 /// has none), with the frames' fill rule; open ones are stroked. The composition shows the
-/// frames' bounding box with a margin, at one pixel a unit for drawings from 64 to 4096
-/// units across and scaled to 512 pixels otherwise. Numbers are exact.
+/// frames' viewport ([`Frames::viewport`]) or else their bounding box with a margin, at one
+/// pixel a unit for drawings from 64 to 4096 units across and scaled to 512 pixels
+/// otherwise. Numbers are exact.
 ///
 /// ```
 /// use shapemorph_svg::{lottie, Frames, WriteOptions};
@@ -272,7 +277,11 @@ fn opacity(c: Color) -> [f64; 1] {
 /// ```
 #[must_use]
 pub fn lottie(frames: &Frames, name: &str, opts: &WriteOptions) -> String {
-    let view = View::around(frames.bounds());
+    let mut view = View::around(frames.bounds());
+    if let Some(v) = &frames.viewport {
+        let r = v.view_box;
+        (view.x, view.y, view.w, view.h) = (r.x0, r.y0, r.width(), r.height());
+    }
     let size = view.w.max(view.h);
     let scale = if size.is_nan() || size <= 0.0 || (64.0..=4096.0).contains(&size) {
         1.0
@@ -318,6 +327,25 @@ pub fn lottie(frames: &Frames, name: &str, opts: &WriteOptions) -> String {
     push_static(&mut out, &[100.0 * scale, 100.0 * scale, 100.0]);
     out.push_str("},\"ao\":0,\"shapes\":[{\"ty\":\"gr\",\"nm\":\"frames\",\"it\":[");
     let contours = paths.first().map_or(0, Vec::len);
+    let times: Vec<f64> = (0..n).map(time).collect();
+    if let Some(groups) = frames.groups() {
+        for (g, group) in groups.iter().enumerate() {
+            out.push_str("{\"ty\":\"gr\",\"nm\":\"path ");
+            out.push_str(&g.to_string());
+            out.push_str("\",\"it\":[");
+            for &c in &group.contours {
+                push_contour(&mut out, &paths, c, &times);
+            }
+            push_paint(&mut out, frames, group, &times);
+            push_transform(&mut out);
+            out.push_str("]},");
+        }
+        push_transform(&mut out);
+        out.push_str("]}],\"ip\":0,\"op\":");
+        push_exact(&mut out, end);
+        out.push_str(",\"st\":0,\"bm\":0}]}\n");
+        return out;
+    }
     for c in 0..contours {
         out.push_str("{\"ty\":\"sh\",\"nm\":\"contour ");
         out.push_str(&c.to_string());
@@ -375,24 +403,167 @@ pub fn lottie(frames: &Frames, name: &str, opts: &WriteOptions) -> String {
     } else {
         push_stroke(&mut out);
     }
-    out.push_str("{\"ty\":\"tr\",\"p\":");
-    push_static(&mut out, &[0.0, 0.0]);
-    out.push_str(",\"a\":");
-    push_static(&mut out, &[0.0, 0.0]);
-    out.push_str(",\"s\":");
-    push_static(&mut out, &[100.0, 100.0]);
-    out.push_str(",\"r\":");
-    push_static(&mut out, &[0.0]);
-    out.push_str(",\"o\":");
-    push_static(&mut out, &[100.0]);
-    out.push_str(",\"sk\":");
-    push_static(&mut out, &[0.0]);
-    out.push_str(",\"sa\":");
-    push_static(&mut out, &[0.0]);
-    out.push_str("}]}],\"ip\":0,\"op\":");
+    push_transform(&mut out);
+    out.push_str("]}],\"ip\":0,\"op\":");
     push_exact(&mut out, end);
     out.push_str(",\"st\":0,\"bm\":0}]}\n");
     out
+}
+
+/// A group's identity transform, `{"ty":"tr",...}`.
+fn push_transform(out: &mut String) {
+    out.push_str("{\"ty\":\"tr\",\"p\":");
+    push_static(out, &[0.0, 0.0]);
+    out.push_str(",\"a\":");
+    push_static(out, &[0.0, 0.0]);
+    out.push_str(",\"s\":");
+    push_static(out, &[100.0, 100.0]);
+    out.push_str(",\"r\":");
+    push_static(out, &[0.0]);
+    out.push_str(",\"o\":");
+    push_static(out, &[100.0]);
+    out.push_str(",\"sk\":");
+    push_static(out, &[0.0]);
+    out.push_str(",\"sa\":");
+    push_static(out, &[0.0]);
+    out.push('}');
+}
+
+/// Contour `c` keyframed over every frame, `{"ty":"sh",...},`.
+fn push_contour(out: &mut String, paths: &[Vec<LottiePath>], c: usize, times: &[f64]) {
+    let n = paths.len();
+    out.push_str("{\"ty\":\"sh\",\"nm\":\"contour ");
+    out.push_str(&c.to_string());
+    out.push_str("\",\"ks\":{\"a\":1,\"k\":[");
+    for (k, f) in paths.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        out.push_str("{\"t\":");
+        push_exact(out, times[k]);
+        out.push_str(",\"s\":[");
+        if let Some(p) = f.get(c) {
+            push_path(out, p);
+        }
+        out.push(']');
+        if k + 1 < n {
+            out.push_str(",\"i\":{\"x\":1,\"y\":1},\"o\":{\"x\":0,\"y\":0}");
+        }
+        out.push('}');
+    }
+    out.push_str("]}},");
+}
+
+/// A property of numbers with the value `values[k]` at `times[k]`: static where every frame
+/// has the same, else keyframed at every frame, linear between them.
+fn push_keyed(out: &mut String, values: &[Vec<f64>], times: &[f64]) {
+    let Some(first) = values.first() else {
+        push_static(out, &[0.0]);
+        return;
+    };
+    if values.iter().all(|v| v == first) {
+        push_static(out, first);
+        return;
+    }
+    out.push_str("{\"a\":1,\"k\":[");
+    for (k, (v, t)) in values.iter().zip(times).enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        out.push_str("{\"t\":");
+        push_exact(out, *t);
+        out.push_str(",\"s\":");
+        push_array(out, v);
+        if k + 1 < values.len() {
+            out.push_str(",\"i\":{\"x\":[1],\"y\":[1]},\"o\":{\"x\":[0],\"y\":[0]}");
+        }
+        out.push('}');
+    }
+    out.push_str("]}");
+}
+
+/// The stroke (`{"ty":"st",...},`, drawn above the fill) and the fill (`{"ty":"fl",...},`) of
+/// `group` over the frames: colours, opacities and widths keyframed at every frame; caps,
+/// joins, the miter limit and dashes as in the first frame. `currentColor` is black here.
+fn push_paint(out: &mut String, frames: &Frames, group: &PaintGroup, times: &[f64]) {
+    let paints: Vec<Paint> = frames.frames.iter().map(|f| group.at(f.t)).collect();
+    // Colours interpolated exactly (the SVG writers' are rounded to 8 bits a channel).
+    let colors = |c: fn(&Paint) -> Option<PaintColor>| -> Vec<Vec<f64>> {
+        let (a, b) = (c(&group.from), c(&group.to));
+        let (a, b) = (a.or(b), b.or(a));
+        frames
+            .frames
+            .iter()
+            .map(|f| match (a, b) {
+                (Some(a), Some(b)) => a.rgba_lerp(b, f.t).to_vec(),
+                _ => vec![0.0, 0.0, 0.0, 1.0],
+            })
+            .collect()
+    };
+    let Some(first) = paints.first() else {
+        return;
+    };
+    if let Some(s0) = &first.stroke {
+        let strokes: Vec<_> = paints.iter().filter_map(|p| p.stroke.as_ref()).collect();
+        out.push_str("{\"ty\":\"st\",\"nm\":\"stroke\",\"c\":");
+        push_keyed(out, &colors(|p| p.stroke.as_ref().map(|s| s.color)), times);
+        out.push_str(",\"o\":");
+        let o: Vec<Vec<f64>> = strokes.iter().map(|s| vec![s.opacity * 100.0]).collect();
+        push_keyed(out, &o, times);
+        out.push_str(",\"w\":");
+        let w: Vec<Vec<f64>> = strokes.iter().map(|s| vec![s.width]).collect();
+        push_keyed(out, &w, times);
+        out.push_str(",\"lc\":");
+        out.push_str(match s0.cap {
+            LineCap::Butt => "1",
+            LineCap::Round => "2",
+            LineCap::Square => "3",
+        });
+        out.push_str(",\"lj\":");
+        out.push_str(match s0.join {
+            LineJoin::Miter | LineJoin::MiterClip => "1",
+            LineJoin::Round => "2",
+            LineJoin::Bevel => "3",
+        });
+        out.push_str(",\"ml\":");
+        push_exact(out, s0.miter_limit);
+        if !s0.dasharray.is_empty() {
+            // Lottie takes dash and gap pairs: an odd list is repeated, as SVG does.
+            let mut dashes = s0.dasharray.clone();
+            if dashes.len() % 2 == 1 {
+                dashes.extend_from_within(..);
+            }
+            out.push_str(",\"d\":[");
+            for (k, v) in dashes.iter().enumerate() {
+                out.push_str(if k % 2 == 0 {
+                    "{\"n\":\"d\",\"nm\":\"dash\",\"v\":"
+                } else {
+                    "{\"n\":\"g\",\"nm\":\"gap\",\"v\":"
+                });
+                push_static(out, &[*v]);
+                out.push_str("},");
+            }
+            out.push_str("{\"n\":\"o\",\"nm\":\"offset\",\"v\":");
+            push_static(out, &[s0.dashoffset]);
+            out.push_str("}]");
+        }
+        out.push_str("},");
+    }
+    if first.fill.is_some() {
+        let fills: Vec<_> = paints.iter().filter_map(|p| p.fill.as_ref()).collect();
+        out.push_str("{\"ty\":\"fl\",\"nm\":\"fill\",\"c\":");
+        push_keyed(out, &colors(|p| p.fill.as_ref().map(|f| f.color)), times);
+        out.push_str(",\"o\":");
+        let o: Vec<Vec<f64>> = fills.iter().map(|f| vec![f.opacity * 100.0]).collect();
+        push_keyed(out, &o, times);
+        out.push_str(",\"r\":");
+        out.push_str(if frames.fill_rule == shapemorph::FillRule::EvenOdd {
+            "2"
+        } else {
+            "1"
+        });
+        out.push_str("},");
+    }
 }
 
 #[cfg(test)]

@@ -8,6 +8,9 @@ use crate::number::{
     bezpath_d_scaled, compact_d, decimals_for, fmt_num, polygon_d_scaled, push_exact, push_num,
     push_scaled, xml_escape,
 };
+use crate::paint::{
+    paint_groups, ContourPaint, Fill, Paint, PaintColor, PaintGroup, Stroke, ATTRIBUTES,
+};
 
 /// Formatting options shared by every writer.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,6 +85,80 @@ impl std::fmt::Display for Color {
     }
 }
 
+/// The frame a drawing is shown in: its view box in user units, and its width and height
+/// where they are given (as an input's root element gives them; `None`: not written).
+///
+/// ```
+/// use shapemorph::kurbo::Rect;
+/// let v = shapemorph_svg::Viewport { view_box: Rect::new(0.0, 0.0, 24.0, 24.0), width: Some(24.0), height: Some(24.0) };
+/// assert_eq!(v.union(&v), v);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viewport {
+    /// The view box (`viewBox="x0 y0 width height"`).
+    pub view_box: Rect,
+    /// The width, in CSS pixels.
+    pub width: Option<f64>,
+    /// The height, in CSS pixels.
+    pub height: Option<f64>,
+}
+
+impl Viewport {
+    /// The frame of a morph between drawings in `self` and `other`: the same view box when
+    /// they share it (with `self`'s width and height, or `other`'s where `self` has none),
+    /// else the union of the two view boxes, shown with its larger side 400 pixels.
+    ///
+    /// ```
+    /// use shapemorph::kurbo::Rect;
+    /// use shapemorph_svg::Viewport;
+    /// let a = Viewport { view_box: Rect::new(0.0, 0.0, 576.0, 512.0), width: None, height: None };
+    /// let b = Viewport { view_box: Rect::new(0.0, 0.0, 512.0, 512.0), width: None, height: None };
+    /// let u = a.union(&b);
+    /// assert_eq!(u.view_box, Rect::new(0.0, 0.0, 576.0, 512.0));
+    /// assert_eq!((u.width, u.height), (Some(400.0), Some(356.0)));
+    /// ```
+    #[must_use]
+    pub fn union(&self, other: &Viewport) -> Viewport {
+        if self.view_box == other.view_box {
+            return Viewport {
+                view_box: self.view_box,
+                width: self.width.or(other.width),
+                height: self.height.or(other.height),
+            };
+        }
+        let r = self.view_box.union(other.view_box);
+        let k = DISPLAY / r.width().max(r.height());
+        Viewport {
+            view_box: r,
+            width: Some((r.width() * k).round().max(1.0)),
+            height: Some((r.height() * k).round().max(1.0)),
+        }
+    }
+
+    /// `viewBox="..." width="..." height="..."`, the view box exact.
+    fn attrs(&self) -> String {
+        let r = self.view_box;
+        let mut s = String::from("viewBox=\"");
+        for (i, v) in [r.x0, r.y0, r.width(), r.height()].into_iter().enumerate() {
+            if i > 0 {
+                s.push(' ');
+            }
+            push_exact(&mut s, v);
+        }
+        s.push('"');
+        for (name, v) in [("width", self.width), ("height", self.height)] {
+            if let Some(v) = v.filter(|v| v.is_finite() && *v > 0.0) {
+                s.push(' ');
+                s.push_str(name);
+                s.push_str("=\"");
+                s.push_str(&fmt_num(v, 3));
+                s.push('"');
+            }
+        }
+        s
+    }
+}
+
 /// One in-between shape.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
@@ -105,8 +182,16 @@ pub struct Frames {
     /// JSON always writes the polygons, as computed.
     pub curves: Option<Vec<BezPath>>,
     /// The fill colours of the source and the target where the inputs give them, which the
-    /// Lottie writer animates from one to the other; see [`Frames::with_fills`].
+    /// Lottie writer animates from one to the other; see [`Frames::with_fills`]. Unused
+    /// where [`Frames::paints`] are given.
     pub fills: [Option<Color>; 2],
+    /// How each contour is drawn (one per contour; see [`Frames::with_paints`]): every writer
+    /// but JSON draws each frame in these paints, interpolated. `None`: the preview look (a
+    /// blue fill with a dark outline, open contours a dark line).
+    pub paints: Option<Vec<ContourPaint>>,
+    /// The frame the drawings are shown in; `None`: the frames' bounding box with a margin
+    /// (see [`Frames::with_viewport`]).
+    pub viewport: Option<Viewport>,
 }
 
 impl Frames {
@@ -138,6 +223,8 @@ impl Frames {
             frames,
             curves: None,
             fills: [None, None],
+            paints: None,
+            viewport: None,
         }
     }
 
@@ -179,6 +266,136 @@ impl Frames {
     pub fn with_fills(mut self, fills: [Option<Color>; 2]) -> Frames {
         self.fills = fills;
         self
+    }
+
+    /// The same frames drawn in the paints of the inputs' elements, one [`ContourPaint`] per
+    /// contour (in frame order). Contours that share an element on either side are drawn as
+    /// one path (holes stay holes), in the paints of their elements, interpolated from the
+    /// source's to the target's as `t` goes; a contour with no partner takes its one side's
+    /// paint (a stroke that grows from a point or shrinks to one fades in or out). Ignored
+    /// (the preview look is drawn) when the count differs from the contours'.
+    ///
+    /// ```
+    /// use shapemorph_svg::{animated_svg, ContourPaint, Frames, Paint, PaintColor, Stroke, WriteOptions};
+    /// use shapemorph::kurbo::Point;
+    /// let line = Paint { fill: None, stroke: Some(Stroke { width: 2.0, ..Stroke::new(PaintColor::CurrentColor) }) };
+    /// let frames = Frames::uniform_single(2, false, |t| vec![Point::new(0.0, 0.0), Point::new(10.0, 10.0 * t)])
+    ///     .with_paints(vec![ContourPaint { source: Some((0, line.clone())), target: Some((0, line)) }]);
+    /// let svg = animated_svg(&frames, &WriteOptions::default());
+    /// assert!(svg.contains(r#"<path fill="none" stroke="currentColor" stroke-width="2" d="#), "{svg}");
+    /// ```
+    #[must_use]
+    pub fn with_paints(mut self, paints: Vec<ContourPaint>) -> Frames {
+        if paints.len() == self.closed.len() {
+            self.paints = Some(paints);
+        }
+        self
+    }
+
+    /// The same frames shown in `viewport` (an input's own frame) instead of their bounding
+    /// box.
+    ///
+    /// ```
+    /// use shapemorph_svg::{animated_svg, Frames, Viewport, WriteOptions};
+    /// use shapemorph::kurbo::{Point, Rect};
+    /// let frames = Frames::uniform_single(2, true, |_| vec![Point::new(2.0, 2.0), Point::new(20.0, 2.0), Point::new(2.0, 20.0)])
+    ///     .with_viewport(Viewport { view_box: Rect::new(0.0, 0.0, 24.0, 24.0), width: Some(24.0), height: Some(24.0) });
+    /// let svg = animated_svg(&frames, &WriteOptions::default());
+    /// assert!(svg.contains(r#"viewBox="0 0 24 24" width="24" height="24""#), "{svg}");
+    /// ```
+    #[must_use]
+    pub fn with_viewport(mut self, viewport: Viewport) -> Frames {
+        self.viewport = Some(viewport);
+        self
+    }
+
+    /// The preview look of a contour of these frames (what is drawn without
+    /// [`Frames::paints`]), for a side whose input gives no paint (a point list): a blue
+    /// fill with a dark outline when `closed`, else a dark line, its width a 200th of the
+    /// frames' larger side.
+    ///
+    /// ```
+    /// use shapemorph_svg::Frames;
+    /// use shapemorph::kurbo::Point;
+    /// let f = Frames::uniform_single(2, true, |_| vec![Point::new(0.0, 0.0), Point::new(200.0, 0.0), Point::new(0.0, 100.0)]);
+    /// let p = f.preview_paint(true);
+    /// assert_eq!(p.fill.unwrap().color.to_string(), "#4f7cc9");
+    /// ```
+    #[must_use]
+    pub fn preview_paint(&self, closed: bool) -> Paint {
+        let view = View::around(self.bounds());
+        let fill = closed.then_some(Fill {
+            color: PaintColor::Rgb(crate::read::PREVIEW_FILL),
+            opacity: 0.85,
+            rule: self.fill_rule,
+        });
+        let mut stroke = Stroke::new(PaintColor::Rgb(crate::read::PREVIEW_STROKE));
+        stroke.width = view.stroke;
+        stroke.join = crate::paint::LineJoin::Round;
+        Paint {
+            fill,
+            stroke: Some(stroke),
+        }
+    }
+
+    /// The paths each frame is drawn as, when paints are given.
+    pub(crate) fn groups(&self) -> Option<Vec<PaintGroup>> {
+        self.paints.as_deref().map(paint_groups)
+    }
+
+    /// The view box attributes: the viewport's when given, else `view`'s.
+    pub(crate) fn frame_attrs(&self, view: &View, precision: i32) -> String {
+        match &self.viewport {
+            Some(v) => v.attrs(),
+            None => view.attrs(precision),
+        }
+    }
+
+    /// The path data of `contours` (ascending) of frame `k`: [`Frames::d`] when they are all
+    /// the contours, else their subpaths alone (the same choice of form).
+    fn group_d(&self, k: usize, contours: &[usize], precision: i32) -> String {
+        let n = self.closed.len();
+        if contours.len() == n {
+            return self.d(k, precision);
+        }
+        let compact = self.compact_fits(precision);
+        let curves = self.curves.as_ref().and_then(|c| c.get(k)).and_then(|c| {
+            let subs = subpath_ranges(c.elements());
+            (subs.len() == n).then_some((c, subs))
+        });
+        let mut els: Vec<PathEl> = Vec::new();
+        for &i in contours {
+            match &curves {
+                Some((c, subs)) => els.extend_from_slice(&c.elements()[subs[i].clone()]),
+                None => {
+                    let Some(points) = self.frames[k].contours.get(i) else {
+                        continue;
+                    };
+                    let Some((first, rest)) = points.split_first() else {
+                        continue;
+                    };
+                    els.push(PathEl::MoveTo(*first));
+                    els.extend(rest.iter().map(|p| PathEl::LineTo(*p)));
+                    if self.closed.get(i).copied().unwrap_or(true) {
+                        els.push(PathEl::ClosePath);
+                    }
+                }
+            }
+        }
+        if compact {
+            if let Some(d) = compact_d(&els, precision as u32) {
+                return d;
+            }
+        }
+        bezpath_d_scaled(&BezPath::from_vec(els), precision)
+    }
+
+    /// The paint attribute values of `group` in each frame.
+    fn group_values(&self, group: &PaintGroup, precision: i32) -> Vec<[String; ATTRIBUTES.len()]> {
+        self.frames
+            .iter()
+            .map(|f| group.at(f.t).attr_values(self.fill_rule, precision))
+            .collect()
     }
 
     /// `count` frames evenly spaced in time whose `t` is `easing` of the time fraction (CSS
@@ -327,6 +544,61 @@ impl Frames {
     }
 }
 
+/// The element ranges of each subpath of `els` (a subpath starts at each move-to).
+fn subpath_ranges(els: &[PathEl]) -> Vec<std::ops::Range<usize>> {
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, el) in els.iter().enumerate() {
+        if matches!(el, PathEl::MoveTo(_)) || out.is_empty() {
+            out.push(i..i + 1);
+        } else if let Some(last) = out.last_mut() {
+            last.end = i + 1;
+        }
+    }
+    out
+}
+
+/// The static paint attributes of a path whose attribute values are `values[k]` in frame
+/// `k` (the first frame's where they change, with an `<animate>` each in `animates`, over
+/// the frames in `order`): attributes at their SVG default in every frame are left out.
+fn paint_attrs(
+    values: &[[String; ATTRIBUTES.len()]],
+    order: Option<(&[usize], &str)>,
+) -> (String, String) {
+    let mut attrs = String::new();
+    let mut animates = String::new();
+    let Some(first) = values.first() else {
+        return (attrs, animates);
+    };
+    for (a, (name, default)) in ATTRIBUTES.iter().enumerate() {
+        let varies = values.iter().any(|v| v[a] != first[a]);
+        if !varies && first[a] == *default {
+            continue;
+        }
+        if !attrs.is_empty() {
+            attrs.push(' ');
+        }
+        attrs.push_str(name);
+        attrs.push_str("=\"");
+        attrs.push_str(&first[a]);
+        attrs.push('"');
+        if let (true, Some((order, timing))) = (varies, order) {
+            animates.push_str("<animate attributeName=\"");
+            animates.push_str(name);
+            animates.push_str("\" ");
+            animates.push_str(timing);
+            animates.push_str(" values=\"");
+            for (i, &k) in order.iter().enumerate() {
+                if i > 0 {
+                    animates.push(';');
+                }
+                animates.push_str(&values[k][a]);
+            }
+            animates.push_str("\"/>\n");
+        }
+    }
+    (attrs, animates)
+}
+
 /// Bounding box of some points.
 pub(crate) fn bounds(points: impl Iterator<Item = Point>) -> Option<Rect> {
     let mut r: Option<Rect> = None;
@@ -429,29 +701,48 @@ pub fn animated_svg(frames: &Frames, opts: &WriteOptions) -> String {
     let p = view.decimals(opts.precision);
     let fp = opts.frame_decimals(&view, frames);
     let n = frames.frames.len();
-    let mut values = String::new();
-    let order = (0..n).chain((0..n.saturating_sub(1)).rev());
-    for (i, k) in order.enumerate() {
-        if i > 0 {
-            values.push(';');
-        }
-        values.push_str(&frames.d(k, fp));
-    }
-    let first = if n > 0 {
-        frames.d(0, fp)
-    } else {
-        String::new()
-    };
+    let order: Vec<usize> = (0..n).chain((0..n.saturating_sub(1)).rev()).collect();
     let dur = if n > 1 {
         2.0 * opts.duration
     } else {
         opts.duration
     };
+    let timing = format!(
+        "dur=\"{}s\" repeatCount=\"indefinite\" calcMode=\"linear\"",
+        fmt_num(dur.max(0.001), 3)
+    );
+    let all: Vec<usize> = (0..frames.closed.len()).collect();
+    let path = |contours: &[usize], style: &str, animates: &str| {
+        let mut values = String::new();
+        for (i, &k) in order.iter().enumerate() {
+            if i > 0 {
+                values.push(';');
+            }
+            values.push_str(&frames.group_d(k, contours, fp));
+        }
+        let first = if n > 0 {
+            frames.group_d(0, contours, fp)
+        } else {
+            String::new()
+        };
+        format!(
+            "<path {style} d=\"{first}\">\n<animate attributeName=\"d\" {timing} values=\"{values}\"/>\n{animates}</path>\n"
+        )
+    };
+    let body = match frames.groups() {
+        None => path(&all, &frames.style(view.stroke, p), ""),
+        Some(groups) => groups
+            .iter()
+            .map(|g| {
+                let values = frames.group_values(g, p);
+                let (style, animates) = paint_attrs(&values, Some((&order, &timing)));
+                path(&g.contours, &style, &animates)
+            })
+            .collect(),
+    };
     format!(
-        "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {view}>\n<title>shapemorph: {n} frames, source to target and back</title>\n<path {style} d=\"{first}\">\n<animate attributeName=\"d\" dur=\"{dur}s\" repeatCount=\"indefinite\" calcMode=\"linear\" values=\"{values}\"/>\n</path>\n</svg>\n",
-        view = view.attrs(p),
-        style = frames.style(view.stroke, p),
-        dur = fmt_num(dur.max(0.001), 3),
+        "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {view}>\n<title>shapemorph: {n} frames, source to target and back</title>\n{body}</svg>\n",
+        view = frames.frame_attrs(&view, p),
     )
 }
 
@@ -461,15 +752,31 @@ pub fn frame_svgs(frames: &Frames, opts: &WriteOptions) -> Vec<String> {
     let view = View::around(frames.bounds());
     let p = view.decimals(opts.precision);
     let fp = opts.frame_decimals(&view, frames);
-    let attrs = view.attrs(p);
+    let attrs = frames.frame_attrs(&view, p);
+    let groups = frames.groups();
     let style = frames.style(view.stroke, p);
+    let values: Vec<Vec<[String; ATTRIBUTES.len()]>> = groups
+        .iter()
+        .flatten()
+        .map(|g| frames.group_values(g, p))
+        .collect();
     (0..frames.frames.len())
         .map(|k| {
+            let body: String = match &groups {
+                None => format!("<path {style} d=\"{}\"/>\n", frames.d(k, fp)),
+                Some(groups) => groups
+                    .iter()
+                    .zip(&values)
+                    .map(|(g, v)| {
+                        let (style, _) = paint_attrs(&v[k..=k], None);
+                        format!("<path {style} d=\"{}\"/>\n", frames.group_d(k, &g.contours, fp))
+                    })
+                    .collect(),
+            };
             format!(
-                "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {attrs}>\n<title>shapemorph: frame {k} of {n}, t = {t}</title>\n<path {style} d=\"{d}\"/>\n</svg>\n",
+                "{SVG_HEAD}<svg xmlns=\"http://www.w3.org/2000/svg\" {attrs}>\n<title>shapemorph: frame {k} of {n}, t = {t}</title>\n{body}</svg>\n",
                 n = frames.frames.len(),
                 t = fmt_num(frames.frames[k].t, 6),
-                d = frames.d(k, fp),
             )
         })
         .collect()
@@ -583,24 +890,92 @@ pub fn html_preview(frames: &Frames, title: &str, opts: &WriteOptions) -> String
     let p = view.decimals(opts.precision);
     let fp = opts.frame_decimals(&view, frames);
     let n = frames.frames.len();
+    let all: Vec<usize> = (0..frames.closed.len()).collect();
+    let groups = frames.groups();
+    let contours: Vec<&[usize]> = match &groups {
+        Some(g) => g.iter().map(|g| g.contours.as_slice()).collect(),
+        None => vec![&all],
+    };
+    let values: Vec<Vec<[String; ATTRIBUTES.len()]>> = groups
+        .iter()
+        .flatten()
+        .map(|g| frames.group_values(g, p))
+        .collect();
+    // The paint attributes that change over the frames, by path.
+    let varying: Vec<Vec<usize>> = values
+        .iter()
+        .map(|v| {
+            (0..ATTRIBUTES.len())
+                .filter(|&a| v.iter().any(|f| f[a] != v[0][a]))
+                .collect()
+        })
+        .collect();
+    let json_str = |s: &str| serde_json::Value::from(s).to_string();
     let mut data = String::from("{\"frames\": [\n");
-    for k in 0..n {
+    for (k, frame) in frames.frames.iter().enumerate() {
         data.push_str("{\"t\": ");
-        push_num(&mut data, frames.frames[k].t, 6);
-        data.push_str(", \"d\": \"");
-        data.push_str(&frames.d(k, fp));
-        data.push_str("\"}");
+        push_num(&mut data, frame.t, 6);
+        if contours.len() == 1 {
+            data.push_str(", \"d\": \"");
+            data.push_str(&frames.group_d(k, contours[0], fp));
+            data.push('"');
+        } else {
+            data.push_str(", \"d\": [");
+            for (g, c) in contours.iter().enumerate() {
+                if g > 0 {
+                    data.push_str(", ");
+                }
+                data.push('"');
+                data.push_str(&frames.group_d(k, c, fp));
+                data.push('"');
+            }
+            data.push(']');
+        }
+        if varying.iter().any(|v| !v.is_empty()) {
+            data.push_str(", \"s\": [");
+            for (g, attrs) in varying.iter().enumerate() {
+                if g > 0 {
+                    data.push_str(", ");
+                }
+                data.push('{');
+                for (i, &a) in attrs.iter().enumerate() {
+                    if i > 0 {
+                        data.push_str(", ");
+                    }
+                    data.push_str(&json_str(ATTRIBUTES[a].0));
+                    data.push_str(": ");
+                    data.push_str(&json_str(&values[g][k][a]));
+                }
+                data.push('}');
+            }
+            data.push(']');
+        }
+        data.push('}');
         if k + 1 < n {
             data.push(',');
         }
         data.push('\n');
     }
     data.push_str("]}");
-    let first = if n > 0 {
-        frames.d(0, fp)
-    } else {
-        String::new()
-    };
+    let style = frames.style(view.stroke, p);
+    let mut paths = String::new();
+    for (g, c) in contours.iter().enumerate() {
+        let first = if n > 0 {
+            frames.group_d(0, c, fp)
+        } else {
+            String::new()
+        };
+        let id = if g == 0 {
+            "shape".to_owned()
+        } else {
+            format!("shape-{g}")
+        };
+        let style = match values.get(g) {
+            Some(v) => paint_attrs(&v[..v.len().min(1)], None).0,
+            None => style.clone(),
+        };
+        paths.push_str(&format!("<path id=\"{id}\" {style} d=\"{first}\"/>\n"));
+    }
     let step_ms = if n > 1 {
         (opts.duration * 1000.0 / (n - 1) as f64).round().max(1.0)
     } else {
@@ -623,8 +998,7 @@ svg {{ display: block; width: 32em; max-width: 100%; height: auto; border: 1px s
 <body>
 <h1 style="font-size: 1.1em">{title}</h1>
 <svg id="view" xmlns="http://www.w3.org/2000/svg" {view}>
-<path id="shape" {style} d="{first}"/>
-</svg>
+{paths}</svg>
 <div class="controls">
 <button id="play" type="button">Play</button>
 <input id="slider" type="range" min="0" max="{max}" step="1" value="0" aria-label="frame">
@@ -635,14 +1009,20 @@ svg {{ display: block; width: 32em; max-width: 100%; height: auto; border: 1px s
 (function () {{
   "use strict";
   var frames = JSON.parse(document.getElementById("frames").textContent).frames;
-  var path = document.getElementById("shape");
+  var paths = document.querySelectorAll("#view path");
+  var path = paths[0];
   var slider = document.getElementById("slider");
   var out = document.getElementById("t");
   var button = document.getElementById("play");
   function show(i) {{
     i = Math.max(0, Math.min(frames.length - 1, Math.round(i)));
     slider.value = String(i);
-    path.setAttribute("d", frames[i].d);
+    var f = frames[i];
+    var ds = typeof f.d === "string" ? [f.d] : f.d;
+    for (var g = 0; g < paths.length; g++) {{
+      paths[g].setAttribute("d", ds[g]);
+      if (f.s) {{ for (var a in f.s[g]) {{ paths[g].setAttribute(a, f.s[g][a]); }} }}
+    }}
     path.setAttribute("data-frame", String(i));
     out.textContent = "t = " + frames[i].t.toFixed(3);
   }}
@@ -676,8 +1056,7 @@ svg {{ display: block; width: 32em; max-width: 100%; height: auto; border: 1px s
 </body>
 </html>
 "##,
-        view = view.attrs(p),
-        style = frames.style(view.stroke, p),
+        view = frames.frame_attrs(&view, p),
         max = n.saturating_sub(1),
         step_ms = fmt_num(step_ms, 0),
     )

@@ -5,7 +5,8 @@ use shapemorph::{polygon_path, Contour, ContourError, FillRule, Shape, ShapeErro
 use usvg::tiny_skia_path::PathSegment;
 
 use crate::error::InputError;
-use crate::output::Color;
+use crate::output::{Color, Viewport};
+use crate::paint::{Fill, LineCap, LineJoin, Paint, PaintColor, Stroke};
 
 /// Accuracy of subpath perimeters, in input units (only used to rank open subpaths).
 const LENGTH_ACCURACY: f64 = 1e-6;
@@ -46,6 +47,20 @@ pub struct Input {
     /// The colour of the first filled element, when it is a solid colour (`None` for point
     /// lists, and for gradients and patterns).
     pub fill: Option<Color>,
+    /// The element each subpath was drawn by (one per subpath): its index among the
+    /// document's drawn elements, in document order, into [`Input::paints`] (all 0 for point
+    /// lists).
+    pub elements: Vec<usize>,
+    /// The paint of each drawn element (empty for point lists). A gradient, pattern or other
+    /// paint server is given the preview colour (see [`Input::paint_notes`]).
+    pub paints: Vec<Paint>,
+    /// One line for each element whose paint could not be kept as given (a gradient, a
+    /// pattern, `url(#...)`): which element, and that it is drawn in the preview colour.
+    pub paint_notes: Vec<String>,
+    /// The document's own frame: its root `viewBox` (or `0 0 width height` without one),
+    /// with its width and height where the root gives them; `None` for point lists and for
+    /// documents that give neither.
+    pub viewport: Option<Viewport>,
     /// Whether the largest subpath ([`Input::path`]) is closed.
     pub closed: bool,
     /// Summary of the largest subpath ([`Input::path`]; `taken.index` is its index in
@@ -121,6 +136,33 @@ impl Input {
         let shape =
             Shape::from_contours_with_rule(contours, self.fill_rule).map_err(InputError::Shape)?;
         Ok((shape, dropped))
+    }
+
+    /// The element (index into [`Input::paints`]) of each contour of [`Input::shape`], in
+    /// order (or of the one contour [`Input::contour`] gives, when `largest`).
+    ///
+    /// ```
+    /// let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+    ///   <path fill="red" d="M0 0H10V10H0Z"/>
+    ///   <path fill="none" stroke="blue" stroke-width="2" d="M20 20L80 80"/>
+    /// </svg>"#;
+    /// let input = shapemorph_svg::read_svg(svg.as_bytes()).unwrap();
+    /// assert_eq!(input.contour_elements(false), vec![0, 1]);
+    /// let line = &input.paints[1];
+    /// assert!(line.fill.is_none());
+    /// assert_eq!(line.stroke.as_ref().unwrap().width, 2.0);
+    /// ```
+    #[must_use]
+    pub fn contour_elements(&self, largest: bool) -> Vec<usize> {
+        let element = |k: usize| self.elements.get(k).copied().unwrap_or(0);
+        if largest {
+            return vec![element(self.taken.index)];
+        }
+        let dropped = self.dropped();
+        (0..self.subpaths.len())
+            .filter(|k| !dropped.iter().any(|(d, _)| d == k))
+            .map(element)
+            .collect()
     }
 
     /// The degenerate subpaths [`Input::shape`] leaves out, by index, with why.
@@ -286,13 +328,61 @@ pub fn read_svg(data: &[u8]) -> Result<Input, InputError> {
     let opts = usvg::Options::default();
     let tree = usvg::Tree::from_str(text, &opts).map_err(|e| InputError::NotSvg(e.to_string()))?;
     let to_user = viewport_to_user(text, tree.size());
-    let mut subpaths: Vec<(BezPath, bool)> = Vec::new();
-    let mut fill: Option<(FillRule, Option<Color>)> = None;
-    collect_group(tree.root(), &to_user, &mut subpaths, &mut fill);
-    let (rule, color) = fill.unwrap_or_default();
-    let mut input = choose(subpaths, None, rule)?;
+    let mut drawn = Drawn::default();
+    collect_group(tree.root(), &to_user, &mut drawn);
+    // `currentColor` is resolved by usvg: read the document again with another page colour,
+    // and the paints that change with it are `currentColor`.
+    if text.contains("currentColor") {
+        let sentinel = usvg::Options {
+            style_sheet: Some("svg { color: #fe01fd }".to_owned()),
+            ..usvg::Options::default()
+        };
+        if let Ok(other) = usvg::Tree::from_str(text, &sentinel) {
+            let mut again = Drawn::default();
+            collect_group(other.root(), &to_user, &mut again);
+            if again.paints.len() == drawn.paints.len() {
+                for (p, q) in drawn.paints.iter_mut().zip(&again.paints) {
+                    current_color_where_differs(p, q);
+                }
+            }
+        }
+    }
+    let (rule, color) = drawn.fill.unwrap_or_default();
+    let mut input = choose(drawn.subpaths, None, rule)?;
     input.fill = color;
+    input.elements = drawn.elements;
+    input.paints = drawn.paints;
+    if drawn.servers {
+        input.paint_notes = paint_server_notes(text);
+    }
+    input.viewport = root_viewport(text, tree.size());
     Ok(input)
+}
+
+/// Marks as `currentColor` the colours of `p` that differ in `q`, the same element read with
+/// another page colour.
+fn current_color_where_differs(p: &mut Paint, q: &Paint) {
+    if let (Some(a), Some(b)) = (p.fill.as_mut(), q.fill.as_ref()) {
+        if a.color != b.color {
+            a.color = PaintColor::CurrentColor;
+        }
+    }
+    if let (Some(a), Some(b)) = (p.stroke.as_mut(), q.stroke.as_ref()) {
+        if a.color != b.color {
+            a.color = PaintColor::CurrentColor;
+        }
+    }
+}
+
+/// What the drawn elements of a document give: their subpaths, each subpath's element, each
+/// element's paint, the first fill's rule and colour, and whether a paint server was met.
+#[derive(Default)]
+struct Drawn {
+    subpaths: Vec<(BezPath, bool)>,
+    elements: Vec<usize>,
+    paints: Vec<Paint>,
+    fill: Option<(FillRule, Option<Color>)>,
+    servers: bool,
 }
 
 fn choose(
@@ -336,11 +426,16 @@ fn choose(
     let closed = subpaths[b].1;
     let taken = infos[b].clone();
     let left_out = infos.into_iter().filter(|s| s.index != b).collect();
+    let elements = vec![0; subpaths.len()];
     Ok(Input {
         subpaths,
         points,
         fill_rule,
         fill: None,
+        elements,
+        paints: Vec::new(),
+        paint_notes: Vec::new(),
+        viewport: None,
         closed,
         taken,
         left_out,
@@ -365,6 +460,7 @@ fn check_arcs(text: &str) -> Result<(), InputError> {
         return Ok(());
     };
     for (element, node) in doc.descendants().filter(|n| n.is_element()).enumerate() {
+        check_stroke_width(node, element)?;
         let Some(d) = node.attribute("d") else {
             continue;
         };
@@ -413,6 +509,29 @@ fn check_arcs(text: &str) -> Result<(), InputError> {
     Ok(())
 }
 
+/// Refuses a `stroke-width` (attribute or `style` declaration) that is negative or not a
+/// finite number: usvg would draw such an element with some other width, unsaid.
+fn check_stroke_width(node: roxmltree::Node, index: usize) -> Result<(), InputError> {
+    let Some(v) = presentation(node, "stroke-width") else {
+        return Ok(());
+    };
+    let bad = match v.parse::<svgtypes::Length>() {
+        Ok(l) => !l.number.is_finite() || l.number < 0.0,
+        // Not a length: usvg ignores it, unless it spells a non-finite number.
+        Err(_) => {
+            let low = v.to_ascii_lowercase();
+            low.contains("nan") || low.contains("inf")
+        }
+    };
+    if bad {
+        return Err(InputError::StrokeWidth {
+            element: element_name(node, index),
+            value: v.to_owned(),
+        });
+    }
+    Ok(())
+}
+
 /// Signed area of a subpath, closing it with a line when its end is not its start.
 fn closed_area(p: &BezPath) -> f64 {
     // As `area()` of the path with a `ClosePath` pushed (the same sum in the same order),
@@ -427,15 +546,10 @@ fn closed_area(p: &BezPath) -> f64 {
 /// An affine map `[a, b, c, d, e, f]`: `x' = a x + c y + e`, `y' = b x + d y + f`.
 type Affine = kurbo::Affine;
 
-fn collect_group(
-    g: &usvg::Group,
-    to_user: &Affine,
-    out: &mut Vec<(BezPath, bool)>,
-    fill: &mut Option<(FillRule, Option<Color>)>,
-) {
+fn collect_group(g: &usvg::Group, to_user: &Affine, out: &mut Drawn) {
     for node in g.children() {
         match node {
-            usvg::Node::Group(child) => collect_group(child, to_user, out, fill),
+            usvg::Node::Group(child) => collect_group(child, to_user, out),
             usvg::Node::Path(p) => {
                 if !p.is_visible() {
                     continue;
@@ -452,11 +566,7 @@ fn collect_group(
                     ]);
                 let filled = p.fill().is_some();
                 if let Some(f) = p.fill() {
-                    fill.get_or_insert_with(|| {
-                        let rule = match f.rule() {
-                            usvg::FillRule::EvenOdd => FillRule::EvenOdd,
-                            usvg::FillRule::NonZero => FillRule::NonZero,
-                        };
+                    out.fill.get_or_insert_with(|| {
                         let color = match f.paint() {
                             usvg::Paint::Color(c) => Some(Color {
                                 red: c.red,
@@ -466,15 +576,183 @@ fn collect_group(
                             }),
                             _ => None,
                         };
-                        (rule, color)
+                        (fill_rule(f.rule()), color)
                     });
                 }
-                split_subpaths(p.data(), m, filled, out);
+                let element = out.paints.len();
+                let (paint, server) = paint_of(p, m);
+                out.paints.push(paint);
+                out.servers |= server;
+                let before = out.subpaths.len();
+                split_subpaths(p.data(), m, filled, &mut out.subpaths);
+                out.elements
+                    .extend(std::iter::repeat_n(element, out.subpaths.len() - before));
             }
             // Images and text carry no outline.
             _ => {}
         }
     }
+}
+
+fn fill_rule(r: usvg::FillRule) -> FillRule {
+    match r {
+        usvg::FillRule::EvenOdd => FillRule::EvenOdd,
+        usvg::FillRule::NonZero => FillRule::NonZero,
+    }
+}
+
+/// The preview fill colour, for paints that are not a solid colour.
+pub(crate) const PREVIEW_FILL: Color = Color {
+    red: 0x4f,
+    green: 0x7c,
+    blue: 0xc9,
+    alpha: 255,
+};
+
+/// The preview stroke colour, for paints that are not a solid colour.
+pub(crate) const PREVIEW_STROKE: Color = Color {
+    red: 0x1d,
+    green: 0x35,
+    blue: 0x57,
+    alpha: 255,
+};
+
+/// A usvg paint as a colour (`fallback` for a paint server), and whether it was a server.
+fn color_of(p: &usvg::Paint, fallback: Color) -> (PaintColor, bool) {
+    match p {
+        usvg::Paint::Color(c) => (
+            PaintColor::Rgb(Color {
+                red: c.red,
+                green: c.green,
+                blue: c.blue,
+                alpha: 255,
+            }),
+            false,
+        ),
+        _ => (PaintColor::Rgb(fallback), true),
+    }
+}
+
+/// The paint of a drawn element whose points are mapped by `m` (its stroke's lengths scaled
+/// as `m` scales areas), and whether it had a paint server.
+fn paint_of(p: &usvg::Path, m: Affine) -> (Paint, bool) {
+    let mut server = false;
+    let fill = p.fill().map(|f| {
+        let (color, s) = color_of(f.paint(), PREVIEW_FILL);
+        server |= s;
+        Fill {
+            color,
+            opacity: f64::from(f.opacity().get()),
+            rule: fill_rule(f.rule()),
+        }
+    });
+    let scale = m.determinant().abs().sqrt();
+    let scale = if scale.is_finite() { scale } else { 1.0 };
+    let stroke = p.stroke().map(|s| {
+        let (color, sv) = color_of(s.paint(), PREVIEW_STROKE);
+        server |= sv;
+        let len = |v: f32| clean(v) * scale;
+        Stroke {
+            color,
+            opacity: f64::from(s.opacity().get()),
+            width: len(s.width().get()),
+            cap: match s.linecap() {
+                usvg::LineCap::Butt => LineCap::Butt,
+                usvg::LineCap::Round => LineCap::Round,
+                usvg::LineCap::Square => LineCap::Square,
+            },
+            join: match s.linejoin() {
+                usvg::LineJoin::Miter => LineJoin::Miter,
+                usvg::LineJoin::MiterClip => LineJoin::MiterClip,
+                usvg::LineJoin::Round => LineJoin::Round,
+                usvg::LineJoin::Bevel => LineJoin::Bevel,
+            },
+            miter_limit: clean(s.miterlimit().get()),
+            dasharray: s
+                .dasharray()
+                .map(|d| d.iter().map(|v| len(*v)).collect())
+                .unwrap_or_default(),
+            dashoffset: len(s.dashoffset()),
+        }
+    });
+    (Paint { fill, stroke }, server)
+}
+
+/// `<path id="x"> (element 3)`: an element as the messages name it (its index among the
+/// document's elements, in document order from 0).
+fn element_name(node: roxmltree::Node, index: usize) -> String {
+    match node.attribute("id") {
+        Some(id) => format!(
+            "<{} id=\"{}\"> (element {index})",
+            node.tag_name().name(),
+            crate::xml_escape(id)
+        ),
+        None => format!("<{}> (element {index})", node.tag_name().name()),
+    }
+}
+
+/// The value of presentation attribute `name` on `node`: its `style` declaration, else the
+/// attribute.
+fn presentation<'a>(node: roxmltree::Node<'a, 'a>, name: &str) -> Option<&'a str> {
+    let from_style = node.attribute("style").and_then(|style| {
+        style.split(';').rev().find_map(|decl| {
+            let (k, v) = decl.split_once(':')?;
+            (k.trim() == name).then(|| v.trim())
+        })
+    });
+    from_style.or_else(|| node.attribute(name).map(str::trim))
+}
+
+fn parse_xml(text: &str) -> Option<roxmltree::Document<'_>> {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    roxmltree::Document::parse_with_options(text, opts).ok()
+}
+
+/// One note for each element whose fill or stroke is a `url(...)` paint (a gradient, a
+/// pattern, another paint server), which the outputs draw in the preview colour.
+fn paint_server_notes(text: &str) -> Vec<String> {
+    let Some(doc) = parse_xml(text) else {
+        return Vec::new();
+    };
+    let mut notes = Vec::new();
+    for (index, node) in doc.descendants().filter(|n| n.is_element()).enumerate() {
+        for (name, preview) in [("fill", PREVIEW_FILL), ("stroke", PREVIEW_STROKE)] {
+            if let Some(v) = presentation(node, name) {
+                if v.starts_with("url(") {
+                    notes.push(format!(
+                        "{}: {name} {v} is a gradient, pattern or other paint server, drawn in the preview colour {preview}",
+                        element_name(node, index)
+                    ));
+                }
+            }
+        }
+    }
+    notes
+}
+
+/// The root's frame: its `viewBox`, or `0 0 width height` without one, and its width and
+/// height (as usvg resolves them to pixels) where the root gives them.
+fn root_viewport(text: &str, size: usvg::Size) -> Option<Viewport> {
+    let doc = parse_xml(text)?;
+    let root = doc.root_element();
+    let (w, h) = (f64::from(size.width()), f64::from(size.height()));
+    let given = |name: &str, v: f64| root.attribute(name).map(|_| v);
+    let (width, height) = (given("width", w), given("height", h));
+    let view_box = match root_view_box(text) {
+        Some((vb, _, _)) => kurbo::Rect::new(vb[0], vb[1], vb[0] + vb[2], vb[1] + vb[3]),
+        None if width.is_some() && height.is_some() => kurbo::Rect::new(0.0, 0.0, w, h),
+        None => return None,
+    };
+    (view_box.is_finite() && view_box.width() > 0.0 && view_box.height() > 0.0).then_some(
+        Viewport {
+            view_box,
+            width,
+            height,
+        },
+    )
 }
 
 /// An f32 as the f64 with the same shortest decimal form (`0.1f32` becomes `0.1`), so that
