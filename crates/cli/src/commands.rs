@@ -589,7 +589,10 @@ fn morph(
     if format != Format::Json && !drawing.polyline {
         let tol = drawing.tolerance.unwrap_or_else(|| {
             let b = frames.bounds().unwrap_or_default();
-            RELATIVE_TOLERANCE * b.width().hypot(b.height())
+            let tol = RELATIVE_TOLERANCE * b.width().hypot(b.height());
+            // Bare strokes: no looser than the inputs' own frame asks.
+            crate::style::stroke_tolerance(&a_style, &b_style, RELATIVE_TOLERANCE)
+                .map_or(tol, |s| tol.min(s))
         });
         // Fitted from the frames already computed, not computed again.
         let polygons: Vec<&[Vec<Point>]> = frames

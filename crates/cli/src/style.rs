@@ -66,6 +66,28 @@ impl SideStyle {
     }
 }
 
+/// The loosest default curve tolerance for frames with bare strokes (a contour drawn by an
+/// element with a stroke and no fill): `relative` times the diagonal of the inputs' frame.
+/// The default tolerance follows the frames' bounding box, which can be far larger than the
+/// drawing (contours that appear grow from points placed outside it), and a thin stroke
+/// shows the curves straying on both its edges. `None` for frames without bare strokes or
+/// without the inputs' frame: filled drawings keep the tolerance (and path data) they had.
+pub fn stroke_tolerance(a: &SideStyle, b: &SideStyle, relative: f64) -> Option<f64> {
+    let bare = |s: &SideStyle| {
+        s.elements.iter().any(|&e| {
+            s.paints
+                .get(e)
+                .is_some_and(|p| p.fill.is_none() && p.stroke.is_some())
+        })
+    };
+    if !(bare(a) || bare(b)) {
+        return None;
+    }
+    let (va, vb) = (a.viewport.as_ref()?, b.viewport.as_ref()?);
+    let r = va.union(vb).view_box;
+    Some(relative * r.width().hypot(r.height()))
+}
+
 /// `frames` drawn as the two inputs say: in their frame when both have one (the same view
 /// box, or the union of the two), and, when either gives paints, in them (a side without
 /// paints, a point list, in the preview look).

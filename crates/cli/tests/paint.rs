@@ -358,3 +358,34 @@ fn lottie_strokes_line_icons() {
         assert_eq!(st["c"]["k"], serde_json::json!([0, 0, 0, 1]));
     }
 }
+
+/// Point lists have no frame of their own: the frames' bounding box with a margin, as
+/// before, in the preview look.
+#[test]
+fn point_lists_keep_the_bounding_box() {
+    let dir = TempDir::new("point-lists");
+    let a = dir.write("a.json", "[[0, 0], [10, 0], [10, 10], [0, 10]]");
+    let b = dir.write("b.json", "[[0, 0], [10, 0], [5, 10]]");
+    let out = dir.path("out.svg");
+    ok(&morph(&a, &b, &out, &["--frames", "3"]));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let root = tags(&svg, "svg")[0];
+    // The frames reach a little past the inputs (the triangle turns as it comes), and the
+    // box has a margin of 5% on every side: it starts before 0, its larger side 400 pixels.
+    let vb: Vec<f64> = attr(root, "viewBox")
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(
+        vb[0] < -0.5 && vb[1] < -0.5 && vb[2] > 11.0 && vb[3] > 11.0,
+        "{root}"
+    );
+    assert!(
+        attr(root, "width") == Some("400") || attr(root, "height") == Some("400"),
+        "{root}"
+    );
+    let paths = tags(&svg, "path");
+    assert_eq!(paths.len(), 1);
+    assert_eq!(attr(paths[0], "fill"), Some("#4f7cc9"));
+}
