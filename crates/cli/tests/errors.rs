@@ -212,24 +212,30 @@ fn bad_inputs_give_exit_code_2_and_no_output() {
     );
 }
 
+/// A closed outline into an open polyline is no longer refused: the outline is cut open
+/// where the matcher says and every frame is one open polyline.
 #[test]
-fn closed_against_open_is_bad_input() {
+fn closed_into_open_morphs() {
     let dir = TempDir::new("open-closed");
     let open = dir.write("open.json", "[[0, 0], [10, 0], [10, 10]]");
-    let before = dir.files();
     let out = dir.path("out.json");
-    fails(
-        morph(
-            &example("cat.svg"),
-            &open,
-            &out,
-            &["--open", "--format", "json"],
-        ),
-        2,
-        &["closed", "open"],
+    let o = run(&morph(
+        &example("cat.svg"),
+        &open,
         &out,
-        &dir,
-        &before,
+        &["--open", "--format", "json", "--frames", "3"],
+    ));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    let last = v["frames"][2]["contours"].as_array().unwrap();
+    assert_eq!(last.len(), 1);
+    // The last frame is the polyline: it starts and ends at its ends.
+    let c = last[0].as_array().unwrap();
+    let end = |p: &serde_json::Value| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+    let (s, e) = (end(&c[0]), end(c.last().unwrap()));
+    assert!(
+        [s, e].contains(&(0.0, 0.0)) && [s, e].contains(&(10.0, 10.0)),
+        "{s:?} {e:?}"
     );
 }
 

@@ -229,7 +229,7 @@ fn legal_extreme_inputs_give_correct_results() {
     let f0 = v["frames"][0]["contours"][0].as_array().unwrap();
     let xs: Vec<f64> = f0.iter().map(|p| p[0].as_f64().unwrap()).collect();
     assert!(xs.iter().any(|x| (x / 1e300 - 1.0).abs() < 1e-9), "{xs:?}");
-    // Open point lists against each other (--open) morph; open against closed is an error.
+    // Open point lists against each other (--open) morph.
     let l1 = dir.write("l1.json", "[[0, 0], [10, 5], [20, 0]]");
     let l2 = dir.write("l2.json", "[[0, 0], [5, 5], [10, 5], [20, 20]]");
     ok(&run(morph_args(
@@ -246,13 +246,17 @@ fn legal_extreme_inputs_give_correct_results() {
     );
     let open_svg2 = dir.path("line.svg");
     std::fs::rename(&open_svg, &open_svg2).unwrap();
-    // Only the largest outline of each: an open line against a closed square.
-    fails_cleanly(
-        &morph_args(&open_svg2, &mix, &out_dir.path("x.svg"), &["--largest"]),
-        "both must be closed or both open",
-        &out_dir,
-        &[open_svg2.clone(), mix.clone()],
-    );
+    // Only the largest outline of each: an open line into a closed square, the square cut
+    // open where the matcher says, every frame one open stroke.
+    ok(&run(morph_args(
+        &open_svg2,
+        &mix,
+        &out_dir.path("x.json"),
+        &["--largest", "--format", "json", "--frames", "3"],
+    )));
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_dir.path("x.json")).unwrap()).unwrap();
+    assert_eq!(v["frames"][0]["contours"].as_array().unwrap().len(), 1);
     // Every contour: the line pairs with the open stroke and the square grows from a point.
     let o = run(morph_args(
         &open_svg2,

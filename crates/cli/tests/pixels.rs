@@ -1,6 +1,7 @@
 //! The outputs drawn for real: headless Chromium renders each input and the morph's first
-//! (and last) keyframe at 96 pixels and the pixels are compared, for a line icon (Lucide), a
-//! filled icon and shapes with holes (Font Awesome), from the npm registry (versions pinned
+//! (and last) keyframe at 96 pixels and the pixels are compared, for a line icon and a stroke
+//! into an outline (Lucide), a filled icon and shapes with holes (Font Awesome), from the npm
+//! registry (versions pinned
 //! in `tests/icons/package-lock.json`, installed by `.ci/run`). Skipped, with a message,
 //! where Chromium or the icons are not installed.
 
@@ -174,6 +175,8 @@ fn first_and_last_keyframes_look_like_the_inputs() {
     let cases = [
         // A line icon: strokes of width 2, round caps, dots (the eyes).
         ("line", lucide("cat"), lucide("dog")),
+        // A stroke into an outline: the star cut open where the matcher says.
+        ("open-closed", lucide("heart"), lucide("star")),
         // Filled icons of one frame.
         (
             "filled",

@@ -16,6 +16,7 @@ mod error;
 pub mod fixtures;
 mod moments;
 mod morph;
+mod open_closed;
 pub mod parallel;
 mod pipeline;
 mod registration;

@@ -390,6 +390,7 @@ impl Pipeline {
         a: ShapeAnalysis,
         b: ShapeAnalysis,
     ) -> Result<ShapeMorph, Error> {
+        let (a, b) = crate::open_closed::cut_to_match(self, a, b)?;
         let (a, b, assignment, built) = self.pair_shapes(a, b, true)?;
         let morphs = built
             .into_iter()
@@ -442,6 +443,7 @@ impl Pipeline {
         a: ShapeAnalysis,
         b: ShapeAnalysis,
     ) -> Result<ShapeMatching, Error> {
+        let (a, b) = crate::open_closed::cut_to_match(self, a, b)?;
         let (a, b, assignment, built) = self.pair_shapes(a, b, false)?;
         let parts = built
             .into_iter()
