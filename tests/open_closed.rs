@@ -71,3 +71,36 @@ fn a_line_into_a_square_and_back() {
         assert!(chosen <= c + 1e-12, "corner {k}: {c} < {chosen}");
     }
 }
+
+/// Shapes all closed into shapes all open (which could not pair at all): every closed
+/// contour is cut open and the parts pair as open contours.
+#[test]
+fn closed_parts_into_open_parts() {
+    let p = shapemorph::default_pipeline();
+    let moved = |dx: f64| -> Vec<Point> { square().iter().map(|q| *q + (dx, 0.0)).collect() };
+    let closed = Shape::from_contours(vec![
+        Contour::polygon(&moved(0.0)).unwrap(),
+        Contour::polygon(&moved(10.0)).unwrap(),
+    ])
+    .unwrap();
+    let open = Shape::from_contours(vec![
+        Contour::polyline(&[
+            Point::new(0.0, 0.0),
+            Point::new(4.0, 1.0),
+            Point::new(4.0, 4.0),
+        ])
+        .unwrap(),
+        Contour::polyline(&[Point::new(10.0, 0.0), Point::new(14.0, 4.0)]).unwrap(),
+    ])
+    .unwrap();
+    for (src, tgt) in [(&closed, &open), (&open, &closed)] {
+        let m = p.morph_shapes(src, tgt).unwrap();
+        assert_eq!(m.contour_count(), 2);
+        assert!((0..2).all(|k| !m.is_closed(k)));
+        assert!(
+            m.pairs().iter().all(|pair| pair.is_paired()),
+            "{:?}",
+            m.pairs()
+        );
+    }
+}

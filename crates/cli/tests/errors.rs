@@ -219,7 +219,7 @@ fn closed_into_open_morphs() {
     let dir = TempDir::new("open-closed");
     let open = dir.write("open.json", "[[0, 0], [10, 0], [10, 10]]");
     let out = dir.path("out.json");
-    let o = run(&morph(
+    let o = run(morph(
         &example("cat.svg"),
         &open,
         &out,

@@ -1,7 +1,7 @@
-//! An open contour into a closed one (a stroke into an outline, and back): the closed
-//! contour is cut open where the matcher says, the cut of lowest matching cost among the
-//! candidates, and the pair is then morphed as two open contours (frames drawn as one
-//! stroke, the closed end drawn as its outline run once round from the cut).
+//! Open contours into closed ones (strokes into outlines, and back): each closed contour is
+//! cut open where the matcher says, the cut of lowest matching cost among the candidates,
+//! and the shapes are then morphed as open contours (frames drawn as strokes, a closed end
+//! drawn as its outline run once round from the cut).
 
 use kurbo::{BezPath, ParamCurve, PathEl, PathSeg};
 
@@ -44,40 +44,61 @@ pub(crate) fn cut_open(contour: &Contour, u: f64) -> Option<Contour> {
     Contour::from_bezpath_as(&BezPath::from_vec(els), false).ok()
 }
 
-/// Where both shapes are one contour, one open and the other closed: the closed one
-/// replaced by its cut (and its analysis) whose matching with the open one costs least,
-/// among cuts at each of its features and at [`EVEN_CUTS`] evenly spaced places (ties: the
-/// earlier feature, then the earlier place). Other pairs of shapes come back as they are.
+/// The most contour pairs (source contours times target contours) [`cut_to_match`] tries
+/// each cut of every closed contour against; larger shapes are left as they are.
+const MAX_PAIRS: usize = 64;
+
+/// Where every contour of one shape is closed and every contour of the other open (which
+/// could not pair at all): each closed contour replaced by its cut (and its analysis) whose
+/// matching with one of the open contours costs least, among cuts at each of its features
+/// and at [`EVEN_CUTS`] evenly spaced places (ties: the earlier feature, then the earlier
+/// place, then the earlier open contour), so that the shapes pair as two open ones. Other
+/// pairs of shapes, and shapes of more than [`MAX_PAIRS`] contour pairs, come back as they
+/// are.
 pub(crate) fn cut_to_match(
     pipeline: &Pipeline,
     a: ShapeAnalysis,
     b: ShapeAnalysis,
 ) -> Result<(ShapeAnalysis, ShapeAnalysis), Error> {
-    if a.len() != 1 || b.len() != 1 {
+    let kind = |s: &ShapeAnalysis| {
+        let closed = s
+            .contours()
+            .iter()
+            .filter(|c| c.contour.is_closed())
+            .count();
+        if closed == s.len() {
+            Some(true)
+        } else if closed == 0 {
+            Some(false)
+        } else {
+            None
+        }
+    };
+    let (Some(ca), Some(cb)) = (kind(&a), kind(&b)) else {
         return Ok((a, b));
-    }
-    let (ca, cb) = (
-        a.contour(0).contour.is_closed(),
-        b.contour(0).contour.is_closed(),
-    );
-    if ca == cb {
+    };
+    if ca == cb || a.len().saturating_mul(b.len()) > MAX_PAIRS {
         return Ok((a, b));
     }
     let (open, closed) = if ca { (&b, &a) } else { (&a, &b) };
-    let best = best_cut(pipeline, open.contour(0), closed.contour(0))?;
-    let Some(cut) = best else {
-        return Ok((a, b));
-    };
-    let shape = Shape::from(cut.contour.clone());
-    let cut = ShapeAnalysis::new(shape, vec![cut]);
+    let mut cuts = Vec::with_capacity(closed.len());
+    for c in closed.contours() {
+        match best_cut(pipeline, open.contours(), c)? {
+            Some(cut) => cuts.push(cut),
+            None => return Ok((a, b)),
+        }
+    }
+    let contours: Vec<Contour> = cuts.iter().map(|c| c.contour.clone()).collect();
+    let shape = Shape::from_contours_with_rule(contours, closed.shape().fill_rule())?;
+    let cut = ShapeAnalysis::new(shape, cuts);
     Ok(if ca { (cut, b) } else { (a, cut) })
 }
 
-/// The analysed cut of `closed` whose matching with `open` (open as the source or the
-/// target: the cost is the same) costs least; `None` when no cut is a valid contour.
+/// The analysed cut of `closed` whose matching with one of `open` (open as the source or
+/// the target: the cost is the same) costs least; `None` when no cut is a valid contour.
 fn best_cut(
     pipeline: &Pipeline,
-    open: &Analysis,
+    open: &[Analysis],
     closed: &Analysis,
 ) -> Result<Option<Analysis>, Error> {
     let samples = closed.sampled.samples();
@@ -93,9 +114,11 @@ fn best_cut(
             continue;
         };
         let analysis = pipeline.analyze(&contour)?;
-        let cost = pipeline.match_analyses(open, &analysis)?.cost;
-        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
-            best = Some((cost, analysis));
+        for o in open {
+            let cost = pipeline.match_analyses(o, &analysis)?.cost;
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, analysis.clone()));
+            }
         }
     }
     Ok(best.map(|(_, a)| a))
