@@ -199,6 +199,26 @@ fn line_icons_stay_strokes_in_their_frame() {
         let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
         assert!((x.hypot(y) - 0.5).abs() < 0.05, "{d}");
     }
+    // The HTML preview draws the same paths, and moves each through its frames.
+    let page = dir.path("page.html");
+    ok(&morph(
+        &a,
+        &b,
+        &page,
+        &["--frames", "5", "--format", "html"],
+    ));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_eq!(tags(&html, "path").len(), 2);
+    let data = html
+        .split("<script type=\"application/json\" id=\"frames\">")
+        .nth(1)
+        .unwrap()
+        .split("</script>")
+        .next()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_str(data).unwrap();
+    assert_eq!(v["frames"][4]["d"].as_array().unwrap().len(), 2);
+    assert_eq!(v["frames"][0]["d"][1], "M8 14l0 .5");
     // The preview look, as before this work: a dark hairline.
     let preview = dir.path("preview.svg");
     ok(&morph(

@@ -194,6 +194,11 @@ pub struct Stroke {
 
 impl Stroke {
     /// SVG's default stroke of `color`: opaque, 1 unit wide, butt caps, miter joins, solid.
+    ///
+    /// ```
+    /// let s = shapemorph_svg::Stroke::new(shapemorph_svg::PaintColor::CurrentColor);
+    /// assert_eq!((s.width, s.opacity), (1.0, 1.0));
+    /// ```
     #[must_use]
     pub fn new(color: PaintColor) -> Stroke {
         Stroke {
@@ -303,6 +308,13 @@ impl Paint {
     /// widths, miter limits and dashes (of the same count) interpolated linearly; caps,
     /// joins, fill rules and dashes of different counts change at `t = 0.5`. A fill or
     /// stroke on one side only fades in or out (the other side's at opacity 0).
+    ///
+    /// ```
+    /// use shapemorph_svg::{Paint, PaintColor, Stroke};
+    /// let thin = Paint { fill: None, stroke: Some(Stroke::new(PaintColor::CurrentColor)) };
+    /// let thick = Paint { fill: None, stroke: Some(Stroke { width: 3.0, ..Stroke::new(PaintColor::CurrentColor) }) };
+    /// assert_eq!(thin.lerp(&thick, 0.5).stroke.unwrap().width, 2.0);
+    /// ```
     #[must_use]
     pub fn lerp(&self, other: &Paint, t: f64) -> Paint {
         if self == other {
@@ -334,6 +346,12 @@ impl Paint {
 
     /// The same paint with its stroke at opacity 0 (a stroke that has shrunk to a point,
     /// whose round or square caps would still draw a dot).
+    ///
+    /// ```
+    /// use shapemorph_svg::{Paint, PaintColor, Stroke};
+    /// let line = Paint { fill: None, stroke: Some(Stroke::new(PaintColor::CurrentColor)) };
+    /// assert_eq!(line.without_stroke().stroke.unwrap().opacity, 0.0);
+    /// ```
     #[must_use]
     pub fn without_stroke(&self) -> Paint {
         Paint {
