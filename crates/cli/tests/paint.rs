@@ -56,6 +56,18 @@ fn path_data(svg: &str) -> String {
     parts.iter().map(|p| p.1).collect::<Vec<_>>().join("\n")
 }
 
+/// The frame data of an HTML preview.
+fn html_frames(html: &str) -> serde_json::Value {
+    let data = html
+        .split("<script type=\"application/json\" id=\"frames\">")
+        .nth(1)
+        .unwrap()
+        .split("</script>")
+        .next()
+        .unwrap();
+    serde_json::from_str(data).unwrap()
+}
+
 fn morph(src: &Path, tgt: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args: Vec<&std::ffi::OsStr> = vec![
         "morph".as_ref(),
@@ -114,24 +126,13 @@ fn path_data_is_the_build_befores() {
                     .collect::<Vec<_>>()
                     .join("\n")
             }
-            _ => {
-                let html = std::fs::read_to_string(&out).unwrap();
-                let data = html
-                    .split("<script type=\"application/json\" id=\"frames\">")
-                    .nth(1)
-                    .unwrap()
-                    .split("</script>")
-                    .next()
-                    .unwrap();
-                let v: serde_json::Value = serde_json::from_str(data).unwrap();
-                v["frames"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|f| f["d"].as_str().unwrap().to_owned())
-                    .collect::<Vec<_>>()
-                    .join("\n")
-            }
+            _ => html_frames(&std::fs::read_to_string(&out).unwrap())["frames"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| f["d"].as_str().unwrap().to_owned())
+                .collect::<Vec<_>>()
+                .join("\n"),
         };
         assert_eq!(
             format!("{:016x}", fnv(&data)),
@@ -209,14 +210,7 @@ fn line_icons_stay_strokes_in_their_frame() {
     ));
     let html = std::fs::read_to_string(&page).unwrap();
     assert_eq!(tags(&html, "path").len(), 2);
-    let data = html
-        .split("<script type=\"application/json\" id=\"frames\">")
-        .nth(1)
-        .unwrap()
-        .split("</script>")
-        .next()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_str(data).unwrap();
+    let v = html_frames(&html);
     assert_eq!(v["frames"][4]["d"].as_array().unwrap().len(), 2);
     assert_eq!(v["frames"][0]["d"][1], "M8 14l0 .5");
     // The preview look, as before this work: a dark hairline.

@@ -347,24 +347,7 @@ pub fn lottie(frames: &Frames, name: &str, opts: &WriteOptions) -> String {
         return out;
     }
     for c in 0..contours {
-        out.push_str("{\"ty\":\"sh\",\"nm\":\"contour ");
-        out.push_str(&c.to_string());
-        out.push_str("\",\"ks\":{\"a\":1,\"k\":[");
-        for (k, f) in paths.iter().enumerate() {
-            if k > 0 {
-                out.push(',');
-            }
-            out.push_str("{\"t\":");
-            push_exact(&mut out, time(k));
-            out.push_str(",\"s\":[");
-            push_path(&mut out, &f[c]);
-            out.push(']');
-            if k + 1 < n {
-                out.push_str(",\"i\":{\"x\":1,\"y\":1},\"o\":{\"x\":0,\"y\":0}");
-            }
-            out.push('}');
-        }
-        out.push_str("]}},");
+        push_contour(&mut out, &paths, c, &times);
     }
     let fills = [
         frames.fills[0].or(frames.fills[1]),
@@ -503,16 +486,25 @@ fn push_paint(out: &mut String, frames: &Frames, group: &PaintGroup, times: &[f6
     let Some(first) = paints.first() else {
         return;
     };
-    if let Some(s0) = &first.stroke {
-        let strokes: Vec<_> = paints.iter().filter_map(|p| p.stroke.as_ref()).collect();
-        out.push_str("{\"ty\":\"st\",\"nm\":\"stroke\",\"c\":");
-        push_keyed(out, &colors(|p| p.stroke.as_ref().map(|s| s.color)), times);
+    let numbers = |f: fn(&Paint) -> Option<f64>| -> Vec<Vec<f64>> {
+        paints.iter().map(|p| vec![f(p).unwrap_or(0.0)]).collect()
+    };
+    // `{"ty":..,"nm":..,"c":colour,"o":opacity`.
+    let head = |out: &mut String, item: &str, c: Vec<Vec<f64>>, o: Vec<Vec<f64>>| {
+        out.push_str(item);
+        push_keyed(out, &c, times);
         out.push_str(",\"o\":");
-        let o: Vec<Vec<f64>> = strokes.iter().map(|s| vec![s.opacity * 100.0]).collect();
         push_keyed(out, &o, times);
+    };
+    if let Some(s0) = &first.stroke {
+        head(
+            out,
+            "{\"ty\":\"st\",\"nm\":\"stroke\",\"c\":",
+            colors(|p| p.stroke.as_ref().map(|s| s.color)),
+            numbers(|p| p.stroke.as_ref().map(|s| s.opacity * 100.0)),
+        );
         out.push_str(",\"w\":");
-        let w: Vec<Vec<f64>> = strokes.iter().map(|s| vec![s.width]).collect();
-        push_keyed(out, &w, times);
+        push_keyed(out, &numbers(|p| p.stroke.as_ref().map(|s| s.width)), times);
         out.push_str(",\"lc\":");
         out.push_str(match s0.cap {
             LineCap::Butt => "1",
@@ -550,12 +542,12 @@ fn push_paint(out: &mut String, frames: &Frames, group: &PaintGroup, times: &[f6
         out.push_str("},");
     }
     if first.fill.is_some() {
-        let fills: Vec<_> = paints.iter().filter_map(|p| p.fill.as_ref()).collect();
-        out.push_str("{\"ty\":\"fl\",\"nm\":\"fill\",\"c\":");
-        push_keyed(out, &colors(|p| p.fill.as_ref().map(|f| f.color)), times);
-        out.push_str(",\"o\":");
-        let o: Vec<Vec<f64>> = fills.iter().map(|f| vec![f.opacity * 100.0]).collect();
-        push_keyed(out, &o, times);
+        head(
+            out,
+            "{\"ty\":\"fl\",\"nm\":\"fill\",\"c\":",
+            colors(|p| p.fill.as_ref().map(|f| f.color)),
+            numbers(|p| p.fill.as_ref().map(|f| f.opacity * 100.0)),
+        );
         out.push_str(",\"r\":");
         out.push_str(if frames.fill_rule == shapemorph::FillRule::EvenOdd {
             "2"
