@@ -16,6 +16,7 @@ mod error;
 pub mod fixtures;
 mod moments;
 pub mod morph;
+mod open_closed;
 pub mod parallel;
 mod pipeline;
 pub mod pose;
