@@ -88,6 +88,9 @@ pub use shapemorph_ipan as ipan;
 /// Per-vertex linear interpolation.
 #[doc(inline)]
 pub use shapemorph_linear as linear;
+/// Intrinsic interpolation whose frames never cross themselves (`"simple"`).
+#[doc(inline)]
+pub use shapemorph_simple as simple;
 /// The skip dynamic program (paper §3.3-§3.5).
 #[doc(inline)]
 pub use shapemorph_skip_dp as skip_dp;

@@ -153,6 +153,7 @@ fn stage_list_is_sorted_and_complete() {
         "cyclic-offset",
         "intrinsic",
         "linear",
+        "simple",
     ] {
         assert!(
             tags.iter().any(|(_, t)| *t == want),

@@ -481,6 +481,9 @@ fn morph(
     let (a, b) = (a_analysis.map_err(failure)?, b_analysis.map_err(failure)?);
     let morph = pipe.morph_shape_analyses(&a, &b).map_err(failure)?;
     drop((a, b));
+    for note in morph.notes() {
+        eprintln!("shapemorph: note: {note}");
+    }
     // Every frame is held in memory and written out: bound the total (a 1,048,576-vertex input
     // at 10,000 frames would be 10 GB in memory and more as text).
     let points = count.saturating_mul(morph.vertex_count());

@@ -24,6 +24,8 @@ mod sampling;
 mod shape;
 mod shape_matching;
 mod shape_morph;
+mod shape_simplicity;
+pub mod simplicity;
 mod similarity;
 pub mod smoothing;
 mod spec;

@@ -86,6 +86,19 @@ impl Morph {
         &self.correspondence
     }
 
+    /// The interpolation's note, if it has one (see [`Interpolation::note`]).
+    #[must_use]
+    pub fn note(&self) -> Option<String> {
+        self.interpolation.note()
+    }
+
+    /// Whether the interpolation keeps its frames simple (see
+    /// [`Interpolation::keeps_frames_simple`]).
+    #[must_use]
+    pub fn keeps_frames_simple(&self) -> bool {
+        self.interpolation.keeps_frames_simple()
+    }
+
     /// Whether the frames are closed polygons.
     #[must_use]
     pub fn is_closed(&self) -> bool {

@@ -184,6 +184,8 @@ pub struct ShapeMorph {
     /// The point the whole-shape transform turns about: the source's box centre.
     pivot: Point,
     fill_rule: FillRule,
+    /// Keeps whole frames valid when a pair's interpolation keeps its frames simple.
+    pub(crate) guard: Option<crate::shape_simplicity::ShapeGuard>,
 }
 
 /// `a * b` for complex numbers held as vectors.
@@ -555,7 +557,7 @@ impl ShapeMorph {
             }
         }
         let fill_rule = ss.fill_rule();
-        Ok(ShapeMorph {
+        let mut morph = ShapeMorph {
             source,
             target,
             assignment,
@@ -564,7 +566,10 @@ impl ShapeMorph {
             references: slots,
             pivot: whole_pivot,
             fill_rule,
-        })
+            guard: None,
+        };
+        morph.guard = crate::shape_simplicity::ShapeGuard::new(&morph);
+        Ok(morph)
     }
 
     /// The source shape's analysis.
@@ -675,6 +680,12 @@ impl ShapeMorph {
     /// allocation once `out` holds room for every contour's vertices, for shapes in which at
     /// most 8 contours are followed by others.
     pub fn frame_into(&self, t: f64, out: &mut Vec<Vec<Point>>) {
+        self.frame_mended(t, out);
+    }
+
+    /// The frame at `t` as the parts' interpolations and the placement make it, before any
+    /// repair of the whole frame (`t` clamped to `[0, 1]`).
+    pub(crate) fn raw_frame_into(&self, t: f64, out: &mut Vec<Vec<Point>>) {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         out.resize_with(self.parts.len(), Vec::new);
         let mut motions: SmallVec<[(Vec2, Point); 8]> =

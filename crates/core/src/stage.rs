@@ -375,4 +375,17 @@ pub trait Interpolation: Debug + Send + Sync {
     /// its contents. Does not allocate once `out` has room for [`Interpolation::vertex_count`]
     /// points.
     fn frame_into(&self, t: f64, out: &mut Vec<Point>);
+
+    /// Whether the interpolation keeps its frames simple (as `"simple"` does). A shape morph
+    /// with such a pair keeps its whole frames valid too: holes inside their outlines, parts
+    /// apart (see [`crate::simplicity`]). The default: `false`.
+    fn keeps_frames_simple(&self) -> bool {
+        false
+    }
+
+    /// A note on how the frames were made that a user should read (e.g. that the ends are not
+    /// simple, so that frames could not be kept simple). The default: none.
+    fn note(&self) -> Option<String> {
+        None
+    }
 }
