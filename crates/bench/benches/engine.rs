@@ -116,3 +116,82 @@ fn correspondence_by_samples(b: Bencher, samples: usize) {
     p.sampling.samples = samples;
     b.bench(|| p.morph(black_box(&a), black_box(&t)).unwrap());
 }
+
+/// The vertex correspondence of a 2000-vertex wavy outline and a 2000-vertex spiky one by
+/// the default pipeline: the polygons a 2000-vertex morph interpolates.
+fn morph_2000() -> (Vec<kurbo::Point>, Vec<kurbo::Point>) {
+    let a = Contour::polygon(&wavy_polygon(2000, 4)).unwrap();
+    let t = Contour::polygon(&spiky_polygon(2000, 9)).unwrap();
+    let m = shapemorph::default_pipeline().morph(&a, &t).unwrap();
+    let c = m.correspondence();
+    (c.source.clone(), c.target.clone())
+}
+
+/// Preparing the interpolation of a 2000-vertex morph: intrinsic, and simple (intrinsic and
+/// the exact test of both ends), side by side.
+#[divan::bench(args = ["intrinsic", "simple"])]
+fn prepare_2000(b: Bencher, kind: &str) {
+    let (a, t) = morph_2000();
+    let i: Box<dyn PathInterpolator> = match kind {
+        "simple" => Box::new(shapemorph::simple::Simple::default()),
+        _ => Box::new(shapemorph::intrinsic::Intrinsic::default()),
+    };
+    b.bench_local(|| i.prepare(black_box(&a), black_box(&t), true).unwrap());
+}
+
+/// A frame of a 2000-vertex morph: intrinsic, and simple (the intrinsic frame and its exact
+/// test; these frames are simple, so nothing is mended), side by side.
+#[divan::bench(args = ["intrinsic", "simple"])]
+fn frame_2000(b: Bencher, kind: &str) {
+    let (a, t) = morph_2000();
+    let i = match kind {
+        "simple" => shapemorph::simple::Simple::default().prepare(&a, &t, true),
+        _ => shapemorph::intrinsic::Intrinsic::default().prepare(&a, &t, true),
+    }
+    .unwrap();
+    let mut out = Vec::with_capacity(a.len());
+    b.bench_local(|| {
+        i.frame_into(black_box(0.37), &mut out);
+        black_box(&out);
+    });
+}
+
+/// The exact simplicity test of one 2000-vertex frame (the sweep), against the
+/// brute-force test of every pair of edges.
+#[divan::bench(args = ["sweep", "brute-force"])]
+fn simplicity_test_2000(b: Bencher, kind: &str) {
+    let (a, _) = morph_2000();
+    b.bench_local(|| match kind {
+        "sweep" => shapemorph::simplicity::is_simple(black_box(&a), true),
+        _ => shapemorph::simplicity::is_simple_brute_force(black_box(&a), true),
+    });
+}
+
+/// A mended frame: a 2000-vertex star into itself turned half round with its start moved a
+/// third of the way, whose intrinsic frames cross in the middle; the stretch's plan made
+/// before timing (the first mended frame of a stretch also tests its paths).
+#[divan::bench]
+fn frame_2000_mended(b: Bencher) {
+    let a = spiky_polygon(2000, 9);
+    let t: Vec<kurbo::Point> = (0..2000)
+        .map(|k| {
+            let p = a[(k + 667) % 2000];
+            kurbo::Point::new(-p.x, -p.y * 0.5)
+        })
+        .collect();
+    let i = shapemorph::simple::SimpleInterpolation::new(
+        &a,
+        &t,
+        true,
+        &shapemorph::simple::Simple::default(),
+        None,
+    )
+    .unwrap();
+    let mut out = Vec::with_capacity(a.len());
+    let how = i.mended(0.5, &mut out);
+    assert!(shapemorph::simplicity::is_simple(&out, true));
+    b.bench_local(|| {
+        i.mended(black_box(0.5), &mut out);
+        black_box(how);
+    });
+}

@@ -590,14 +590,39 @@ pub trait RepairFrames {
 pub enum Mended {
     /// The raw frame was valid.
     Raw,
-    /// The blend of the valid checkpoint frames around `t`.
+    /// A frame of the mended path: the raw frame drawn toward the straight blend of the
+    /// valid checkpoint frames around `t`.
     Blend,
-    /// The nearer valid checkpoint frame (held until the next one).
+    /// A frame of the mended path held from a sub-step near `t` (the path is invalid at `t`).
     Hold,
+}
+
+/// Weights of the raw frame in the mended paths tried, most raw first.
+const MIX: [f64; 8] = [0.875, 0.75, 0.625, 0.5, 0.375, 0.25, 0.125, 0.0];
+
+/// Most sub-steps a mended path is tested at.
+const MAX_SUBSTEPS: usize = 64;
+
+/// The mended path of one stretch of checkpoints `lo..hi`: the weight of the raw frame and
+/// which of its sub-steps are valid.
+#[derive(Clone, Debug, PartialEq)]
+struct Plan {
+    mix: f64,
+    valid: Vec<bool>,
 }
 
 /// The bounded repair of a frame function (module docs): `checkpoints` steps, each tested
 /// once, when first needed.
+///
+/// A stretch between two valid checkpoints `ta < tb` with an invalid checkpoint between them
+/// (or, between two neighbouring valid checkpoints, a `t` whose raw frame is invalid) is
+/// mended as a whole: its frames are `S(s) + w (R(t) - S(s))`, `S` the straight blend of the
+/// raw frames at `ta` and `tb`, `s = (t - ta) / (tb - ta)`, `R` the raw frame, for the
+/// largest weight `w` of `0.875, 0.75, ..., 0` whose path is valid at every sub-step tested
+/// (up to 64; else the weight with the fewest invalid ones). The path meets the raw frames at
+/// `ta` and `tb`, so the frames stay continuous there. A frame of the path that is invalid is
+/// replaced by the nearest valid sub-step (a short hold); the path's ends are valid, so every
+/// frame returned is.
 ///
 /// ```
 /// use shapemorph_core::simplicity::{Mended, Repair, RepairFrames};
@@ -619,10 +644,15 @@ pub enum Mended {
 #[derive(Debug)]
 pub struct Repair {
     valid: Box<[OnceLock<bool>]>,
+    plans: std::sync::Mutex<std::collections::BTreeMap<(usize, usize), std::sync::Arc<Plan>>>,
 }
 
 impl Clone for Repair {
     fn clone(&self) -> Self {
+        let plans = match self.plans.lock() {
+            Ok(p) => p.clone(),
+            Err(e) => e.into_inner().clone(),
+        };
         Repair {
             valid: self
                 .valid
@@ -635,8 +665,16 @@ impl Clone for Repair {
                     c
                 })
                 .collect(),
+            plans: std::sync::Mutex::new(plans),
         }
     }
+}
+
+/// Scratch frames of one mended frame.
+struct Work<T> {
+    a: T,
+    b: T,
+    raw: T,
 }
 
 impl Repair {
@@ -646,6 +684,7 @@ impl Repair {
         let k = checkpoints.max(1);
         Repair {
             valid: (0..=k).map(|_| OnceLock::new()).collect(),
+            plans: std::sync::Mutex::new(std::collections::BTreeMap::new()),
         }
     }
 
@@ -653,49 +692,173 @@ impl Repair {
         self.valid.len() - 1
     }
 
-    fn checkpoint_valid<F: RepairFrames>(&self, frames: &F, k: usize, scratch: &mut F::Frame) -> bool {
+    fn time(&self, k: usize) -> f64 {
+        k as f64 / self.steps() as f64
+    }
+
+    fn checkpoint_valid<F: RepairFrames>(
+        &self,
+        frames: &F,
+        k: usize,
+        scratch: &mut F::Frame,
+    ) -> bool {
+        if k == 0 || k == self.steps() {
+            return true;
+        }
         *self.valid[k].get_or_init(|| {
-            frames.raw(k as f64 / self.steps() as f64, scratch);
+            frames.raw(self.time(k), scratch);
             frames.valid(scratch)
         })
     }
 
-    /// The valid checkpoints nearest `t` below and above (0 and the last are taken as valid
-    /// when nothing nearer is: the ends).
-    fn bracket<F: RepairFrames>(&self, frames: &F, t: f64, scratch: &mut F::Frame) -> (usize, usize) {
-        let k = self.steps();
-        let x = (t * k as f64).clamp(0.0, k as f64);
-        let mut lo = x.floor() as usize;
-        while lo > 0 && !self.checkpoint_valid(frames, lo, scratch) {
-            lo -= 1;
+    /// The frame of the path of weight `mix` over `lo..hi` at `t` into `out`; `w.a`, `w.b`
+    /// hold the raw frames at the stretch's ends.
+    fn path_frame<F: RepairFrames>(
+        &self,
+        frames: &F,
+        (lo, hi): (usize, usize),
+        mix: f64,
+        t: f64,
+        w: &mut Work<F::Frame>,
+        out: &mut F::Frame,
+    ) {
+        let (ta, tb) = (self.time(lo), self.time(hi));
+        let s = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
+        frames.blend(&w.a, &w.b, s, out);
+        if mix > 0.0 {
+            frames.raw(t, &mut w.raw);
+            let straight = std::mem::take(out);
+            frames.blend(&straight, &w.raw, mix, out);
         }
-        let mut hi = (x.ceil() as usize).max(lo + 1).min(k);
-        while hi < k && !self.checkpoint_valid(frames, hi, scratch) {
-            hi += 1;
+    }
+
+    /// The plan of stretch `lo..hi` (made once).
+    fn plan<F: RepairFrames>(
+        &self,
+        frames: &F,
+        stretch: (usize, usize),
+        w: &mut Work<F::Frame>,
+    ) -> std::sync::Arc<Plan> {
+        fn lock(
+            r: &Repair,
+        ) -> std::sync::MutexGuard<'_, std::collections::BTreeMap<(usize, usize), std::sync::Arc<Plan>>>
+        {
+            match r.plans.lock() {
+                Ok(g) => g,
+                Err(e) => e.into_inner(),
+            }
         }
-        (lo, hi)
+        if let Some(p) = lock(self).get(&stretch) {
+            return p.clone();
+        }
+        let (lo, hi) = stretch;
+        let subs = (8 * (hi - lo)).clamp(8, MAX_SUBSTEPS);
+        let (ta, tb) = (self.time(lo), self.time(hi));
+        let mut f = F::Frame::default();
+        let mut test = |mix: f64, w: &mut Work<F::Frame>, all: bool| -> Vec<bool> {
+            let mut v = vec![true; subs + 1];
+            for (j, ok) in v.iter_mut().enumerate().take(subs).skip(1) {
+                let t = ta + (tb - ta) * j as f64 / subs as f64;
+                self.path_frame(frames, stretch, mix, t, w, &mut f);
+                *ok = frames.valid(&f);
+                if !*ok && !all {
+                    break;
+                }
+            }
+            v
+        };
+        let mut best: Option<(usize, Plan)> = None;
+        for &mix in &MIX {
+            let v = test(mix, w, false);
+            if v.iter().all(|x| *x) {
+                best = Some((0, Plan { mix, valid: v }));
+                break;
+            }
+        }
+        let plan = best.map_or_else(
+            || {
+                // No path valid throughout: the one with the fewest invalid sub-steps.
+                let mut pick: Option<(usize, Plan)> = None;
+                for &mix in &MIX {
+                    let v = test(mix, w, true);
+                    let bad = v.iter().filter(|x| !**x).count();
+                    if pick.as_ref().is_none_or(|(b, _)| bad < *b) {
+                        pick = Some((bad, Plan { mix, valid: v }));
+                    }
+                }
+                pick.map_or(
+                    Plan {
+                        mix: 0.0,
+                        valid: vec![true, true],
+                    },
+                    |(_, p)| p,
+                )
+            },
+            |(_, p)| p,
+        );
+        let plan = std::sync::Arc::new(plan);
+        lock(self).insert(stretch, plan.clone());
+        plan
     }
 
     /// The frame at `t` into `out`, and how it was made. `t` is in `[0, 1]`; the raw frames
-    /// at 0 and 1 must be valid for the result to be (it is then, always).
+    /// at 0 and 1 must be valid for the result to be (it is then, always). Frames that need
+    /// mending allocate scratch; the first one of a stretch also tests its paths.
     pub fn frame_into<F: RepairFrames>(&self, frames: &F, t: f64, out: &mut F::Frame) -> Mended {
-        frames.raw(t, out);
-        if t <= 0.0 || t >= 1.0 || frames.valid(out) {
+        let k = self.steps();
+        let x = t * k as f64;
+        if !(x > 0.0 && x < k as f64) {
+            frames.raw(t, out);
             return Mended::Raw;
         }
-        let mut a = F::Frame::default();
-        let mut b = F::Frame::default();
-        let (lo, hi) = self.bracket(frames, t, &mut a);
-        let k = self.steps() as f64;
-        let (ta, tb) = (lo as f64 / k, hi as f64 / k);
-        frames.raw(ta, &mut a);
-        frames.raw(tb, &mut b);
-        let s = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
-        frames.blend(&a, &b, s, out);
+        let (below, above) = (x.floor() as usize, (x.floor() as usize + 1).min(k));
+        let mut w = Work {
+            a: F::Frame::default(),
+            b: F::Frame::default(),
+            raw: F::Frame::default(),
+        };
+        let ends_valid = self.checkpoint_valid(frames, below, &mut w.a)
+            && self.checkpoint_valid(frames, above, &mut w.a);
+        if ends_valid {
+            frames.raw(t, out);
+            if frames.valid(out) {
+                return Mended::Raw;
+            }
+        }
+        // The stretch around t between valid checkpoints.
+        let mut lo = below;
+        while !self.checkpoint_valid(frames, lo, &mut w.a) {
+            lo -= 1;
+        }
+        let mut hi = above;
+        while !self.checkpoint_valid(frames, hi, &mut w.a) {
+            hi += 1;
+        }
+        frames.raw(self.time(lo), &mut w.a);
+        frames.raw(self.time(hi), &mut w.b);
+        let plan = self.plan(frames, (lo, hi), &mut w);
+        self.path_frame(frames, (lo, hi), plan.mix, t, &mut w, out);
         if frames.valid(out) {
             return Mended::Blend;
         }
-        frames.copy(if s < 0.5 { &a } else { &b }, out);
+        // The nearest valid sub-step (the ends always are).
+        let subs = plan.valid.len() - 1;
+        let (ta, tb) = (self.time(lo), self.time(hi));
+        let at = ((t - ta) / (tb - ta) * subs as f64).clamp(0.0, subs as f64);
+        let j = (0..=subs)
+            .filter(|&j| plan.valid[j])
+            .min_by(|&i, &j| {
+                (i as f64 - at)
+                    .abs()
+                    .total_cmp(&(j as f64 - at).abs())
+                    .then(i.cmp(&j))
+            })
+            .unwrap_or(0);
+        let tj = ta + (tb - ta) * j as f64 / subs as f64;
+        self.path_frame(frames, (lo, hi), plan.mix, tj, &mut w, out);
+        if j == 0 || j == subs || !frames.valid(out) {
+            frames.copy(if j * 2 < subs { &w.a } else { &w.b }, out);
+        }
         Mended::Hold
     }
 }
