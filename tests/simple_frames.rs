@@ -94,12 +94,24 @@ fn check(a: &Shape, b: &Shape, extra: f64) -> Result<(), TestCaseError> {
         let f = m.frame(t);
         for c in 0..k {
             if is_simple_brute_force(&f0[c], true) && is_simple_brute_force(&f1[c], true) {
-                prop_assert!(is_simple_brute_force(&f[c], true), "contour {} crosses itself at t = {}", c, t);
+                prop_assert!(
+                    is_simple_brute_force(&f[c], true),
+                    "contour {} crosses itself at t = {}",
+                    c,
+                    t
+                );
             }
             for d in c + 1..k {
                 let (r0, r1) = (relation(&f0[c], &f0[d]), relation(&f1[c], &f1[d]));
                 if r0 == r1 && r0 != 3 {
-                    prop_assert_eq!(relation(&f[c], &f[d]), r0, "contours {} and {} at t = {}", c, d, t);
+                    prop_assert_eq!(
+                        relation(&f[c], &f[d]),
+                        r0,
+                        "contours {} and {} at t = {}",
+                        c,
+                        d,
+                        t
+                    );
                 }
             }
         }
@@ -160,7 +172,8 @@ fn a_hole_that_intrinsic_lets_out_stays_in() {
 fn usable_by_name_in_a_spec() {
     let p = Pipeline::from_toml("[interpolator]\ntype = \"simple\"\ncheckpoints = 32\n").unwrap();
     assert_eq!(shapemorph::stage_tag(&p.interpolator), "simple");
-    let e = Pipeline::from_toml("[interpolator]\ntype = \"simple\"\ncheckpoints = 0\n").unwrap_err();
+    let e =
+        Pipeline::from_toml("[interpolator]\ntype = \"simple\"\ncheckpoints = 0\n").unwrap_err();
     assert!(e.to_string().contains("checkpoints"), "{e}");
     let mut rng = Lcg(3);
     let (a, b) = (shape(&mut rng, 12, true), shape(&mut rng, 16, true));

@@ -159,7 +159,9 @@ pub fn load_shapes(dir: &Path) -> Vec<(String, Shape)> {
         .into_iter()
         .filter_map(|f| {
             let data = std::fs::read(&f).ok()?;
-            let shape = shapemorph_svg::read_svg(&data).and_then(|i| i.shape()).ok()?;
+            let shape = shapemorph_svg::read_svg(&data)
+                .and_then(|i| i.shape())
+                .ok()?;
             let name = f.file_stem()?.to_string_lossy().into_owned();
             Some((name, shape))
         })

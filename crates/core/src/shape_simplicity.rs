@@ -97,7 +97,9 @@ impl ShapeMorph {
                 self.raw_frame_into(t, out);
                 Mended::Raw
             }
-            Some(guard) => guard.repair.frame_into(&Frames { morph: self, guard }, t, out),
+            Some(guard) => guard
+                .repair
+                .frame_into(&Frames { morph: self, guard }, t, out),
         }
     }
 
@@ -124,7 +126,11 @@ impl ShapeMorph {
     #[must_use]
     pub fn notes(&self) -> Vec<String> {
         (0..self.contour_count())
-            .filter_map(|k| self.morph(k).and_then(|m| m.note()).map(|n| format!("contour {k}: {n}")))
+            .filter_map(|k| {
+                self.morph(k)
+                    .and_then(|m| m.note())
+                    .map(|n| format!("contour {k}: {n}"))
+            })
             .collect()
     }
 

@@ -2,18 +2,22 @@
 //!
 //! A frame is Sederberg's intrinsic frame ([`shapemorph_intrinsic`]) when that is simple,
 //! decided by an exact test ([`shapemorph_core::simplicity::is_simple`]: exact orientation
-//! predicates, edges swept by `x`). Where it is not, the frame is mended by a bounded
-//! repair ([`shapemorph_core::simplicity::Repair`]): the straight blend of the intrinsic
-//! frames at the nearest simple checkpoints around `t` (checkpoints `k / checkpoints`, each
-//! tested once, when first needed), where that blend is simple, else the nearer of those two
-//! checkpoint frames. Every frame returned has passed the test, so every in-between frame is
-//! simple whenever the two ends are; at `t = 0` and `t = 1` the frames are the inputs
-//! exactly, and where the intrinsic frames are simple (most morphs, most frames) they are the
-//! intrinsic frames, bit for bit: rotating parts rotate, the area stays near the blend.
+//! predicates, edges swept by `x`). Where it is not, the frame is mended by a bounded repair
+//! ([`shapemorph_core::simplicity::Repair`]): the stretch of crossing frames between the
+//! nearest simple checkpoints around `t` (checkpoints `k / checkpoints`, each tested once,
+//! when first needed) becomes one path from the intrinsic frame at its start to the one at its
+//! end: the intrinsic frames drawn toward the straight blend of those two, by the least of
+//! `1/8, 2/8, ..., 1` that keeps the path simple at every sub-step tested (up to 64). Every
+//! frame returned has passed the test, so every in-between frame is simple whenever the two
+//! ends are; at `t = 0` and `t = 1` the frames are the inputs exactly, and where the intrinsic
+//! frames are simple (most morphs, most frames) they are the intrinsic frames, bit for bit:
+//! rotating parts rotate, the area stays near the blend.
 //!
-//! A held checkpoint is a still frame: where the intrinsic frames cross over a stretch
-//! of `t` and the blend crosses too, the morph pauses there and jumps at the middle of the
-//! stretch. [`SimpleInterpolation::mended`] says how a frame was made.
+//! Where no such path is simple throughout, its crossing frames are replaced by the nearest
+//! simple sub-step: the morph pauses and then jumps. `eval quality` measures how often
+//! (about 5% of the inner frames of MPEG-7 cross-class morphs, 2% of same-class ones) and
+//! how far (the largest vertex step between frames). [`SimpleInterpolation::mended`] says
+//! how a frame was made.
 //!
 //! Ends that are not simple themselves (a figure eight) cannot give simple frames: the
 //! frames are then the intrinsic ones, and [`Interpolation::note`] says so.

@@ -43,7 +43,10 @@ fn simple_polygon(rng: &mut Lcg, n: usize, twist: f64, turn: f64, shift: usize) 
 }
 
 fn times(extra: &[f64]) -> Vec<f64> {
-    (1..40).map(|k| k as f64 / 40.0).chain(extra.iter().copied()).collect()
+    (1..40)
+        .map(|k| k as f64 / 40.0)
+        .chain(extra.iter().copied())
+        .collect()
 }
 
 fn check(a: &[Point], b: &[Point], extra: &[f64]) -> Result<usize, TestCaseError> {
@@ -58,11 +61,20 @@ fn check(a: &[Point], b: &[Point], extra: &[f64]) -> Result<usize, TestCaseError
     for t in times(extra) {
         s.frame_into(t, &mut f);
         prop_assert_eq!(f.len(), a.len());
-        prop_assert!(is_simple_brute_force(&f, true), "frame at t = {} crosses", t);
+        prop_assert!(
+            is_simple_brute_force(&f, true),
+            "frame at t = {} crosses",
+            t
+        );
         prop_assert!(is_simple(&f, true));
         i.frame_into(t, &mut g);
         let brute = is_simple_brute_force(&g, true);
-        prop_assert_eq!(is_simple(&g, true), brute, "swept and brute-force tests disagree at t = {}", t);
+        prop_assert_eq!(
+            is_simple(&g, true),
+            brute,
+            "swept and brute-force tests disagree at t = {}",
+            t
+        );
         crossing += usize::from(!brute);
     }
     Ok(crossing)
@@ -161,11 +173,20 @@ fn bad_and_degenerate_ends() {
     s.frame_into(0.5, &mut f);
     assert!(is_simple_brute_force(&f, false));
     // Errors name the stage; no panic on bad input.
-    let e = Simple::default().prepare(&square, &square[..3], true).unwrap_err();
+    let e = Simple::default()
+        .prepare(&square, &square[..3], true)
+        .unwrap_err();
     assert!(e.to_string().contains("simple"), "{e}");
-    let nan = [Point::new(f64::NAN, 0.0), Point::new(1.0, 0.0), Point::new(0.0, 1.0)];
+    let nan = [
+        Point::new(f64::NAN, 0.0),
+        Point::new(1.0, 0.0),
+        Point::new(0.0, 1.0),
+    ];
     assert!(Simple::default().prepare(&nan, &nan, true).is_err());
-    let bad = Simple { checkpoints: 0, ..Simple::default() };
+    let bad = Simple {
+        checkpoints: 0,
+        ..Simple::default()
+    };
     assert!(bad.validate().is_err());
     assert!(SimpleInterpolation::new(&square, &square, true, &bad, None).is_err());
 }

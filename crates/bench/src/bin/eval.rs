@@ -37,7 +37,7 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole|scaling> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
+        "usage: eval <all|accuracy|timing|throughput|quality|strips|strips-multi|limits|multi|curves|whole|scaling|trace> [--datasets PATH] [--fonts DIR] [--examples DIR] [--out DIR] [--quick]\n\
          PATH holds mpeg7/ and kimia99/ (needed by accuracy, timing and quality) and icons/ (multi);\n\
          DIR holds the Liberation TrueType fonts (multi; default /usr/share/fonts/truetype/liberation);\n\
          --examples DIR holds the example shapes of strips-multi (default examples/shapes)"
@@ -960,7 +960,9 @@ fn box_diagonal(p: &[Point]) -> f64 {
     let Some(first) = p.first() else { return 0.0 };
     let r = p[1..]
         .iter()
-        .fold(kurbo::Rect::from_points(*first, *first), |r, q| r.union_pt(*q));
+        .fold(kurbo::Rect::from_points(*first, *first), |r, q| {
+            r.union_pt(*q)
+        });
     r.width().hypot(r.height())
 }
 
@@ -978,7 +980,9 @@ fn measure(
     i.frame_into(0.0, &mut prev);
     let mut last = Vec::new();
     i.frame_into(1.0, &mut last);
-    let diag = box_diagonal(&prev).max(box_diagonal(&last)).max(f64::MIN_POSITIVE);
+    let diag = box_diagonal(&prev)
+        .max(box_diagonal(&last))
+        .max(f64::MIN_POSITIVE);
     let mut min_ratio = f64::INFINITY;
     let mut step = 0.0f64;
     for k in 1..=20 {
@@ -1037,8 +1041,8 @@ fn quality_single(label: &str, pairs: &[(&NamedShape, &NamedShape)], md: &mut St
         match paper().morph(&ca, &cb) {
             Ok(m) => {
                 let c = m.correspondence();
-                let ii = shapemorph::intrinsic::Intrinsic::default()
-                    .prepare(&c.source, &c.target, true);
+                let ii =
+                    shapemorph::intrinsic::Intrinsic::default().prepare(&c.source, &c.target, true);
                 let si = shapemorph::simple::SimpleInterpolation::new(
                     &c.source,
                     &c.target,
@@ -1110,32 +1114,65 @@ fn shape_methods() -> Vec<(&'static str, Pipeline)> {
     ]
 }
 
-/// How the simple interpolator makes each frame of a few MPEG-7 pairs (diagnostics).
+/// How the simple interpolator makes each of 65 frames of a few MPEG-7 pairs (`.` a simple
+/// intrinsic frame, `b` mended, `H` held), and the largest vertex step between frames.
 fn trace(args: &Args) -> Res<()> {
     let d = datasets(args)?;
     let all = load_dir(&d.join("mpeg7"))?;
     let find = |n: &str| all.iter().find(|s| s.name == n).ok_or(format!("no {n}"));
-    for (a, b) in [("elephant-2", "deer-6"), ("horse-1", "camel-7"), ("bird-13", "fish-2"), ("bat-2", "butterfly-7")] {
+    for (a, b) in [
+        ("elephant-2", "deer-6"),
+        ("horse-1", "camel-7"),
+        ("bird-13", "fish-2"),
+        ("bat-2", "butterfly-7"),
+    ] {
         let (a, b) = (find(a)?, find(b)?);
-        let (ca, cb) = (Contour::polygon(&a.points).map_err(|e| e.to_string())?, Contour::polygon(&b.points).map_err(|e| e.to_string())?);
+        let (ca, cb) = (
+            Contour::polygon(&a.points).map_err(|e| e.to_string())?,
+            Contour::polygon(&b.points).map_err(|e| e.to_string())?,
+        );
         let m = paper().morph(&ca, &cb).map_err(|e| e.to_string())?;
         let c = m.correspondence();
-        let s = shapemorph::simple::SimpleInterpolation::new(&c.source, &c.target, true, &shapemorph::simple::Simple::default(), None).map_err(|e| e.to_string())?;
+        let s = shapemorph::simple::SimpleInterpolation::new(
+            &c.source,
+            &c.target,
+            true,
+            &shapemorph::simple::Simple::default(),
+            None,
+        )
+        .map_err(|e| e.to_string())?;
         let i = s.intrinsic();
         let mut line = format!("{} -> {} ({} vertices): ", a.name, b.name, c.source.len());
         let mut f = Vec::new();
-        let (mut prev_i, mut prev_s, mut step_i, mut step_s) = (c.source.clone(), c.source.clone(), 0.0f64, 0.0f64);
+        let (mut prev_i, mut prev_s, mut step_i, mut step_s) =
+            (c.source.clone(), c.source.clone(), 0.0f64, 0.0f64);
         let diag = box_diagonal(&c.source).max(box_diagonal(&c.target));
         for k in 0..=64 {
             let t = k as f64 / 64.0;
             i.frame_into(t, &mut f);
-            step_i = step_i.max(f.iter().zip(&prev_i).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max) / diag);
+            step_i = step_i.max(
+                f.iter()
+                    .zip(&prev_i)
+                    .map(|(a, b)| a.distance(*b))
+                    .fold(0.0, f64::max)
+                    / diag,
+            );
             prev_i = f.clone();
             s.frame_into(t, &mut f);
-            step_s = step_s.max(f.iter().zip(&prev_s).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max) / diag);
+            step_s = step_s.max(
+                f.iter()
+                    .zip(&prev_s)
+                    .map(|(a, b)| a.distance(*b))
+                    .fold(0.0, f64::max)
+                    / diag,
+            );
             prev_s = f.clone();
         }
-        line.push_str(&format!("largest step intrinsic {:.1}%, simple {:.1}%: ", 100.0 * step_i, 100.0 * step_s));
+        line.push_str(&format!(
+            "largest step intrinsic {:.1}%, simple {:.1}%: ",
+            100.0 * step_i,
+            100.0 * step_s
+        ));
         for k in 0..=64 {
             let t = k as f64 / 64.0;
             i.frame_into(t, &mut f);
@@ -1170,7 +1207,9 @@ fn quality(args: &Args) -> Res<()> {
         Some(d) if d.is_dir() => {
             sets.push(("icons".into(), shapemorph_bench::validity::load_shapes(d)));
         }
-        _ => eprintln!("quality: no icons folder (--datasets PATH with icons/): icon rows left out"),
+        _ => {
+            eprintln!("quality: no icons folder (--datasets PATH with icons/): icon rows left out")
+        }
     }
     if args.quick {
         sets.iter_mut().for_each(|(_, s)| s.truncate(6));
@@ -1191,7 +1230,12 @@ fn quality(args: &Args) -> Res<()> {
     for (label, shapes) in &sets {
         for (name, p) in shape_methods() {
             let v = shapemorph_bench::validity::check_pairs(&p, shapes);
-            let _ = writeln!(md, "| {label} ({} shapes) | {name} | {} |", shapes.len(), v.cells());
+            let _ = writeln!(
+                md,
+                "| {label} ({} shapes) | {name} | {} |",
+                shapes.len(),
+                v.cells()
+            );
             eprintln!("quality: {label}, {name} done");
         }
     }
