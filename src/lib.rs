@@ -49,6 +49,32 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! The `"simple"` interpolator ([`simple`]) keeps every in-between frame simple, and with it
+//! the shape: holes stay inside their outlines, parts stay apart. Where the ends themselves
+//! cross, the frames are the intrinsic ones, and the morph's notes say so.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use shapemorph::{fixtures, kurbo::Point, simplicity::{is_simple, Mended}, Contour, Shape};
+//! let mut pipeline = shapemorph::default_pipeline();
+//! pipeline.interpolator = Arc::new(shapemorph::simple::Simple::default());
+//! let star = |r: f64| -> Result<Shape, Box<dyn std::error::Error>> {
+//!     Ok(Shape::from_contours(vec![Contour::polygon(&fixtures::star(5, r, 0.4 * r))?])?)
+//! };
+//! let morph = pipeline.morph_shapes(&star(50.0)?, &star(30.0)?)?;
+//! let mut frame = Vec::new();
+//! let how = morph.frame_mended(0.5, &mut frame); // Raw: the intrinsic frame was simple
+//! assert!(matches!(how, Mended::Raw | Mended::Blend | Mended::Hold));
+//! assert!(is_simple(&frame[0], true));
+//! assert!(morph.invariants().is_some_and(|i| i.ends_valid()));
+//! // A figure eight at both ends: morphed all the same, with a note.
+//! let eight = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(Point::from);
+//! let eight = Shape::from_contours(vec![Contour::polygon(&eight)?])?;
+//! let morph = pipeline.morph_shapes(&eight, &eight)?;
+//! assert_eq!(morph.notes().len(), 1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! This crate is the facade: it re-exports the core and links every bundled stage, so a
 //! spec can name any of them.
 //!

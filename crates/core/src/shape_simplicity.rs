@@ -78,18 +78,7 @@ impl ShapeMorph {
     /// interpolation keeps its frames simple), else how the whole-frame repair mended it
     /// so that it keeps [`ShapeMorph::invariants`].
     ///
-    /// ```
-    /// use shapemorph_core::simplicity::Mended;
-    /// use shapemorph::{Contour, Shape, fixtures};
-    /// let mut p = shapemorph::default_pipeline();
-    /// p.interpolator = std::sync::Arc::new(shapemorph::simple::Simple::default());
-    /// let star = Shape::from_contours(vec![Contour::polygon(&fixtures::star(5, 50.0, 20.0))?])?;
-    /// let m = p.morph_shapes(&star, &star)?;
-    /// let mut out = Vec::new();
-    /// assert_eq!(m.frame_mended(0.5, &mut out), Mended::Raw);
-    /// assert!(m.invariants().is_some());
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// The `shapemorph` facade's crate docs show it on a morph.
     pub fn frame_mended(&self, t: f64, out: &mut Vec<Vec<Point>>) -> Mended {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         match &self.guard {
@@ -113,16 +102,7 @@ impl ShapeMorph {
     /// Notes for the user: each pair's interpolation note (e.g. ends that cross themselves,
     /// so that contour's frames are not kept simple), prefixed by the frame contour index.
     ///
-    /// ```
-    /// use shapemorph::{Contour, Shape, kurbo::Point};
-    /// let mut p = shapemorph::default_pipeline();
-    /// p.interpolator = std::sync::Arc::new(shapemorph::simple::Simple::default());
-    /// let eight = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(Point::from);
-    /// let s = Shape::from_contours(vec![Contour::polygon(&eight)?])?;
-    /// let m = p.morph_shapes(&s, &s)?;
-    /// assert_eq!(m.notes().len(), 1);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// The `shapemorph` facade's crate docs show it on a morph.
     #[must_use]
     pub fn notes(&self) -> Vec<String> {
         (0..self.contour_count())
