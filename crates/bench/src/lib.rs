@@ -41,3 +41,4 @@ pub mod multi;
 pub mod multi_strips;
 pub mod plot;
 pub mod pose;
+pub mod validity;
