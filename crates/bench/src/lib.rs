@@ -40,3 +40,4 @@ pub mod geometry;
 pub mod multi;
 pub mod multi_strips;
 pub mod plot;
+pub mod trace;

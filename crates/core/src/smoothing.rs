@@ -732,6 +732,72 @@ fn erf_with(x: f64, exp_minus_x2: f64) -> f64 {
     }
 }
 
+/// The fewest corners of the sample polyline (samples where it bends) that
+/// [`noise_level`] estimates from: an outline of fewer vertices is drawn, not traced or
+/// scanned, and its level is 0.
+pub const NOISE_MIN_BENDS: usize = 32;
+
+/// `Φ⁻¹(3/4)`: the median of `|e|` for a standard Gaussian `e`.
+const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
+
+/// The boundary noise of `c` estimated from the contour itself, as a fraction of the length
+/// of its smoothed copy (deviation `sigma`, see [`smooth_points`]; noise does not lengthen
+/// that copy the way it lengthens the raw polyline): the standard deviation of a Gaussian
+/// displacement of every vertex that would give the vertices' distances from the smoothed
+/// copy their median size.
+///
+/// On a clean outline a vertex lies on the smoothed copy to within the curvature's bias
+/// (`σ² κ / 2`, a few hundredths of a percent for bends of the outline's size) except near
+/// corners, which the median ignores; on a noisy one, by about the noise. The distances are
+/// taken at the samples where the polyline bends (its vertices): the uniform samples between
+/// them lie on the chords and tell nothing of the noise. An outline with fewer than
+/// [`NOISE_MIN_BENDS`] bends (a polygon of a few vertices), a `sigma` of 0 and a degenerate
+/// outline have level 0.
+///
+/// ```
+/// use shapemorph_core::{fixtures, smoothing::noise_level, Contour, SampledContour, SamplingParams};
+/// // A clean square: no noise.
+/// let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
+/// let s = SampledContour::new(&c, &SamplingParams::default()).unwrap();
+/// assert_eq!(noise_level(&s, 0.008), 0.0);
+/// ```
+#[must_use]
+pub fn noise_level(c: &SampledContour, sigma: f64) -> f64 {
+    let pts = c.points();
+    let n = pts.len();
+    if !(sigma > 0.0) || n < 3 {
+        return 0.0;
+    }
+    let count = c.bends().map_or(n, <[usize]>::len);
+    if count < NOISE_MIN_BENDS {
+        return 0.0;
+    }
+    let (q, _) = smooth_with_grid(c, sigma);
+    let mut len: f64 = q.windows(2).map(|w| w[0].distance(w[1])).sum();
+    if c.is_closed() {
+        len += q[n - 1].distance(q[0]);
+    }
+    if !(len > 0.0 && len.is_finite()) {
+        return 0.0;
+    }
+    let mut d: Vec<f64> = match c.bends() {
+        Some(b) => b.iter().map(|&k| pts[k].distance(q[k])).collect(),
+        None => pts
+            .iter()
+            .zip(q.iter())
+            .map(|(p, r)| p.distance(*r))
+            .collect(),
+    };
+    let mid = d.len() / 2;
+    let (_, median, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    let level = *median / HALF_NORMAL_MEDIAN / len;
+    if level.is_finite() {
+        level
+    } else {
+        0.0
+    }
+}
+
 /// The sample after (`forward`) or before `j` among `n`, wrapping on closed contours.
 #[inline]
 #[must_use]

@@ -61,6 +61,10 @@ use shapemorph_core::{
 };
 
 use crate::corners::IpanParams;
+
+/// The largest smoothing the noise adaptation reaches (the bound `smoothing` is validated
+/// against).
+const MAX_SMOOTHING: f64 = 0.1;
 use crate::virtuals::Outline;
 
 /// The smoothed copy IPAN runs on ([`Ipan::smoothed`]).
@@ -102,6 +106,18 @@ pub struct Ipan {
     /// the smoothed copy (default true: under boundary noise the raw length is inflated by the
     /// noise itself; see "Noise and the length unit" in the crate docs).
     pub smoothed_unit: bool,
+    /// The boundary noise (estimated from the contour itself, as a fraction of its smoothed
+    /// length: `shapemorph_core::smoothing::noise_level`) above which the detector adapts to
+    /// it, in `[0, 1]` (default 0.005; 1 never adapts). Below it, nothing changes: see "Noisy
+    /// outlines" in the crate docs.
+    pub noise_threshold: f64,
+    /// On a noisy outline, the smoothing is at least this many times the estimated noise
+    /// (default 1; 0 keeps `smoothing`), in `[0, 100]`.
+    pub noise_smoothing: f64,
+    /// On a noisy outline, a corner is kept only where a corner of a copy smoothed this many
+    /// times more lies within `d_max` of arc length of it: it persists across the scales
+    /// (default 2; 0 or 1 keeps every corner), in `[0, 100]`.
+    pub persistence: f64,
 }
 
 impl Default for Ipan {
@@ -114,6 +130,9 @@ impl Default for Ipan {
             virtual_tolerance: 0.02,
             min_features: 4,
             smoothed_unit: true,
+            noise_threshold: 0.005,
+            noise_smoothing: 1.0,
+            persistence: 2.0,
         }
     }
 }
@@ -172,6 +191,26 @@ impl Ipan {
         (Smoothed::Samples(smoothed, grid), unit)
     }
 
+    /// The detector adapted to `c`'s boundary noise where the noise estimated at the
+    /// smoothing's scale passes `noise_threshold` (see "Noisy outlines" in the crate docs);
+    /// `None` (this detector, unchanged) elsewhere.
+    fn adapted(&self, c: &SampledContour) -> Option<Ipan> {
+        if self.noise_threshold >= 1.0 || self.smoothing <= 0.0 {
+            return None;
+        }
+        let level = shapemorph_core::smoothing::noise_level(c, self.smoothing);
+        if level <= self.noise_threshold {
+            return None;
+        }
+        Some(Ipan {
+            smoothing: self
+                .smoothing
+                .max(self.noise_smoothing * level)
+                .min(MAX_SMOOTHING),
+            ..self.clone()
+        })
+    }
+
     fn corner_pass(&self, c: &SampledContour, copy: &Smoothed, unit: f64) -> Vec<Feature> {
         let params = IpanParams {
             d_min: self.d_min * unit,
@@ -224,6 +263,9 @@ impl FeatureDetector for Ipan {
             ));
         }
         check_range("smoothing", self.smoothing, 0.0, 0.1)?;
+        check_range("noise_threshold", self.noise_threshold, 0.0, 1.0)?;
+        check_range("noise_smoothing", self.noise_smoothing, 0.0, 100.0)?;
+        check_range("persistence", self.persistence, 0.0, 100.0)?;
         check_range_open_low("virtual_tolerance", self.virtual_tolerance, 0.0, 1.0)?;
         if self.min_features < 3 || self.min_features > MAX_SAMPLES {
             return Err(SpecError::new(
@@ -247,8 +289,22 @@ impl FeatureDetector for Ipan {
                 message: "the contour has no samples".into(),
             });
         }
-        let (copy, unit) = self.smoothed(contour);
-        let mut features = self.corner_pass(contour, &copy, unit);
+        let adapted = self.adapted(contour);
+        let this = adapted.as_ref().unwrap_or(self);
+        let (copy, unit) = this.smoothed(contour);
+        let mut features = this.corner_pass(contour, &copy, unit);
+        if adapted.is_some() && this.persistence > 1.0 {
+            let coarse = Ipan {
+                smoothing: (this.smoothing * this.persistence).min(MAX_SMOOTHING),
+                ..this.clone()
+            };
+            let (cc, cu) = coarse.smoothed(contour);
+            let kept = coarse.corner_pass(contour, &cc, cu);
+            features.retain(|f| {
+                kept.iter()
+                    .any(|g| contour.arc_distance(f.index, g.index) <= this.d_max)
+            });
+        }
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
@@ -264,7 +320,7 @@ impl FeatureDetector for Ipan {
         }
         let indices: Vec<usize> = features.iter().map(|f| f.index).collect();
         let outline = match &copy {
-            _ if !self.smoothed_unit => Outline::Samples(contour.points()),
+            _ if !this.smoothed_unit => Outline::Samples(contour.points()),
             Smoothed::Samples(q, _) => Outline::Samples(q),
             Smoothed::Grid(g) => Outline::Grid(g),
         };
@@ -272,8 +328,8 @@ impl FeatureDetector for Ipan {
             contour,
             outline,
             &indices,
-            self.virtual_tolerance * unit,
-            self.min_features,
+            this.virtual_tolerance * unit,
+            this.min_features,
         );
         features.extend(extra.into_iter().map(|index| Feature {
             index,

@@ -219,50 +219,82 @@ struct Condition {
     noise: f64,
     warp: f64,
     rotate: bool,
+    /// Render to a bitmap whose longer side is this many pixels and trace it back (0: no).
+    trace: usize,
 }
 
-const CONDITIONS: [Condition; 7] = [
+/// The conditions, each with its own seeds (by its place: new ones go at the end, so the
+/// older rows keep their copies).
+const CONDITIONS: [Condition; 10] = [
     Condition {
         name: "clean, not rotated",
         noise: 0.0,
         warp: 0.0,
         rotate: false,
+        trace: 0,
     },
     Condition {
         name: "clean",
         noise: 0.0,
         warp: 0.0,
         rotate: true,
+        trace: 0,
     },
     Condition {
         name: "noise 0.1%",
         noise: 0.001,
         warp: 0.0,
         rotate: true,
+        trace: 0,
     },
     Condition {
         name: "noise 0.3%",
         noise: 0.003,
         warp: 0.0,
         rotate: true,
+        trace: 0,
     },
     Condition {
         name: "noise 0.5%",
         noise: 0.005,
         warp: 0.0,
         rotate: true,
+        trace: 0,
     },
     Condition {
         name: "noise 1%",
         noise: 0.01,
         warp: 0.0,
         rotate: true,
+        trace: 0,
     },
     Condition {
         name: "warp",
         noise: 0.0,
         warp: 0.02,
         rotate: true,
+        trace: 0,
+    },
+    Condition {
+        name: "noise 2%",
+        noise: 0.02,
+        warp: 0.0,
+        rotate: true,
+        trace: 0,
+    },
+    Condition {
+        name: "traced 256 px",
+        noise: 0.0,
+        warp: 0.0,
+        rotate: true,
+        trace: 256,
+    },
+    Condition {
+        name: "traced 64 px",
+        noise: 0.0,
+        warp: 0.0,
+        rotate: true,
+        trace: 64,
     },
 ];
 
@@ -293,6 +325,9 @@ impl Tally {
 /// normal noise, warped, then moved by a random similarity. Returns the target and the true
 /// map of source points onto it, and the clean target's perimeter.
 fn make_target(src: &[Point], cond: Condition, rng: &mut Lcg) -> (Vec<Point>, Warp, Affine, f64) {
+    if cond.trace > 0 {
+        return traced_target(src, cond.trace, rng);
+    }
     let count = rng.below(250, 900);
     let phase = rng.next_f64() * count as f64;
     let clean = resample(src, count, phase);
@@ -317,6 +352,31 @@ fn make_target(src: &[Point], cond: Condition, rng: &mut Lcg) -> (Vec<Point>, Wa
     let target: Vec<Point> = noisy.iter().map(|p| sim * warp.apply(*p)).collect();
     let clean_t: Vec<Point> = clean.iter().map(|p| sim * warp.apply(*p)).collect();
     (target, warp, sim, perimeter(&clean_t))
+}
+
+/// A target traced from a bitmap: `src` turned by a random angle, scaled so that its bounding
+/// box's longer side spans `pixels` pixels (2 pixels of margin), rendered (pixel centres
+/// inside, even-odd) and traced back by marching squares (the longest outline). The true map
+/// is the turn and the fit; the perimeter is the moved source's.
+fn traced_target(src: &[Point], pixels: usize, rng: &mut Lcg) -> (Vec<Point>, Warp, Affine, f64) {
+    let turn = Affine::rotate(rng.range(0.0, std::f64::consts::TAU));
+    let turned: Vec<Point> = src.iter().map(|p| turn * *p).collect();
+    let (mut lo, mut hi) = (turned[0], turned[0]);
+    for q in &turned {
+        lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));
+        hi = Point::new(hi.x.max(q.x), hi.y.max(q.y));
+    }
+    let side = (hi.x - lo.x).max(hi.y - lo.y).max(1e-12);
+    let scale = (pixels as f64 - 1.0) / side;
+    // Centred in the image, a random sub-pixel offset.
+    let offset = (2.0 + rng.next_f64(), 2.0 + rng.next_f64());
+    let sim =
+        Affine::translate(offset) * Affine::scale(scale) * Affine::translate(-lo.to_vec2()) * turn;
+    let moved: Vec<Point> = src.iter().map(|p| sim * *p).collect();
+    let size = pixels + 5;
+    let bitmap = shapemorph_bench::trace::Bitmap::render(&moved, size, size);
+    let outline = bitmap.outlines().into_iter().next().unwrap_or_default();
+    (outline, Warp::none(), sim, perimeter(&moved))
 }
 
 fn score(
@@ -385,8 +445,10 @@ fn accuracy(args: &Args) -> Res<()> {
         md,
         "{} shapes (Kimia-99 and MPEG-7), each matched against a copy under a random rotation, scale \
          (0.5-2), translation, start point and resampling to 250-900 vertices; then the same with \
-         Gaussian normal noise (standard deviation 0.1%, 0.3%, 0.5% and 1% of the perimeter, on every vertex), and with a smooth sine warp of 2% \
-         of the bounding-box diagonal; 'clean, not rotated' drops the rotation (flubber's own best \
+         Gaussian normal noise (standard deviation 0.1%, 0.3%, 0.5%, 1% and 2% of the perimeter, on every vertex), and with a smooth sine warp of 2% \
+         of the bounding-box diagonal; 'traced' renders the shape, turned by a random angle, to a bitmap whose longer side spans 256 or 64 pixels \
+         (a pixel is set where its centre is inside), traces the bitmap back by marching squares (`shapemorph_bench::trace`; the outline of the most points) \
+         and matches the traced outline, with the true map the turn and the fit; 'clean, not rotated' drops the rotation (flubber's own best \
          case: its offset search compares positions, so it is not rotation invariant). For every one-to-one feature pair, the error is the distance \
          between the source point's true image and its partner, over the target's perimeter.\n",
         shapes.len()
