@@ -31,9 +31,15 @@ pub const FONT_FILES: [&str; 2] = ["LiberationSans-Regular.ttf", "LiberationSeri
 /// two or more contours are kept.
 pub const EXTRA_CHARS: &str = "ÄÖÜäöüÅåØøÆæŒœÉéÇçÑñ";
 
-/// Noise conditions of the pairing and point-accuracy runs: name and the normal noise's
-/// standard deviation as a fraction of each contour's perimeter.
-const CONDITIONS: [(&str, f64); 2] = [("clean", 0.0), ("noise 0.1%", 0.001)];
+/// Noise conditions of the pairing and point-accuracy runs: name, the normal noise's
+/// standard deviation as a fraction of a perimeter, and whether that is the perimeter of the
+/// shape's longest contour for every contour (the same absolute noise on a dot as on its
+/// letter, as a scan or a trace gives) rather than each contour's own.
+const CONDITIONS: [(&str, f64, bool); 3] = [
+    ("clean", 0.0, false),
+    ("noise 0.1%", 0.001, false),
+    ("noise 0.1% of the longest", 0.001, true),
+];
 
 /// The error bound of a "right" feature pair, as a fraction of the target contour's perimeter.
 const NEAR: f64 = 0.025;
@@ -200,7 +206,9 @@ similarity (rotation in [0, 360°), scale 0.5-2, translation), with its contours
 random order other than the given one, and every contour flattened (to 1e-5 of its perimeter) \
 and resampled by arc length to 250-900 vertices from a random start point; the source keeps \
 its curves. The 'noise 0.1%' copy adds Gaussian normal noise of standard deviation 0.1% of \
-each contour's perimeter to every vertex. This mirrors the single-contour accuracy run \
+each contour's perimeter to every vertex; the 'noise 0.1% of the longest' copy adds noise of \
+0.1% of the shape's longest contour's perimeter to every contour alike (a dot's outline under \
+its letter's absolute noise, as a trace or a scan has it). This mirrors the single-contour accuracy run \
 (accuracy.md). Seeds are fixed.\n\n\
 *Contour pairing*: a shape counts as right when every source contour is paired with its own \
 image; a contour counts as right when it is. *Point accuracy*: for every rightly paired \
@@ -465,9 +473,16 @@ struct Copy {
 }
 
 /// The perturbed copy: similarity, a random order other than the given one, new start points
-/// and vertices, noise of `noise` times each contour's perimeter.
-fn make_copy(dense: &[Vec<Point>], noise: f64, rng: &mut Lcg) -> Result<Copy, String> {
+/// and vertices, noise of `noise` times each contour's perimeter (`absolute`: the longest
+/// contour's, for every contour).
+fn make_copy(
+    dense: &[Vec<Point>],
+    noise: f64,
+    absolute: bool,
+    rng: &mut Lcg,
+) -> Result<Copy, String> {
     let n = dense.len();
+    let longest = dense.iter().map(|c| perimeter(c)).fold(0.0, f64::max);
     let sim = random_similarity(rng);
     let identity: Vec<usize> = (0..n).collect();
     // order[j]: the source contour listed at place j of the copy.
@@ -487,7 +502,12 @@ fn make_copy(dense: &[Vec<Point>], noise: f64, rng: &mut Lcg) -> Result<Copy, St
         let phase = rng.next_f64() * count as f64;
         let clean = resample(&dense[i], count, phase);
         let moved = if noise > 0.0 {
-            add_normal_noise(&clean, noise * perimeter(&dense[i]), rng)
+            let unit = if absolute {
+                longest
+            } else {
+                perimeter(&dense[i])
+            };
+            add_normal_noise(&clean, noise * unit, rng)
         } else {
             clean.clone()
         };
@@ -948,9 +968,9 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
         }
         // --- pairing and point accuracy.
         let src_an = analyse(&methods, src);
-        for (c, &(cname, noise)) in CONDITIONS.iter().enumerate() {
+        for (c, &(cname, noise, absolute)) in CONDITIONS.iter().enumerate() {
             let mut rng = Lcg(7000 + 31 * k as u64 + c as u64);
-            let copy = match make_copy(&dense, noise, &mut rng) {
+            let copy = match make_copy(&dense, noise, absolute, &mut rng) {
                 Ok(x) => x,
                 Err(e) => {
                     failures.push(format!("{} ({cname}): no copy: {e}", input.name));
@@ -1162,7 +1182,7 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
         vec![(sets[0].name(), a[0]), (sets[1].name(), a[1]), ("all", all)]
     };
     for (mi, (mname, _, _)) in methods.iter().enumerate() {
-        for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
+        for (c, (cname, _, _)) in CONDITIONS.iter().enumerate() {
             for (set, t) in set_rows(&pairing[mi][c]) {
                 let _ = writeln!(
                     md,
@@ -1185,7 +1205,7 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
     for (mi, (mname, _, _)) in methods.iter().enumerate() {
-        for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
+        for (c, (cname, _, _)) in CONDITIONS.iter().enumerate() {
             for (set, t) in set_rows(&pairing[mi][c]) {
                 let mean = if t.feature_pairs > 0 {
                     format!("{:.2}", 100.0 * t.err_sum / t.feature_pairs as f64)
@@ -1231,7 +1251,7 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
     for (kk, kname) in KINDS.iter().enumerate() {
-        for (c, (cname, _)) in CONDITIONS.iter().enumerate() {
+        for (c, (cname, _, _)) in CONDITIONS.iter().enumerate() {
             let t = by_kind[c][kk];
             let mean = if t.feature_pairs > 0 {
                 format!("{:.2}", 100.0 * t.err_sum / t.feature_pairs as f64)
@@ -1363,7 +1383,7 @@ mod tests {
         assert!(s.len() >= 3);
         let dense: Vec<Vec<Point>> = s.contours().iter().map(dense_outline).collect();
         let mut rng = Lcg(1);
-        let c = make_copy(&dense, 0.0, &mut rng).unwrap();
+        let c = make_copy(&dense, 0.0, false, &mut rng).unwrap();
         assert_ne!(c.image, (0..s.len()).collect::<Vec<_>>());
         for i in 0..s.len() {
             assert_eq!(c.shape.parent(c.image[i]), s.parent(i).map(|p| c.image[p]));
@@ -1381,7 +1401,7 @@ mod tests {
         assert_eq!((s.len(), s.is_hole(1), s.is_hole(2)), (3, true, true));
         let dense: Vec<Vec<Point>> = s.contours().iter().map(dense_outline).collect();
         let mut rng = Lcg(2);
-        let c = make_copy(&dense, 0.0, &mut rng).unwrap();
+        let c = make_copy(&dense, 0.0, false, &mut rng).unwrap();
         let p = shapemorph::default_pipeline();
         let m = p.morph_shapes(&s, &c.shape).unwrap();
         let mut t = Pairing::default();
