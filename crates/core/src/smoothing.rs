@@ -824,6 +824,75 @@ mod tests {
     use super::*;
     use crate::{fixtures, Contour, SamplingParams};
 
+    /// A circle of `n` vertices, each moved along its radius by a Gaussian of standard
+    /// deviation `noise` times the circle's perimeter (Box-Muller on the fixtures' generator).
+    fn noisy_circle(n: usize, noise: f64, seed: u64) -> Vec<Point> {
+        let mut rng = fixtures::Lcg(seed);
+        let r = 50.0;
+        let per = std::f64::consts::TAU * r;
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let u1 = rng.next_f64().max(1e-300);
+                let u2 = rng.next_f64();
+                let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+                let rr = r + noise * per * g;
+                Point::new(rr * a.cos(), rr * a.sin())
+            })
+            .collect()
+    }
+
+    /// The estimate recovers the noise put on a circle, at any vertex count (250 to 2000:
+    /// fewer and more than the 512 samples), to within a quarter (the smoothed copy keeps a
+    /// little of the noise, most where a kernel spans few vertices); a clean circle's is the
+    /// curvature's bias (`σ² κ / 2`, 2e-4 here), far below; a polygon of few vertices has none.
+    #[test]
+    fn noise_level_recovers_the_noise() {
+        for n in [250, 900, 2000] {
+            let clean = noise_level(&sampled(&noisy_circle(n, 0.0, 1), true, 512), 0.008);
+            assert!(clean < 5e-4, "{n} vertices, clean: {clean}");
+            for noise in [0.003, 0.01, 0.02] {
+                for seed in 1..4 {
+                    let c = sampled(&noisy_circle(n, noise, seed), true, 512);
+                    let got = noise_level(&c, 0.008);
+                    assert!(
+                        (got / noise - 1.0).abs() < 0.25,
+                        "{n} vertices, noise {noise}, seed {seed}: {got}"
+                    );
+                }
+            }
+        }
+        let square = sampled(&fixtures::square(3.0), true, 512);
+        assert_eq!(noise_level(&square, 0.008), 0.0);
+        let star = sampled(&fixtures::star(7, 10.0, 4.0), true, 512);
+        assert_eq!(noise_level(&star, 0.008), 0.0);
+        // No smoothing, no estimate.
+        assert_eq!(
+            noise_level(&sampled(&noisy_circle(600, 0.01, 1), true, 512), 0.0),
+            0.0
+        );
+    }
+
+    /// The estimate does not depend on the outline's placement, size or start point, nor on
+    /// its direction; an open outline has one too.
+    #[test]
+    fn noise_level_is_invariant() {
+        let pts = noisy_circle(700, 0.005, 9);
+        let base = noise_level(&sampled(&pts, true, 512), 0.008);
+        let moved: Vec<Point> = pts
+            .iter()
+            .map(|p| Point::new(3.0 * p.y - 100.0, -3.0 * p.x + 7.0))
+            .collect();
+        let reversed: Vec<Point> = pts.iter().rev().copied().collect();
+        let started = fixtures::rotate_start(&pts, 123);
+        for other in [moved, reversed, started] {
+            let got = noise_level(&sampled(&other, true, 512), 0.008);
+            assert!((got / base - 1.0).abs() < 1e-3, "{got} against {base}");
+        }
+        let open = noise_level(&sampled(&pts, false, 512), 0.008);
+        assert!((open / base - 1.0).abs() < 0.1, "{open} against {base}");
+    }
+
     fn sampled(points: &[Point], closed: bool, n: usize) -> SampledContour {
         let c = Contour::from_points(points, closed).unwrap();
         SampledContour::new(&c, &SamplingParams { samples: n }).unwrap()

@@ -38,6 +38,32 @@
 //! 99.5 / 97.7 / 91.9 / 86.9 / 69.3 / 94.2 with both on; the share of source features with a target feature near their true image at 0.3%
 //! noise went from 81.5% to 95.4%.
 //!
+//! **Noisy outlines (`noise_threshold`, `noise_smoothing`, `persistence`).** A traced,
+//! scanned or hand-drawn outline carries noise of its own, and at 0.5% of the perimeter and
+//! more the smoothing at 0.8% leaves enough of it to make corners. The detector estimates the
+//! noise from the contour itself (`shapemorph_core::smoothing::noise_level`: the median
+//! distance of its vertices from the smoothed copy, a fraction of that copy's length, which
+//! the noise does not inflate). Where it passes `noise_threshold` (0.5%) the contour is
+//! judged at its own scale of noise: the smoothing grows to `noise_smoothing` times the noise
+//! (if that is more than `smoothing`), and a corner is kept only where a corner of a copy
+//! smoothed `persistence` (2) times more lies within `d_max` of arc length: a real corner
+//! persists across the scales, one of the noise appears at one only. (The coarser copy's
+//! triangles see less of a turn, so the turn asked of them is the fine one's over the square
+//! root of the ratio.) Below the threshold nothing changes, and a clean outline gets exactly
+//! the features it got before the adaptation (the estimate is 0 on polygons of fewer than
+//! `shapemorph_core::smoothing::NOISE_MIN_BENDS` vertices; pixel-traced silhouettes of
+//! Kimia-99 and MPEG-7 come to 0.05-0.48%). Since each contour of a shape is analysed on its
+//! own, a dot under the same absolute noise as its letter is judged at its own, larger,
+//! noise. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter, noise
+//! 0.3 / 0.5 / 1 / 2%): 92.3 / 86.4 / 67.5 / 32.2 without the adaptation, 92.1 / 88.1 / 78.1 /
+//! 41.7 with it (clean, 0.1% noise, warp and the traced bitmaps are unchanged: their
+//! estimates stay below the threshold); by `eval multi`, on shapes of several contours under
+//! noise of 0.1% of their longest contour's perimeter, pairs within 2.5% 95.7% -> 99.8%
+//! (icons 77.8% -> 99.4%). A threshold of 0.3% adapts some clean silhouettes and costs 1% of
+//! their pairs; scaling `d_min` and `d_max` with the coarser smoothing, or a persistence of
+//! 1.5 or 3, measured no better. What adapting costs: a star's notches (turns of 72°) are
+//! rounded the most at the coarser scale, and a few of them are lost at 1% noise.
+//!
 //! ```
 //! use shapemorph_core::{fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
 //! let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
@@ -294,8 +320,13 @@ impl FeatureDetector for Ipan {
         let (copy, unit) = this.smoothed(contour);
         let mut features = this.corner_pass(contour, &copy, unit);
         if adapted.is_some() && this.persistence > 1.0 {
+            // The coarser copy's corners are rounder: the triangles, as large as before, see
+            // less of their turn, and the turn asked of them is the fine one's over the
+            // square root of the scale ratio (measured: the full turn loses the notches of a
+            // star, a turn over the whole ratio keeps corners of the noise).
             let coarse = Ipan {
                 smoothing: (this.smoothing * this.persistence).min(MAX_SMOOTHING),
+                alpha_max: 180.0 - (180.0 - this.alpha_max) / this.persistence.sqrt(),
                 ..this.clone()
             };
             let (cc, cu) = coarse.smoothed(contour);

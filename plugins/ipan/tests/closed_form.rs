@@ -552,6 +552,9 @@ fn extreme_parameters_do_not_panic() {
             virtual_tolerance: 1e-6,
             min_features: 1000,
             smoothed_unit: true,
+            noise_threshold: 0.0,
+            noise_smoothing: 100.0,
+            persistence: 100.0,
         },
         Ipan {
             d_min: 0.49,
@@ -561,6 +564,9 @@ fn extreme_parameters_do_not_panic() {
             virtual_tolerance: 1.0,
             min_features: 3,
             smoothed_unit: true,
+            noise_threshold: 1.0,
+            noise_smoothing: 0.0,
+            persistence: 0.0,
         },
     ];
     for path in &shapes {
