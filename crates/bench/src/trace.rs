@@ -5,6 +5,9 @@ use std::collections::BTreeMap;
 
 use kurbo::Point;
 
+/// A point in doubled pixel coordinates (edge midpoints are integers there).
+type Mid = (i64, i64);
+
 /// A binary image, row by row: `inside[y * width + x]` for the pixel centred at `(x, y)`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Bitmap {
@@ -70,7 +73,7 @@ impl Bitmap {
     pub fn outlines(&self) -> Vec<Vec<Point>> {
         // Segments between edge midpoints, in doubled coordinates (integers), each from one
         // midpoint to the next with the set pixels on the left.
-        let mut next: BTreeMap<(i64, i64), (i64, i64)> = BTreeMap::new();
+        let mut next: BTreeMap<Mid, Mid> = BTreeMap::new();
         for y in -1..self.height as isize {
             for x in -1..self.width as isize {
                 // Corners of the cell: a (x, y), b (x + 1, y), c (x + 1, y + 1), d (x, y + 1).
@@ -90,7 +93,7 @@ impl Bitmap {
                     | usize::from(b) << 1
                     | usize::from(c) << 2
                     | usize::from(d) << 3;
-                let segs: &[((i64, i64), (i64, i64))] = match code {
+                let segs: &[(Mid, Mid)] = match code {
                     0 | 15 => &[],
                     1 => &[(top, left)],
                     2 => &[(right, top)],
@@ -125,7 +128,8 @@ impl Bitmap {
                 loops.push(ring);
             }
         }
-        loops.sort_by(|p, q| q.len().cmp(&p.len()));
+        // Stable: equally long loops stay in the order of their first points.
+        loops.sort_by_key(|p| std::cmp::Reverse(p.len()));
         loops
     }
 }

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use kurbo::{Point, Vec2};
 
-use crate::sampling::SampledContour;
+use crate::sampling::{SampleKind, SampledContour};
 
 /// The kernel is cut at this many standard deviations (weight `e^-8`, about 3e-4).
 const CUTOFF: f64 = 4.0;
@@ -732,9 +732,8 @@ fn erf_with(x: f64, exp_minus_x2: f64) -> f64 {
     }
 }
 
-/// The fewest corners of the sample polyline (samples where it bends) that
-/// [`noise_level`] estimates from: an outline of fewer vertices is drawn, not traced or
-/// scanned, and its level is 0.
+/// The fewest vertices (polygon vertices, curve joins) that [`noise_level`] estimates from:
+/// an outline of fewer is drawn, not traced or scanned, and its level is 0.
 pub const NOISE_MIN_BENDS: usize = 32;
 
 /// `Φ⁻¹(3/4)`: the median of `|e|` for a standard Gaussian `e`.
@@ -749,10 +748,13 @@ const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
 /// On a clean outline a vertex lies on the smoothed copy to within the curvature's bias
 /// (`σ² κ / 2`, a few hundredths of a percent for bends of the outline's size) except near
 /// corners, which the median ignores; on a noisy one, by about the noise. The distances are
-/// taken at the samples where the polyline bends (its vertices): the uniform samples between
-/// them lie on the chords and tell nothing of the noise. An outline with fewer than
-/// [`NOISE_MIN_BENDS`] bends (a polygon of a few vertices), a `sigma` of 0 and a degenerate
-/// outline have level 0.
+/// taken at the input's vertices (polygon vertices, curve joins: traced, scanned and drawn
+/// outlines come as polylines, the noise on their vertices): the uniform samples between them
+/// lie on the chords and tell nothing of the noise, and those on curves would count a tightly
+/// winding curve's bias as noise. An outline with fewer vertices than one every `sigma` of
+/// its length on average (125 at 0.008), or than [`NOISE_MIN_BENDS`], has level 0: there the
+/// smoothing sees the outline's corners (the serifs of a glyph, the vertices of a polygon
+/// drawn by hand), not noise of its vertices; so do a `sigma` of 0 and a degenerate outline.
 ///
 /// ```
 /// use shapemorph_core::{fixtures, smoothing::noise_level, Contour, SampledContour, SamplingParams};
@@ -765,11 +767,15 @@ const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
 pub fn noise_level(c: &SampledContour, sigma: f64) -> f64 {
     let pts = c.points();
     let n = pts.len();
-    if !(sigma > 0.0) || n < 3 {
+    if sigma.is_nan() || sigma <= 0.0 || n < 3 {
         return 0.0;
     }
-    let count = c.bends().map_or(n, <[usize]>::len);
-    if count < NOISE_MIN_BENDS {
+    let smp = c.samples();
+    let vertices: Vec<usize> = (0..n)
+        .filter(|&k| smp[k].kind == SampleKind::Vertex)
+        .collect();
+    // Fewer vertices than one a deviation: the smoothing sees the outline's corners, not noise.
+    if (vertices.len() as f64) < (1.0 / sigma).max(NOISE_MIN_BENDS as f64) {
         return 0.0;
     }
     let (q, _) = smooth_with_grid(c, sigma);
@@ -780,14 +786,7 @@ pub fn noise_level(c: &SampledContour, sigma: f64) -> f64 {
     if !(len > 0.0 && len.is_finite()) {
         return 0.0;
     }
-    let mut d: Vec<f64> = match c.bends() {
-        Some(b) => b.iter().map(|&k| pts[k].distance(q[k])).collect(),
-        None => pts
-            .iter()
-            .zip(q.iter())
-            .map(|(p, r)| p.distance(*r))
-            .collect(),
-    };
+    let mut d: Vec<f64> = vertices.iter().map(|&k| pts[k].distance(q[k])).collect();
     let mid = d.len() / 2;
     let (_, median, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
     let level = *median / HALF_NORMAL_MEDIAN / len;
@@ -866,6 +865,11 @@ mod tests {
         assert_eq!(noise_level(&square, 0.008), 0.0);
         let star = sampled(&fixtures::star(7, 10.0, 4.0), true, 512);
         assert_eq!(noise_level(&star, 0.008), 0.0);
+        // 100 vertices, every one a corner (a jagged star): fewer than one a deviation.
+        let jagged = sampled(&fixtures::star(50, 10.0, 9.0), true, 512);
+        assert_eq!(noise_level(&jagged, 0.008), 0.0);
+        // Its vertices are corners to the smoothing at 0.008, and the median sees them.
+        assert!(noise_level(&jagged, 0.02) > 0.005);
         // No smoothing, no estimate.
         assert_eq!(
             noise_level(&sampled(&noisy_circle(600, 0.01, 1), true, 512), 0.0),
