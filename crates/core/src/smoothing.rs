@@ -736,6 +736,10 @@ fn erf_with(x: f64, exp_minus_x2: f64) -> f64 {
 /// an outline of fewer is drawn, not traced or scanned, and its level is 0.
 pub const NOISE_MIN_BENDS: usize = 32;
 
+/// Beyond this many vertices on a closed contour, [`noise_level`] takes the median of this
+/// many, evenly strided, read from the smoothing grid.
+const NOISE_MAX_VERTICES: usize = 4096;
+
 /// `Φ⁻¹(3/4)`: the median of `|e|` for a standard Gaussian `e`.
 const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
 
@@ -755,6 +759,9 @@ const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
 /// its length on average (125 at 0.008), or than [`NOISE_MIN_BENDS`], has level 0: there the
 /// smoothing sees the outline's corners (the serifs of a glyph, the vertices of a polygon
 /// drawn by hand), not noise of its vertices; so do a `sigma` of 0 and a degenerate outline.
+/// Beyond 4096 vertices on a closed contour the median is of 4096 of them, evenly strided,
+/// read from the smoothing grid, and the length is the grid's: the cost does not grow with
+/// the vertex count beyond a pass over the samples.
 ///
 /// ```
 /// use shapemorph_core::{fixtures, smoothing::noise_level, Contour, SampledContour, SamplingParams};
@@ -778,15 +785,38 @@ pub fn noise_level(c: &SampledContour, sigma: f64) -> f64 {
     if (vertices.len() as f64) < (1.0 / sigma).max(NOISE_MIN_BENDS as f64) {
         return 0.0;
     }
-    let (q, _) = smooth_with_grid(c, sigma);
-    let mut len: f64 = q.windows(2).map(|w| w[0].distance(w[1])).sum();
-    if c.is_closed() {
-        len += q[n - 1].distance(q[0]);
-    }
+    let closed_len = |q: &[Point], closed: bool| {
+        let mut len: f64 = q.windows(2).map(|w| w[0].distance(w[1])).sum();
+        if closed && q.len() > 1 {
+            len += q[q.len() - 1].distance(q[0]);
+        }
+        len
+    };
+    let grid = c
+        .smoothed_grid(sigma)
+        .filter(|g| g.is_closed() && c.is_closed());
+    let (len, mut d): (f64, Vec<f64>) = match grid {
+        // Many vertices on a closed contour: the median of evenly strided ones, each read
+        // from the grid (the smoothed samples, one a vertex, are not needed), and the grid's
+        // length: the cost stops growing with the vertex count.
+        Some(g) if vertices.len() > NOISE_MAX_VERTICES => {
+            let stride = vertices.len().div_ceil(NOISE_MAX_VERTICES);
+            let d = vertices
+                .iter()
+                .step_by(stride)
+                .map(|&k| pts[k].distance(g.point_at(smp[k].s)))
+                .collect();
+            (closed_len(g.points(), true), d)
+        }
+        _ => {
+            let (q, _) = smooth_with_grid(c, sigma);
+            let d = vertices.iter().map(|&k| pts[k].distance(q[k])).collect();
+            (closed_len(&q, c.is_closed()), d)
+        }
+    };
     if !(len > 0.0 && len.is_finite()) {
         return 0.0;
     }
-    let mut d: Vec<f64> = vertices.iter().map(|&k| pts[k].distance(q[k])).collect();
     let mid = d.len() / 2;
     let (_, median, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
     let level = *median / HALF_NORMAL_MEDIAN / len;
@@ -841,13 +871,14 @@ mod tests {
             .collect()
     }
 
-    /// The estimate recovers the noise put on a circle, at any vertex count (250 to 2000:
-    /// fewer and more than the 512 samples), to within a quarter (the smoothed copy keeps a
-    /// little of the noise, most where a kernel spans few vertices); a clean circle's is the
-    /// curvature's bias (`σ² κ / 2`, 2e-4 here), far below; a polygon of few vertices has none.
+    /// The estimate recovers the noise put on a circle, at any vertex count (250 to 9000:
+    /// fewer and more than the 512 samples, past the 4096 read from the grid), to within a
+    /// quarter (the smoothed copy keeps a little of the noise, most where a kernel spans few
+    /// vertices); a clean circle's is the curvature's bias (`σ² κ / 2`, 2e-4 here), far
+    /// below; a polygon of few vertices has none.
     #[test]
     fn noise_level_recovers_the_noise() {
-        for n in [250, 900, 2000] {
+        for n in [250, 900, 2000, 9000] {
             let clean = noise_level(&sampled(&noisy_circle(n, 0.0, 1), true, 512), 0.008);
             assert!(clean < 5e-4, "{n} vertices, clean: {clean}");
             for noise in [0.003, 0.01, 0.02] {

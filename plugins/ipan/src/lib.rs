@@ -50,9 +50,11 @@
 //! persists across the scales, one of the noise appears at one only. (The coarser copy's
 //! triangles see less of a turn, so the turn asked of them is the fine one's over the square
 //! root of the ratio.) Below the threshold nothing changes, and a clean outline gets exactly
-//! the features it got before the adaptation (the estimate is 0 on polygons of fewer than
-//! `shapemorph_core::smoothing::NOISE_MIN_BENDS` vertices; pixel-traced silhouettes of
-//! Kimia-99 and MPEG-7 come to 0.05-0.48%). Since each contour of a shape is analysed on its
+//! the features it got before the adaptation (the estimate is taken at the input's vertices,
+//! and is 0 on an outline of fewer than one vertex a deviation of the smoothing, where the
+//! smoothing sees corners: a polygon of a few vertices, a glyph of curves; pixel-traced
+//! silhouettes of Kimia-99 and MPEG-7 come to 0.05-0.48%; 441 pairs of the bundled example
+//! shapes match byte for byte as before). Since each contour of a shape is analysed on its
 //! own, a dot under the same absolute noise as its letter is judged at its own, larger,
 //! noise. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter, noise
 //! 0.3 / 0.5 / 1 / 2%): 92.3 / 86.4 / 67.5 / 32.2 without the adaptation, 92.1 / 88.1 / 78.1 /
