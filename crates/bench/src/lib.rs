@@ -41,4 +41,5 @@ pub mod multi;
 pub mod multi_strips;
 pub mod plot;
 pub mod pose;
+pub mod trace;
 pub mod validity;

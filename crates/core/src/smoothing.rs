@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use kurbo::{Point, Vec2};
 
-use crate::sampling::SampledContour;
+use crate::sampling::{SampleKind, SampledContour};
 
 /// The kernel is cut at this many standard deviations (weight `e^-8`, about 3e-4).
 const CUTOFF: f64 = 4.0;
@@ -732,6 +732,101 @@ fn erf_with(x: f64, exp_minus_x2: f64) -> f64 {
     }
 }
 
+/// The fewest vertices (polygon vertices, curve joins) that [`noise_level`] estimates from:
+/// an outline of fewer is drawn, not traced or scanned, and its level is 0.
+pub const NOISE_MIN_BENDS: usize = 32;
+
+/// Beyond this many vertices on a closed contour, [`noise_level`] takes the median of this
+/// many, evenly strided, read from the smoothing grid.
+const NOISE_MAX_VERTICES: usize = 4096;
+
+/// `Φ⁻¹(3/4)`: the median of `|e|` for a standard Gaussian `e`.
+const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
+
+/// The boundary noise of `c` estimated from the contour itself, as a fraction of the length
+/// of its smoothed copy (deviation `sigma`, see [`smooth_points`]; noise does not lengthen
+/// that copy the way it lengthens the raw polyline): the standard deviation of a Gaussian
+/// displacement of every vertex that would give the vertices' distances from the smoothed
+/// copy their median size.
+///
+/// On a clean outline a vertex lies on the smoothed copy to within the curvature's bias
+/// (`σ² κ / 2`, a few hundredths of a percent for bends of the outline's size) except near
+/// corners, which the median ignores; on a noisy one, by about the noise. The distances are
+/// taken at the input's vertices (polygon vertices, curve joins: traced, scanned and drawn
+/// outlines come as polylines, the noise on their vertices): the uniform samples between them
+/// lie on the chords and tell nothing of the noise, and those on curves would count a tightly
+/// winding curve's bias as noise. An outline with fewer vertices than one every `sigma` of
+/// its length on average (125 at 0.008), or than [`NOISE_MIN_BENDS`], has level 0: there the
+/// smoothing sees the outline's corners (the serifs of a glyph, the vertices of a polygon
+/// drawn by hand), not noise of its vertices; so do a `sigma` of 0 and a degenerate outline.
+/// Beyond 4096 vertices on a closed contour the median is of 4096 of them, evenly strided,
+/// read from the smoothing grid, and the length is the grid's: the cost does not grow with
+/// the vertex count beyond a pass over the samples.
+///
+/// ```
+/// use shapemorph_core::{fixtures, smoothing::noise_level, Contour, SampledContour, SamplingParams};
+/// // A clean square: no noise.
+/// let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
+/// let s = SampledContour::new(&c, &SamplingParams::default()).unwrap();
+/// assert_eq!(noise_level(&s, 0.008), 0.0);
+/// ```
+#[must_use]
+pub fn noise_level(c: &SampledContour, sigma: f64) -> f64 {
+    let pts = c.points();
+    let n = pts.len();
+    if sigma.is_nan() || sigma <= 0.0 || n < 3 {
+        return 0.0;
+    }
+    let smp = c.samples();
+    let vertices: Vec<usize> = (0..n)
+        .filter(|&k| smp[k].kind == SampleKind::Vertex)
+        .collect();
+    // Fewer vertices than one a deviation: the smoothing sees the outline's corners, not noise.
+    if (vertices.len() as f64) < (1.0 / sigma).max(NOISE_MIN_BENDS as f64) {
+        return 0.0;
+    }
+    let closed_len = |q: &[Point], closed: bool| {
+        let mut len: f64 = q.windows(2).map(|w| w[0].distance(w[1])).sum();
+        if closed && q.len() > 1 {
+            len += q[q.len() - 1].distance(q[0]);
+        }
+        len
+    };
+    let grid = c
+        .smoothed_grid(sigma)
+        .filter(|g| g.is_closed() && c.is_closed());
+    let (len, mut d): (f64, Vec<f64>) = match grid {
+        // Many vertices on a closed contour: the median of evenly strided ones, each read
+        // from the grid (the smoothed samples, one a vertex, are not needed), and the grid's
+        // length: the cost stops growing with the vertex count.
+        Some(g) if vertices.len() > NOISE_MAX_VERTICES => {
+            let stride = vertices.len().div_ceil(NOISE_MAX_VERTICES);
+            let d = vertices
+                .iter()
+                .step_by(stride)
+                .map(|&k| pts[k].distance(g.point_at(smp[k].s)))
+                .collect();
+            (closed_len(g.points(), true), d)
+        }
+        _ => {
+            let (q, _) = smooth_with_grid(c, sigma);
+            let d = vertices.iter().map(|&k| pts[k].distance(q[k])).collect();
+            (closed_len(&q, c.is_closed()), d)
+        }
+    };
+    if !(len > 0.0 && len.is_finite()) {
+        return 0.0;
+    }
+    let mid = d.len() / 2;
+    let (_, median, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    let level = *median / HALF_NORMAL_MEDIAN / len;
+    if level.is_finite() {
+        level
+    } else {
+        0.0
+    }
+}
+
 /// The sample after (`forward`) or before `j` among `n`, wrapping on closed contours.
 #[inline]
 #[must_use]
@@ -757,6 +852,81 @@ pub fn next_sample(j: usize, n: usize, closed: bool, forward: bool) -> Option<us
 mod tests {
     use super::*;
     use crate::{fixtures, Contour, SamplingParams};
+
+    /// A circle of `n` vertices, each moved along its radius by a Gaussian of standard
+    /// deviation `noise` times the circle's perimeter (Box-Muller on the fixtures' generator).
+    fn noisy_circle(n: usize, noise: f64, seed: u64) -> Vec<Point> {
+        let mut rng = fixtures::Lcg(seed);
+        let r = 50.0;
+        let per = std::f64::consts::TAU * r;
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let u1 = rng.next_f64().max(1e-300);
+                let u2 = rng.next_f64();
+                let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+                let rr = r + noise * per * g;
+                Point::new(rr * a.cos(), rr * a.sin())
+            })
+            .collect()
+    }
+
+    /// The estimate recovers the noise put on a circle, at any vertex count (250 to 9000:
+    /// fewer and more than the 512 samples, past the 4096 read from the grid), to within a
+    /// quarter (the smoothed copy keeps a little of the noise, most where a kernel spans few
+    /// vertices); a clean circle's is the curvature's bias (`σ² κ / 2`, 2e-4 here), far
+    /// below; a polygon of few vertices has none.
+    #[test]
+    fn noise_level_recovers_the_noise() {
+        for n in [250, 900, 2000, 9000] {
+            let clean = noise_level(&sampled(&noisy_circle(n, 0.0, 1), true, 512), 0.008);
+            assert!(clean < 5e-4, "{n} vertices, clean: {clean}");
+            for noise in [0.003, 0.01, 0.02] {
+                for seed in 1..4 {
+                    let c = sampled(&noisy_circle(n, noise, seed), true, 512);
+                    let got = noise_level(&c, 0.008);
+                    assert!(
+                        (got / noise - 1.0).abs() < 0.25,
+                        "{n} vertices, noise {noise}, seed {seed}: {got}"
+                    );
+                }
+            }
+        }
+        let square = sampled(&fixtures::square(3.0), true, 512);
+        assert_eq!(noise_level(&square, 0.008), 0.0);
+        let star = sampled(&fixtures::star(7, 10.0, 4.0), true, 512);
+        assert_eq!(noise_level(&star, 0.008), 0.0);
+        // 100 vertices, every one a corner (a jagged star): fewer than one a deviation.
+        let jagged = sampled(&fixtures::star(50, 10.0, 9.0), true, 512);
+        assert_eq!(noise_level(&jagged, 0.008), 0.0);
+        // Its vertices are corners to the smoothing at 0.008, and the median sees them.
+        assert!(noise_level(&jagged, 0.02) > 0.005);
+        // No smoothing, no estimate.
+        assert_eq!(
+            noise_level(&sampled(&noisy_circle(600, 0.01, 1), true, 512), 0.0),
+            0.0
+        );
+    }
+
+    /// The estimate does not depend on the outline's placement, size or start point, nor on
+    /// its direction; an open outline has one too.
+    #[test]
+    fn noise_level_is_invariant() {
+        let pts = noisy_circle(700, 0.005, 9);
+        let base = noise_level(&sampled(&pts, true, 512), 0.008);
+        let moved: Vec<Point> = pts
+            .iter()
+            .map(|p| Point::new(3.0 * p.y - 100.0, -3.0 * p.x + 7.0))
+            .collect();
+        let reversed: Vec<Point> = pts.iter().rev().copied().collect();
+        let started = fixtures::rotate_start(&pts, 123);
+        for other in [moved, reversed, started] {
+            let got = noise_level(&sampled(&other, true, 512), 0.008);
+            assert!((got / base - 1.0).abs() < 1e-3, "{got} against {base}");
+        }
+        let open = noise_level(&sampled(&pts, false, 512), 0.008);
+        assert!((open / base - 1.0).abs() < 0.1, "{open} against {base}");
+    }
 
     fn sampled(points: &[Point], closed: bool, n: usize) -> SampledContour {
         let c = Contour::from_points(points, closed).unwrap();

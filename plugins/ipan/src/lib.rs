@@ -38,6 +38,34 @@
 //! 99.5 / 97.7 / 91.9 / 86.9 / 69.3 / 94.2 with both on; the share of source features with a target feature near their true image at 0.3%
 //! noise went from 81.5% to 95.4%.
 //!
+//! **Noisy outlines (`noise_threshold`, `noise_smoothing`, `persistence`).** A traced,
+//! scanned or hand-drawn outline carries noise of its own, and at 0.5% of the perimeter and
+//! more the smoothing at 0.8% leaves enough of it to make corners. The detector estimates the
+//! noise from the contour itself (`shapemorph_core::smoothing::noise_level`: the median
+//! distance of its vertices from the smoothed copy, a fraction of that copy's length, which
+//! the noise does not inflate). Where it passes `noise_threshold` (0.5%) the contour is
+//! judged at its own scale of noise: the smoothing grows to `noise_smoothing` times the noise
+//! (if that is more than `smoothing`), and a corner is kept only where a corner of a copy
+//! smoothed `persistence` (2) times more lies within `d_max` of arc length: a real corner
+//! persists across the scales, one of the noise appears at one only. (The coarser copy's
+//! triangles see less of a turn, so the turn asked of them is the fine one's over the square
+//! root of the ratio.) Below the threshold nothing changes, and a clean outline gets exactly
+//! the features it got before the adaptation (the estimate is taken at the input's vertices,
+//! and is 0 on an outline of fewer than one vertex a deviation of the smoothing, where the
+//! smoothing sees corners: a polygon of a few vertices, a glyph of curves; pixel-traced
+//! silhouettes of Kimia-99 and MPEG-7 come to 0.05-0.48%; 441 pairs of the bundled example
+//! shapes match byte for byte as before). Since each contour of a shape is analysed on its
+//! own, a dot under the same absolute noise as its letter is judged at its own, larger,
+//! noise. Measured by `eval accuracy` (share of pairs within 2.5% of the perimeter, noise
+//! 0.3 / 0.5 / 1 / 2%): 92.3 / 86.4 / 67.5 / 32.2 without the adaptation, 92.1 / 88.1 / 78.1 /
+//! 41.7 with it (clean, 0.1% noise, warp and the traced bitmaps are unchanged: their
+//! estimates stay below the threshold); by `eval multi`, on shapes of several contours under
+//! noise of 0.1% of their longest contour's perimeter, pairs within 2.5% 95.7% -> 99.8%
+//! (icons 77.8% -> 99.4%). A threshold of 0.3% adapts some clean silhouettes and costs 1% of
+//! their pairs; scaling `d_min` and `d_max` with the coarser smoothing, or a persistence of
+//! 1.5 or 3, measured no better. What adapting costs: a star's notches (turns of 72°) are
+//! rounded the most at the coarser scale, and a few of them are lost at 1% noise.
+//!
 //! ```
 //! use shapemorph_core::{fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
 //! let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
@@ -61,6 +89,10 @@ use shapemorph_core::{
 };
 
 use crate::corners::IpanParams;
+
+/// The largest smoothing the noise adaptation reaches (the bound `smoothing` is validated
+/// against).
+const MAX_SMOOTHING: f64 = 0.1;
 use crate::virtuals::Outline;
 
 /// The smoothed copy IPAN runs on ([`Ipan::smoothed`]).
@@ -102,6 +134,18 @@ pub struct Ipan {
     /// the smoothed copy (default true: under boundary noise the raw length is inflated by the
     /// noise itself; see "Noise and the length unit" in the crate docs).
     pub smoothed_unit: bool,
+    /// The boundary noise (estimated from the contour itself, as a fraction of its smoothed
+    /// length: `shapemorph_core::smoothing::noise_level`) above which the detector adapts to
+    /// it, in `[0, 1]` (default 0.005; 1 never adapts). Below it, nothing changes: see "Noisy
+    /// outlines" in the crate docs.
+    pub noise_threshold: f64,
+    /// On a noisy outline, the smoothing is at least this many times the estimated noise
+    /// (default 1; 0 keeps `smoothing`), in `[0, 100]`.
+    pub noise_smoothing: f64,
+    /// On a noisy outline, a corner is kept only where a corner of a copy smoothed this many
+    /// times more lies within `d_max` of arc length of it: it persists across the scales
+    /// (default 2; 0 or 1 keeps every corner), in `[0, 100]`.
+    pub persistence: f64,
 }
 
 impl Default for Ipan {
@@ -114,6 +158,9 @@ impl Default for Ipan {
             virtual_tolerance: 0.02,
             min_features: 4,
             smoothed_unit: true,
+            noise_threshold: 0.005,
+            noise_smoothing: 1.0,
+            persistence: 2.0,
         }
     }
 }
@@ -172,6 +219,26 @@ impl Ipan {
         (Smoothed::Samples(smoothed, grid), unit)
     }
 
+    /// The detector adapted to `c`'s boundary noise where the noise estimated at the
+    /// smoothing's scale passes `noise_threshold` (see "Noisy outlines" in the crate docs);
+    /// `None` (this detector, unchanged) elsewhere.
+    fn adapted(&self, c: &SampledContour) -> Option<Ipan> {
+        if self.noise_threshold >= 1.0 || self.smoothing <= 0.0 {
+            return None;
+        }
+        let level = shapemorph_core::smoothing::noise_level(c, self.smoothing);
+        if level <= self.noise_threshold {
+            return None;
+        }
+        Some(Ipan {
+            smoothing: self
+                .smoothing
+                .max(self.noise_smoothing * level)
+                .min(MAX_SMOOTHING),
+            ..self.clone()
+        })
+    }
+
     fn corner_pass(&self, c: &SampledContour, copy: &Smoothed, unit: f64) -> Vec<Feature> {
         let params = IpanParams {
             d_min: self.d_min * unit,
@@ -224,6 +291,9 @@ impl FeatureDetector for Ipan {
             ));
         }
         check_range("smoothing", self.smoothing, 0.0, 0.1)?;
+        check_range("noise_threshold", self.noise_threshold, 0.0, 1.0)?;
+        check_range("noise_smoothing", self.noise_smoothing, 0.0, 100.0)?;
+        check_range("persistence", self.persistence, 0.0, 100.0)?;
         check_range_open_low("virtual_tolerance", self.virtual_tolerance, 0.0, 1.0)?;
         if self.min_features < 3 || self.min_features > MAX_SAMPLES {
             return Err(SpecError::new(
@@ -247,8 +317,27 @@ impl FeatureDetector for Ipan {
                 message: "the contour has no samples".into(),
             });
         }
-        let (copy, unit) = self.smoothed(contour);
-        let mut features = self.corner_pass(contour, &copy, unit);
+        let adapted = self.adapted(contour);
+        let this = adapted.as_ref().unwrap_or(self);
+        let (copy, unit) = this.smoothed(contour);
+        let mut features = this.corner_pass(contour, &copy, unit);
+        if adapted.is_some() && this.persistence > 1.0 {
+            // The coarser copy's corners are rounder: the triangles, as large as before, see
+            // less of their turn, and the turn asked of them is the fine one's over the
+            // square root of the scale ratio (measured: the full turn loses the notches of a
+            // star, a turn over the whole ratio keeps corners of the noise).
+            let coarse = Ipan {
+                smoothing: (this.smoothing * this.persistence).min(MAX_SMOOTHING),
+                alpha_max: 180.0 - (180.0 - this.alpha_max) / this.persistence.sqrt(),
+                ..this.clone()
+            };
+            let (cc, cu) = coarse.smoothed(contour);
+            let kept = coarse.corner_pass(contour, &cc, cu);
+            features.retain(|f| {
+                kept.iter()
+                    .any(|g| contour.arc_distance(f.index, g.index) <= this.d_max)
+            });
+        }
         if !contour.is_closed() {
             // The ends are always features; a corner snapped onto one becomes the end.
             features.retain(|f| f.index != 0 && f.index + 1 != n);
@@ -264,7 +353,7 @@ impl FeatureDetector for Ipan {
         }
         let indices: Vec<usize> = features.iter().map(|f| f.index).collect();
         let outline = match &copy {
-            _ if !self.smoothed_unit => Outline::Samples(contour.points()),
+            _ if !this.smoothed_unit => Outline::Samples(contour.points()),
             Smoothed::Samples(q, _) => Outline::Samples(q),
             Smoothed::Grid(g) => Outline::Grid(g),
         };
@@ -272,8 +361,8 @@ impl FeatureDetector for Ipan {
             contour,
             outline,
             &indices,
-            self.virtual_tolerance * unit,
-            self.min_features,
+            this.virtual_tolerance * unit,
+            this.min_features,
         );
         features.extend(extra.into_iter().map(|index| Feature {
             index,
