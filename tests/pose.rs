@@ -1,7 +1,7 @@
 //! The pose: `keep` (the default) keeps shapes drawn in one frame upright, in place and at
 //! their size; `free` is the paper's invariance to rotation, scale and position.
 
-use shapemorph::kurbo::{Affine, BezPath, Circle, Point, Shape as _};
+use shapemorph::kurbo::{Affine, Circle, Point, Shape as _};
 use shapemorph::{fixtures, pose, Contour, Pipeline, Pose, Shape, Similarity};
 
 fn with_pose(pose: Pose) -> Pipeline {
@@ -123,4 +123,11 @@ fn pose_reads_from_a_spec_and_bad_values_name_the_field() {
     assert!(e.to_string().contains("`keep`, `free`"), "{e}");
     let e = Pipeline::from_json(r#"{"pose": 3}"#).unwrap_err();
     assert_eq!(e.field, "pose", "{e}");
+    // The minimal spec writes the pose before the tables, and reads back as written.
+    let mut q = Pipeline::from_toml("[sampling]\nsamples = 300\n").unwrap();
+    q.pose = Pose::Free;
+    let text = q.to_minimal_toml().unwrap();
+    assert_eq!(text, "pose = \"free\"\n\n[sampling]\nsamples = 300\n");
+    assert_eq!(Pipeline::from_toml(&text).unwrap(), q);
+    assert_ne!(q, shapemorph::default_pipeline());
 }

@@ -110,7 +110,8 @@ fn path_data_is_the_build_befores() {
             &example(&format!("{a}.svg")),
             &example(&format!("{b}.svg")),
             &out,
-            &["--format", format, "--frames", "12"],
+            // The build before had no pose term: its frames are `--pose free`'s.
+            &["--format", format, "--frames", "12", "--pose", "free"],
         ));
         let data = match format {
             "svg" => path_data(&std::fs::read_to_string(&out).unwrap()),

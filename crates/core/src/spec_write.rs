@@ -73,7 +73,7 @@ impl Pipeline {
     pub fn to_minimal_toml(&self) -> Result<String, Error> {
         let minimal = self.minimal_spec()?;
         let mut out = String::new();
-        // Plain values (none today) before the tables, as TOML needs.
+        // Plain values (the pose) before the tables, as TOML needs.
         for (k, v) in ordered(&minimal) {
             if !v.is_object() {
                 out.push_str(&toml_line(k, v)?);
