@@ -1008,7 +1008,6 @@ fn match_cmd(
             for &(u, v, cost) in pairs.iter().filter(|&&(u, v, _)| {
                 Some(contour_of(&so, u)) == p.source && Some(contour_of(&to, v)) == p.target
             }) {
-                n += 1;
                 let (a, b) = (&a_points[u], &b_points[v]);
                 s.push_str(&format!(
                     "{:>4}  ({}, {}) -> ({}, {})  cost {}\n",
@@ -1019,12 +1018,29 @@ fn match_cmd(
                     f(b.point.y),
                     cost
                 ));
+                n += 1;
             }
         }
+        // Discarded features by contour and number, as `shapemorph features` numbers them
+        // (from 0, as the pairs are numbered).
+        let list = |used: &[bool], offsets: &[usize]| -> String {
+            let d: Vec<String> = (0..used.len())
+                .filter(|&u| !used[u])
+                .map(|u| {
+                    let c = contour_of(offsets, u);
+                    format!("{c}:{}", u - offsets[c])
+                })
+                .collect();
+            if d.is_empty() {
+                "0".to_owned()
+            } else {
+                format!("{} ({})", d.len(), d.join(", "))
+            }
+        };
         s.push_str(&format!(
-            "discarded: {} source, {} target features\n",
-            used_a.iter().filter(|u| !**u).count(),
-            used_b.iter().filter(|u| !**u).count()
+            "discarded: {} source, {} target features (contour:feature, as `shapemorph features` numbers them)\n",
+            list(&used_a, &so),
+            list(&used_b, &to)
         ));
         if let Some(k) = main {
             if let (Some(t), Some(sc)) = (turn_of(k), scale_of(k)) {

@@ -754,7 +754,8 @@ fn plots_are_written() {
         "--json".as_ref(),
     ])));
     let n = j["pairs"].as_array().unwrap().len();
-    for k in 1..=n {
+    // Numbered from 0, as `match` lists them.
+    for k in 0..n {
         assert_eq!(ms.matches(&format!(">{k}</text>")).count(), 2, "number {k}");
     }
     assert_eq!(ms.matches("class=\"matched\"").count(), 2 * n);

@@ -186,7 +186,7 @@ fn plain_dot(out: &mut String, q: Point, p: u8) {
 }
 
 /// The correspondence plot (paper Figure 5): both shapes side by side, every feature a dot;
-/// the features of pair `k` are numbered `k + 1` on both shapes, discarded features are plain
+/// the features of pair `k` are numbered `k` (from 0, as `shapemorph match` lists them) on both shapes, discarded features are plain
 /// grey dots. `pairs` holds indices into each shape's `features`.
 #[must_use]
 pub fn correspondence_plot(
@@ -211,10 +211,10 @@ pub fn correspondence_plot(
     ];
     for (k, &(i, j)) in pairs.iter().enumerate() {
         if let Some(slot) = numbers[0].get_mut(i) {
-            slot.get_or_insert(k + 1);
+            slot.get_or_insert(k);
         }
         if let Some(slot) = numbers[1].get_mut(j) {
-            slot.get_or_insert(k + 1);
+            slot.get_or_insert(k);
         }
     }
     for (side, (shape, left)) in sides.into_iter().enumerate() {

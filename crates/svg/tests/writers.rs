@@ -131,9 +131,9 @@ fn plots() {
     let cp = correspondence_plot(&s, &t, &[(0, 0), (1, 2), (3, 3), (4, 4)], &o);
     assert_eq!(fp.matches("class=\"corner\"").count(), 4 + 1);
     assert_eq!(fp.matches("class=\"virtual\"").count(), 1 + 1);
-    // Four pairs numbered 1..4 on both sides; the square's virtual feature and the house's
+    // Four pairs numbered 0..3 on both sides; the square's virtual feature and the house's
     // apex are discarded (plain dots, plus the legend's).
-    for k in 1..=4 {
+    for k in 0..4 {
         assert_eq!(cp.matches(&format!(">{k}</text>")).count(), 2);
     }
     assert_eq!(cp.matches("class=\"discarded\"").count(), 2 + 1);
