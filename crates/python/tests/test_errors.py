@@ -126,13 +126,15 @@ def test_input_errors(tmp_path):
         sm.Shape(TRI, fill_rule="odd")
 
 
-def test_incompatible_error():
-    with pytest.raises(sm.IncompatibleError) as e:
-        sm.morph(TRI, sm.Shape([[0, 0], [1, 1], [2, 0]], closed=False))
-    assert str(e.value) == ("incompatible shapes: the source is closed and the target is open; "
-                            "both must be closed or both open")
-    with pytest.raises(sm.IncompatibleError):
-        sm.match(TRI, sm.Shape([[0, 0], [1, 1], [2, 0]], closed=False))
+def test_outline_into_stroke_morphs():
+    # Once refused as incompatible: an outline into a stroke now morphs, the outline cut
+    # open where the matching costs least, every frame one open stroke.
+    line = sm.Shape([[0, 0], [1, 1], [2, 0]], closed=False)
+    for m in (sm.morph(TRI, line), sm.morph(line, TRI)):
+        assert m.contour_count == 1
+        ends = m.frame(0.0), m.frame(1.0)
+        assert all(f[0].shape[1] == 2 for f in ends)
+    assert sm.match(TRI, line) is not None
 
 
 def test_stage_error():
