@@ -1,0 +1,469 @@
+//! WebAssembly bindings of shapemorph (wasm-bindgen), the core of the npm package
+//! `shapemorph`.
+//!
+//! The JavaScript API (`interpolate`, `morph`, `stages`, in flubber's idiom) is the package's
+//! `index.js` (js/index.js here), written over the few exports of this crate: shapes from SVG
+//! path data or flat point lists ([`Shape`]), pipelines from JSON specs ([`Pipeline`]),
+//! morphs and their frames ([`Morph`]) and the stage list ([`stages_json`]). Every library
+//! error becomes a JavaScript `Error` carrying the library's message.
+//!
+//! The crate also builds on the host (an `rlib`), where the same functions are plain Rust:
+//!
+//! ```
+//! use shapemorph_wasm::{Pipeline, Shape};
+//! let square = Shape::from_points(&[0.0, 0.0, 10.0, 0.0, 10.0, 10.0, 0.0, 10.0], &[4], true)?;
+//! let diamond = Shape::from_path("M5 -2 L12 5 L5 12 L-2 5 Z")?;
+//! let morph = Pipeline::new(None)?.morph(&square, &diamond)?;
+//! assert_eq!(morph.contour_count(), 1);
+//! assert!(morph.frame_path(0.5, None)?.starts_with('M'));
+//! # Ok::<(), shapemorph_wasm::Error>(())
+//! ```
+
+use std::fmt;
+
+use shapemorph::kurbo::{Point, Shape as _};
+use shapemorph::{Contour, ShapeMorph};
+use wasm_bindgen::prelude::*;
+
+/// An error of the bindings: the library's message, thrown in JavaScript as an `Error`.
+///
+/// ```
+/// let e = shapemorph_wasm::Shape::from_path("M0 0 L").unwrap_err();
+/// assert!(!e.to_string().is_empty());
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Error(String);
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl Error {
+    fn new(message: impl Into<String>) -> Error {
+        Error(message.into())
+    }
+
+    fn of(e: impl fmt::Display) -> Error {
+        Error(e.to_string())
+    }
+}
+
+impl From<Error> for JsValue {
+    fn from(e: Error) -> JsValue {
+        js_sys::Error::new(&e.0).into()
+    }
+}
+
+/// Names both bundled pipelines so that every bundled stage crate is linked into the module:
+/// the stage registry is filled by link-time constructors (inventory, typetag), and a module
+/// that named only the spec reader would link no stage at all.
+fn link_stages() {
+    let _ = std::hint::black_box(shapemorph::flubber_pipeline as fn() -> shapemorph::Pipeline);
+    let _ = std::hint::black_box(shapemorph::default_pipeline as fn() -> shapemorph::Pipeline);
+}
+
+/// Every stage type a spec can name, as JSON: an array of `{"kind", "section", "tag",
+/// "summary"}` sorted by kind and tag (what `shapemorph stages` lists).
+///
+/// ```
+/// let stages: serde_json::Value = serde_json::from_str(&shapemorph_wasm::stages_json()).unwrap();
+/// assert!(stages.as_array().unwrap().iter().any(|s| s["tag"] == "skip-dp"));
+/// ```
+#[wasm_bindgen(js_name = stagesJson)]
+#[must_use]
+pub fn stages_json() -> String {
+    link_stages();
+    let list: Vec<serde_json::Value> = shapemorph::stages()
+        .into_iter()
+        .map(|s| {
+            serde_json::json!({
+                "kind": s.kind.to_string(),
+                "section": s.kind.section(),
+                "tag": s.tag,
+                "summary": s.summary,
+            })
+        })
+        .collect();
+    serde_json::Value::Array(list).to_string()
+}
+
+/// A shape of one or several contours.
+///
+/// ```
+/// let ring = shapemorph_wasm::Shape::from_path(
+///     "M0 0 H10 V10 H0 Z M3 3 V7 H7 V3 Z",
+/// )?;
+/// assert_eq!(ring.contour_count(), 2);
+/// # Ok::<(), shapemorph_wasm::Error>(())
+/// ```
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Shape {
+    inner: shapemorph::Shape,
+}
+
+/// `d` with the characters XML gives a meaning to escaped, for an attribute value.
+fn xml_attribute(d: &str) -> String {
+    let mut out = String::with_capacity(d.len());
+    for c in d.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[wasm_bindgen]
+impl Shape {
+    /// The shape of SVG path data (every subpath a contour, read as the CLI reads a
+    /// `<path d="...">`; holes follow from the nesting under the non-zero rule).
+    ///
+    /// # Errors
+    /// Malformed path data, or path data without a contour that can be morphed.
+    #[wasm_bindgen(js_name = fromPath)]
+    pub fn from_path(d: &str) -> Result<Shape, Error> {
+        if d.trim().is_empty() {
+            return Err(Error::new("the path data is empty"));
+        }
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{}"/></svg>"#,
+            xml_attribute(d)
+        );
+        let input = shapemorph::svg::read_svg(svg.as_bytes()).map_err(Error::of)?;
+        let inner = input.shape().map_err(Error::of)?;
+        Ok(Shape { inner })
+    }
+
+    /// The shape of point lists: `coords` the `x, y` pairs of every contour one after the
+    /// other, `counts` the number of points of each contour, every contour `closed` or not.
+    ///
+    /// # Errors
+    /// Counts that do not add up to the coordinates, non-finite coordinates, or a contour
+    /// that is not valid (too few distinct points).
+    #[wasm_bindgen(js_name = fromPoints)]
+    pub fn from_points(coords: &[f64], counts: &[u32], closed: bool) -> Result<Shape, Error> {
+        let total: u64 = counts.iter().map(|&n| u64::from(n)).sum();
+        if coords.len() % 2 != 0 || total != coords.len() as u64 / 2 {
+            return Err(Error::new(format!(
+                "{} coordinates do not make the {total} points of the contours' counts",
+                coords.len()
+            )));
+        }
+        if counts.is_empty() {
+            return Err(Error::new("a shape needs at least one contour"));
+        }
+        let mut at = 0;
+        let mut contours = Vec::with_capacity(counts.len());
+        for (k, &n) in counts.iter().enumerate() {
+            let n = n as usize;
+            let points: Vec<Point> = coords[2 * at..2 * (at + n)]
+                .chunks_exact(2)
+                .map(|c| Point::new(c[0], c[1]))
+                .collect();
+            at += n;
+            let c = Contour::from_points(&points, closed)
+                .map_err(|e| Error::new(format!("contour {k}: {e}")))?;
+            contours.push(c);
+        }
+        let inner = shapemorph::Shape::from_contours(contours).map_err(Error::of)?;
+        Ok(Shape { inner })
+    }
+
+    /// The number of contours.
+    #[wasm_bindgen(getter, js_name = contourCount)]
+    #[must_use]
+    pub fn contour_count(&self) -> usize {
+        self.inner.len()
+    }
+}
+
+/// A morphing pipeline from a spec.
+///
+/// ```
+/// let p = shapemorph_wasm::Pipeline::new(Some(r#"{"pose": "free"}"#.into()))?;
+/// assert!(shapemorph_wasm::Pipeline::new(Some(r#"{"pose": 3}"#.into())).is_err());
+/// # Ok::<(), shapemorph_wasm::Error>(())
+/// ```
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Pipeline {
+    inner: shapemorph::Pipeline,
+}
+
+#[wasm_bindgen]
+impl Pipeline {
+    /// The paper's pipeline with its defaults (`None`), or a spec as JSON text (the TOML
+    /// spec's structure; a partial spec fills in the defaults).
+    ///
+    /// # Errors
+    /// A spec that is not valid, naming the field.
+    #[wasm_bindgen(constructor)]
+    pub fn new(spec: Option<String>) -> Result<Pipeline, Error> {
+        link_stages();
+        let inner = match spec {
+            None => shapemorph::default_pipeline(),
+            Some(s) => shapemorph::Pipeline::from_json(&s).map_err(Error::of)?,
+        };
+        Ok(Pipeline { inner })
+    }
+
+    /// flubber's method as a pipeline (every sample a feature, the best cyclic offset,
+    /// linear blending, contour `k` with contour `k`).
+    #[must_use]
+    pub fn flubber() -> Pipeline {
+        Pipeline {
+            inner: shapemorph::flubber_pipeline(),
+        }
+    }
+
+    /// The spec of the pipeline as JSON text (every field).
+    ///
+    /// # Errors
+    /// A stage that cannot be written (one of an embedder's, without serde support).
+    #[wasm_bindgen(js_name = specJson)]
+    pub fn spec_json(&self) -> Result<String, Error> {
+        self.inner.to_json().map_err(Error::of)
+    }
+
+    /// The morph of `source` into `target`.
+    ///
+    /// # Errors
+    /// Shapes the pipeline cannot morph (the library's message).
+    pub fn morph(&self, source: &Shape, target: &Shape) -> Result<Morph, Error> {
+        let inner = self
+            .inner
+            .morph_shapes(&source.inner, &target.inner)
+            .map_err(Error::of)?;
+        Ok(Morph { inner })
+    }
+}
+
+/// A prepared morph: frames are cheap.
+///
+/// Frame contour `k` is pair `k`: source contours first, in the source's order (each paired
+/// or vanishing), then the target contours that appear. Every frame has the same contours
+/// with the same vertex counts.
+#[wasm_bindgen]
+#[derive(Debug)]
+pub struct Morph {
+    inner: ShapeMorph,
+}
+
+/// `t` if it is a finite number in `[0, 1]`.
+fn check_t(t: f64) -> Result<f64, Error> {
+    if t.is_finite() && (0.0..=1.0).contains(&t) {
+        Ok(t)
+    } else {
+        Err(Error::new(format!(
+            "t must be a finite number in [0, 1], got {t}"
+        )))
+    }
+}
+
+/// Decimals of SVG path data that keep the rounding within a tenth of `tolerance`.
+fn decimals_for(tolerance: f64) -> u8 {
+    let d = (5.0 / tolerance).log10().ceil();
+    if d.is_finite() {
+        d.clamp(0.0, 17.0) as u8
+    } else {
+        17
+    }
+}
+
+#[wasm_bindgen]
+impl Morph {
+    /// The frame at `t` in `[0, 1]`: the `x, y` pairs of every contour one after the other
+    /// (`vertexCounts` says where each contour starts).
+    ///
+    /// # Errors
+    /// `t` outside `[0, 1]` or not a number.
+    #[wasm_bindgen(js_name = frameFlat)]
+    pub fn frame_flat(&self, t: f64) -> Result<Vec<f64>, Error> {
+        let t = check_t(t)?;
+        let mut frame = Vec::new();
+        self.inner.frame_into(t, &mut frame);
+        Ok(frame.iter().flatten().flat_map(|p| [p.x, p.y]).collect())
+    }
+
+    /// The frame at `t` as SVG path data of cubic Béziers within `tolerance` (default 1e-3
+    /// of the frame's bounding-box diagonal) of the exact frame, every contour a subpath.
+    ///
+    /// # Errors
+    /// `t` outside `[0, 1]`, or a tolerance that is not a finite distance above 0.
+    #[wasm_bindgen(js_name = framePath)]
+    pub fn frame_path(&self, t: f64, tolerance: Option<f64>) -> Result<String, Error> {
+        let t = check_t(t)?;
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(Error::new(format!(
+                    "tolerance must be a finite distance above 0, got {tol}"
+                )));
+            }
+        }
+        let tol = tolerance.unwrap_or_else(|| {
+            let b = self.inner.frame_path(t).bounding_box();
+            1e-3 * b.width().hypot(b.height())
+        });
+        // A frame of one point (every contour vanished) has no size: any tolerance fits.
+        let tol = if tol > 0.0 && tol.is_finite() {
+            tol
+        } else {
+            1e-9
+        };
+        let path = self.inner.frame_bezpath(t, tol);
+        Ok(shapemorph::svg::bezpath_d(&path, decimals_for(tol)))
+    }
+
+    /// The number of contours of every frame.
+    #[wasm_bindgen(getter, js_name = contourCount)]
+    #[must_use]
+    pub fn contour_count(&self) -> usize {
+        self.inner.contour_count()
+    }
+
+    /// The vertex count of each contour (the same in every frame).
+    #[wasm_bindgen(getter, js_name = vertexCounts)]
+    #[must_use]
+    pub fn vertex_counts(&self) -> Vec<u32> {
+        self.inner
+            .vertex_counts()
+            .into_iter()
+            .map(|n| u32::try_from(n).unwrap_or(u32::MAX))
+            .collect()
+    }
+
+    /// Whether each contour is closed (1) or open (0).
+    #[wasm_bindgen(getter)]
+    #[must_use]
+    pub fn closed(&self) -> Vec<u8> {
+        (0..self.inner.contour_count())
+            .map(|k| u8::from(self.inner.is_closed(k)))
+            .collect()
+    }
+
+    /// Which contour became which, as JSON: an array of `{"source", "target", "cost"}`,
+    /// `null` for a contour that vanishes or appears.
+    #[wasm_bindgen(js_name = pairsJson)]
+    #[must_use]
+    pub fn pairs_json(&self) -> String {
+        let list: Vec<serde_json::Value> = self
+            .inner
+            .pairs()
+            .iter()
+            .map(|p| {
+                serde_json::json!({
+                    "source": p.source,
+                    "target": p.target,
+                    "cost": if p.cost.is_finite() { serde_json::json!(p.cost) } else { serde_json::Value::Null },
+                })
+            })
+            .collect();
+        serde_json::Value::Array(list).to_string()
+    }
+
+    /// The morph's notes (what the library could not do as asked, e.g. frames left
+    /// intrinsic where the ends cross), one sentence each.
+    #[must_use]
+    pub fn notes(&self) -> Vec<String> {
+        self.inner.notes()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x: f64, s: f64) -> Shape {
+        Shape::from_points(&[x, 0.0, x + s, 0.0, x + s, s, x, s], &[4], true).unwrap()
+    }
+
+    #[test]
+    fn path_data_is_escaped_and_read() {
+        assert_eq!(xml_attribute(r#"a<&>"b"#), "a&lt;&amp;&gt;&quot;b");
+        // A quote in the data cannot end the attribute and inject a second path: the data
+        // is read up to its first error, as SVG reads it.
+        let s = Shape::from_path(r#"M0 0 L10 0 L10 10 Z"/><path d="M20 20 L30 20 L30 30 Z"#);
+        assert_eq!(s.unwrap().contour_count(), 1);
+        let s = Shape::from_path("M0 0 L10 0 L10 10 L0 10 Z").unwrap();
+        assert_eq!(s.contour_count(), 1);
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        assert!(Shape::from_path("  ").is_err());
+        assert!(Shape::from_points(&[0.0, 0.0, 1.0], &[1], true).is_err());
+        assert!(Shape::from_points(&[], &[], true).is_err());
+        assert!(Shape::from_points(&[0.0, 0.0, f64::NAN, 1.0, 1.0, 1.0], &[3], true).is_err());
+        let m = Pipeline::new(None)
+            .unwrap()
+            .morph(&square(0.0, 10.0), &square(5.0, 20.0))
+            .unwrap();
+        for t in [-0.1, 1.5, f64::NAN, f64::INFINITY] {
+            assert!(m.frame_flat(t).is_err());
+            assert!(m.frame_path(t, None).is_err());
+        }
+        assert!(m.frame_path(0.5, Some(0.0)).is_err());
+        assert!(m.frame_path(0.5, Some(f64::NAN)).is_err());
+        let e = Pipeline::new(Some(r#"{"matcher": {"type": "nope"}}"#.into())).unwrap_err();
+        assert!(e.to_string().contains("nope"), "{e}");
+    }
+
+    #[test]
+    fn frames_are_the_native_frames() {
+        let (a, b) = (square(0.0, 10.0), square(5.0, 20.0));
+        let p = Pipeline::new(None).unwrap();
+        let m = p.morph(&a, &b).unwrap();
+        let native = shapemorph::default_pipeline()
+            .morph_shapes(&a.inner, &b.inner)
+            .unwrap();
+        for t in [0.0, 0.25, 0.5, 1.0] {
+            let flat = m.frame_flat(t).unwrap();
+            let expected: Vec<f64> = native
+                .frame(t)
+                .iter()
+                .flatten()
+                .flat_map(|p| [p.x, p.y])
+                .collect();
+            assert_eq!(flat, expected);
+        }
+        let counts = m.vertex_counts();
+        assert_eq!(counts.iter().sum::<u32>() as usize * 2, m.frame_flat(0.0).unwrap().len());
+        // The ends are the inputs' vertices (a square's corners among them).
+        let first = m.frame_flat(0.0).unwrap();
+        assert!(first
+            .chunks_exact(2)
+            .any(|c| (c[0] - 10.0).abs() < 1e-9 && (c[1] - 10.0).abs() < 1e-9));
+        let pairs: serde_json::Value = serde_json::from_str(&m.pairs_json()).unwrap();
+        assert_eq!(pairs[0]["source"], 0);
+        assert_eq!(pairs[0]["target"], 0);
+    }
+
+    #[test]
+    fn every_stage_is_listed() {
+        let v: serde_json::Value = serde_json::from_str(&stages_json()).unwrap();
+        let tags: Vec<&str> = v
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["tag"].as_str().unwrap())
+            .collect();
+        for tag in ["ipan", "covariance", "skip-dp", "intrinsic", "simple", "procrustes"] {
+            assert!(tags.contains(&tag), "{tag} missing from {tags:?}");
+        }
+    }
+
+    #[test]
+    fn decimals_keep_a_tenth_of_the_tolerance() {
+        assert_eq!(decimals_for(0.05), 2);
+        assert_eq!(decimals_for(1e-3), 4);
+        assert_eq!(decimals_for(1e-30), 17);
+    }
+}
