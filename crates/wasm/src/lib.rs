@@ -64,6 +64,10 @@ impl From<Error> for JsValue {
 fn link_stages() {
     let _ = std::hint::black_box(shapemorph::flubber_pipeline as fn() -> shapemorph::Pipeline);
     let _ = std::hint::black_box(shapemorph::default_pipeline as fn() -> shapemorph::Pipeline);
+    // The one bundled stage neither bundled pipeline uses.
+    let _ = std::hint::black_box(
+        <shapemorph::simple::Simple as Default>::default as fn() -> shapemorph::simple::Simple,
+    );
 }
 
 /// Every stage type a spec can name, as JSON: an array of `{"kind", "section", "tag",
@@ -190,6 +194,8 @@ impl Shape {
 /// ```
 /// let p = shapemorph_wasm::Pipeline::new(Some(r#"{"pose": "free"}"#.into()))?;
 /// assert!(shapemorph_wasm::Pipeline::new(Some(r#"{"pose": 3}"#.into())).is_err());
+/// let toml = shapemorph_wasm::Pipeline::new(Some("pose = \"free\"".into()))?;
+/// assert_eq!(p.spec_json()?, toml.spec_json()?);
 /// # Ok::<(), shapemorph_wasm::Error>(())
 /// ```
 #[wasm_bindgen]
@@ -200,8 +206,8 @@ pub struct Pipeline {
 
 #[wasm_bindgen]
 impl Pipeline {
-    /// The paper's pipeline with its defaults (`None`), or a spec as JSON text (the TOML
-    /// spec's structure; a partial spec fills in the defaults).
+    /// The paper's pipeline with its defaults (`None`), or a spec as JSON text (starting
+    /// with `{`) or TOML text; a partial spec fills in the defaults.
     ///
     /// # Errors
     /// A spec that is not valid, naming the field.
@@ -210,7 +216,10 @@ impl Pipeline {
         link_stages();
         let inner = match spec {
             None => shapemorph::default_pipeline(),
-            Some(s) => shapemorph::Pipeline::from_json(&s).map_err(Error::of)?,
+            Some(s) if s.trim_start().starts_with('{') => {
+                shapemorph::Pipeline::from_json(&s).map_err(Error::of)?
+            }
+            Some(s) => shapemorph::Pipeline::from_toml(&s).map_err(Error::of)?,
         };
         Ok(Pipeline { inner })
     }
@@ -455,9 +464,16 @@ mod tests {
             .iter()
             .map(|s| s["tag"].as_str().unwrap())
             .collect();
-        for tag in ["ipan", "covariance", "skip-dp", "intrinsic", "simple", "procrustes"] {
-            assert!(tags.contains(&tag), "{tag} missing from {tags:?}");
-        }
+        // Every bundled stage: the 13 the plugins register.
+        let mut all = [
+            "covariance", "cyclic-offset", "every-sample", "index", "intrinsic", "ipan",
+            "linear", "position", "procrustes", "sample-dp", "simple", "skip-dp",
+            "turning-angle",
+        ];
+        let mut sorted = tags.clone();
+        sorted.sort_unstable();
+        all.sort_unstable();
+        assert_eq!(sorted, all);
     }
 
     #[test]
