@@ -21,7 +21,7 @@
 
 use std::fmt;
 
-use shapemorph::kurbo::{Point, Shape as _};
+use shapemorph::kurbo::{BezPath, PathEl, Point, Shape as _};
 use shapemorph::{Contour, ShapeMorph};
 use wasm_bindgen::prelude::*;
 
@@ -110,39 +110,99 @@ pub struct Shape {
     inner: shapemorph::Shape,
 }
 
-/// `d` with the characters XML gives a meaning to escaped, for an attribute value.
-fn xml_attribute(d: &str) -> String {
-    let mut out = String::with_capacity(d.len());
-    for c in d.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
+/// The largest coordinate or arc radius path data may hold: a drawing is far smaller, and an
+/// arc of a larger radius would expand to a number of curve pieces that grows with it.
+const MAX_COORDINATE: f64 = 1e12;
+
+/// The numbers of SVG path data, as far as they can be told apart, each checked to be at
+/// most [`MAX_COORDINATE`] in magnitude.
+fn check_numbers(d: &str) -> Result<(), Error> {
+    let bytes = d.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c.is_ascii_digit() || c == b'.' {
+            let start = i;
+            // A number: digits, one '.', an exponent with its sign.
+            let mut seen_dot = false;
+            while i < bytes.len() {
+                let b = bytes[i];
+                if b.is_ascii_digit() {
+                    i += 1;
+                } else if b == b'.' && !seen_dot {
+                    seen_dot = true;
+                    i += 1;
+                } else if (b == b'e' || b == b'E')
+                    && bytes
+                        .get(i + 1)
+                        .is_some_and(|n| n.is_ascii_digit() || *n == b'-' || *n == b'+')
+                {
+                    i += 2;
+                    while i < bytes.len() && bytes[i].is_ascii_digit() {
+                        i += 1;
+                    }
+                    break;
+                } else {
+                    break;
+                }
+            }
+            let x: f64 = d[start..i].parse().unwrap_or(f64::INFINITY);
+            if !(x <= MAX_COORDINATE) {
+                return Err(Error::new(format!(
+                    "the path data's number {} is larger than {MAX_COORDINATE:e}, the largest a coordinate or radius may be",
+                    &d[start..i]
+                )));
+            }
+        } else {
+            i += 1;
         }
     }
-    out
+    Ok(())
+}
+
+/// The contours of SVG path data: every subpath with a segment, closed (a filled path's
+/// subpaths are closed when drawn, as flubber reads them).
+fn path_contours(d: &str) -> Result<Vec<Contour>, Error> {
+    if d.trim().is_empty() {
+        return Err(Error::new("the path data is empty"));
+    }
+    check_numbers(d)?;
+    let path = BezPath::from_svg(d).map_err(|e| Error::new(format!("bad path data: {e}")))?;
+    let mut subpaths: Vec<BezPath> = Vec::new();
+    for el in path.elements() {
+        match el {
+            PathEl::MoveTo(_) => subpaths.push(BezPath::new()),
+            _ if subpaths.is_empty() => subpaths.push(BezPath::new()),
+            _ => {}
+        }
+        if let Some(last) = subpaths.last_mut() {
+            last.push(*el);
+        }
+    }
+    subpaths.retain(|p| p.segments().next().is_some());
+    if subpaths.is_empty() {
+        return Err(Error::new("the path data draws nothing (no segment)"));
+    }
+    subpaths
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            Contour::from_bezpath_as(p, true).map_err(|e| Error::new(format!("subpath {k}: {e}")))
+        })
+        .collect()
 }
 
 #[wasm_bindgen]
 impl Shape {
-    /// The shape of SVG path data (every subpath a contour, read as the CLI reads a
-    /// `<path d="...">`; holes follow from the nesting under the non-zero rule).
+    /// The shape of SVG path data (every subpath with a segment a closed contour, as a
+    /// filled `<path d="...">` draws it; holes follow from the nesting under the non-zero
+    /// rule).
     ///
     /// # Errors
     /// Malformed path data, or path data without a contour that can be morphed.
     #[wasm_bindgen(js_name = fromPath)]
     pub fn from_path(d: &str) -> Result<Shape, Error> {
-        if d.trim().is_empty() {
-            return Err(Error::new("the path data is empty"));
-        }
-        let svg = format!(
-            r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{}"/></svg>"#,
-            xml_attribute(d)
-        );
-        let input = shapemorph::svg::read_svg(svg.as_bytes()).map_err(Error::of)?;
-        let inner = input.shape().map_err(Error::of)?;
+        let inner = shapemorph::Shape::from_contours(path_contours(d)?).map_err(Error::of)?;
         Ok(Shape { inner })
     }
 
@@ -395,14 +455,21 @@ mod tests {
     }
 
     #[test]
-    fn path_data_is_escaped_and_read() {
-        assert_eq!(xml_attribute(r#"a<&>"b"#), "a&lt;&amp;&gt;&quot;b");
-        // A quote in the data cannot end the attribute and inject a second path: the data
-        // is read up to its first error, as SVG reads it.
-        let s = Shape::from_path(r#"M0 0 L10 0 L10 10 Z"/><path d="M20 20 L30 20 L30 30 Z"#);
-        assert_eq!(s.unwrap().contour_count(), 1);
-        let s = Shape::from_path("M0 0 L10 0 L10 10 L0 10 Z").unwrap();
+    fn path_data_is_read() {
+        let s = Shape::from_path("M0 0 L10 0 L10 10 L0 10 Z m3 3 v4 h4 v-4 z").unwrap();
+        assert_eq!(s.contour_count(), 2);
+        // Open subpaths are closed; a lone moveto is no contour.
+        let s = Shape::from_path("M50 50 M0 0 L10 0 L10 10").unwrap();
         assert_eq!(s.contour_count(), 1);
+        assert!(s.inner.contour(0).is_closed());
+        // Arcs.
+        let s = Shape::from_path("M0 50 A50 50 0 1 1 100 50 A50 50 0 1 1 0 50 Z").unwrap();
+        assert!((s.inner.area().abs() - std::f64::consts::PI * 2500.0).abs() < 25.0);
+        for bad in ["M0 0 L", "M0 0 L1e13 0 L0 1 Z", "M0 0 A1e300 1 0 0 1 5 5 Z", "M 1e999 0", "M5 5", "Q"] {
+            assert!(Shape::from_path(bad).is_err(), "{bad}");
+        }
+        assert!(check_numbers("M-1e12-5.5e3.5 .5").is_ok());
+        assert!(check_numbers("M1.5e13").is_err());
     }
 
     #[test]
