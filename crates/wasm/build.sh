@@ -67,6 +67,7 @@ if [ -z "$opt" ] && [ -x "$here/tests/node_modules/.bin/wasm-opt" ]; then
     opt="$here/tests/node_modules/.bin/wasm-opt"
 fi
 if [ -n "$opt" ]; then
+    echo "build.sh: $opt -Oz"
     "$opt" -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
         --enable-mutable-globals -o "$pkg/shapemorph_wasm_bg.wasm" "$pkg/shapemorph_wasm_bg.wasm"
 fi

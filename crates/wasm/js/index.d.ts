@@ -1,7 +1,7 @@
 /** A shape: SVG path data, an array of [x, y] points (one contour), or an array of them. */
 export type ShapeInput = string | [number, number][] | [number, number][][];
 
-/** A pipeline spec: the TOML spec's structure as an object, or JSON or TOML text. */
+/** A pipeline spec: the TOML spec's structure as an object, or its JSON text. */
 export type Spec = Record<string, unknown> | string;
 
 /** A stage type a spec can name. */

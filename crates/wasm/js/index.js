@@ -83,13 +83,13 @@ function rawShape(s, what) {
   );
 }
 
-// The spec text of `spec`: undefined/null the defaults, a string (JSON or TOML) as it is, an
+// The spec text of `spec`: undefined/null the defaults, a string (JSON) as it is, an
 // object as JSON.
 function specText(spec) {
   if (spec === undefined || spec === null) return undefined;
   if (typeof spec === "string") return spec;
   if (typeof spec === "object") return JSON.stringify(spec);
-  throw new TypeError(`a spec is an object or a JSON or TOML string, got ${typeof spec}`);
+  throw new TypeError(`a spec is an object or its JSON text, got ${typeof spec}`);
 }
 
 /** A prepared morph between two shapes: frames are cheap. Call `free()` when done. */
@@ -144,7 +144,7 @@ export class Morph {
   }
 }
 
-/** A morphing pipeline from a spec (an object, or JSON or TOML text); `free()` when done. */
+/** A morphing pipeline from a spec (an object, or its JSON text); `free()` when done. */
 export class Pipeline {
   #raw;
   constructor(spec, raw) {

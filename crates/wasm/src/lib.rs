@@ -254,8 +254,8 @@ impl Shape {
 /// ```
 /// let p = shapemorph_wasm::Pipeline::new(Some(r#"{"pose": "free"}"#.into()))?;
 /// assert!(shapemorph_wasm::Pipeline::new(Some(r#"{"pose": 3}"#.into())).is_err());
-/// let toml = shapemorph_wasm::Pipeline::new(Some("pose = \"free\"".into()))?;
-/// assert_eq!(p.spec_json()?, toml.spec_json()?);
+/// let same = shapemorph_wasm::Pipeline::new(Some(p.spec_json()?))?;
+/// assert_eq!(p.spec_json()?, same.spec_json()?);
 /// # Ok::<(), shapemorph_wasm::Error>(())
 /// ```
 #[wasm_bindgen]
@@ -266,8 +266,9 @@ pub struct Pipeline {
 
 #[wasm_bindgen]
 impl Pipeline {
-    /// The paper's pipeline with its defaults (`None`), or a spec as JSON text (starting
-    /// with `{`) or TOML text; a partial spec fills in the defaults.
+    /// The paper's pipeline with its defaults (`None`), or a spec as JSON text (the TOML
+    /// spec's structure; a partial spec fills in the defaults). TOML is not read here: its
+    /// parser would add a tenth to the module.
     ///
     /// # Errors
     /// A spec that is not valid, naming the field.
@@ -276,10 +277,7 @@ impl Pipeline {
         link_stages();
         let inner = match spec {
             None => shapemorph::default_pipeline(),
-            Some(s) if s.trim_start().starts_with('{') => {
-                shapemorph::Pipeline::from_json(&s).map_err(Error::of)?
-            }
-            Some(s) => shapemorph::Pipeline::from_toml(&s).map_err(Error::of)?,
+            Some(s) => shapemorph::Pipeline::from_json(&s).map_err(Error::of)?,
         };
         Ok(Pipeline { inner })
     }
