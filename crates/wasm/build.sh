@@ -7,7 +7,8 @@
 # toolchain's rust-lld). wasm-bindgen-cli of exactly the wasm-bindgen version in Cargo.lock,
 # installed by `cargo install --version` when missing.
 #
-# Exit status 3: no wasm32 toolchain could be found or installed (CI says so and skips).
+# Exit status 3: no wasm32 toolchain (or wasm-bindgen-cli) could be found or installed (CI
+# says so and skips).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -22,8 +23,9 @@ export CARGO_PROFILE_RELEASE_PANIC=abort
 export CARGO_PROFILE_RELEASE_DEBUG=false
 
 build_args=(build --release -p shapemorph-wasm --lib --target "$target")
-if rustup target list --installed 2>/dev/null | grep -qx "$target" \
-    || rustup target add "$target" >/dev/null 2>&1; then
+# SHAPEMORPH_WASM_STD=debian takes Debian's path even where rustup has the target.
+if [ "${SHAPEMORPH_WASM_STD:-}" != debian ] && { rustup target list --installed 2>/dev/null | grep -qx "$target" \
+    || rustup target add "$target" >/dev/null 2>&1; }; then
     echo "build.sh: rustup's $target standard library"
     cargo "${build_args[@]}"
 else
@@ -53,7 +55,12 @@ version="$(awk '/^name = "wasm-bindgen"$/ {getline; gsub(/[^0-9.]/, ""); print; 
 bindgen="$(command -v wasm-bindgen || true)"
 if [ -z "$bindgen" ] || [ "$("$bindgen" --version | awk '{print $2}')" != "$version" ]; then
     echo "build.sh: installing wasm-bindgen-cli $version"
-    cargo install --quiet --version "$version" wasm-bindgen-cli
+    # Not --locked: its lock names a webpki-roots release that a registry mirror may lack;
+    # the version of the tool itself is pinned.
+    if ! cargo install --quiet --version "$version" wasm-bindgen-cli; then
+        echo "build.sh: cannot install wasm-bindgen-cli $version" >&2
+        exit 3
+    fi
     bindgen="$(command -v wasm-bindgen || echo "${CARGO_HOME:-$HOME/.cargo}/bin/wasm-bindgen")"
 fi
 
