@@ -147,7 +147,7 @@ fn check_numbers(d: &str) -> Result<(), Error> {
                 }
             }
             let x: f64 = d[start..i].parse().unwrap_or(f64::INFINITY);
-            if !(x <= MAX_COORDINATE) {
+            if x.is_nan() || x > MAX_COORDINATE {
                 return Err(Error::new(format!(
                     "the path data's number {} is larger than {MAX_COORDINATE:e}, the largest a coordinate or radius may be",
                     &d[start..i]
@@ -215,7 +215,7 @@ impl Shape {
     #[wasm_bindgen(js_name = fromPoints)]
     pub fn from_points(coords: &[f64], counts: &[u32], closed: bool) -> Result<Shape, Error> {
         let total: u64 = counts.iter().map(|&n| u64::from(n)).sum();
-        if coords.len() % 2 != 0 || total != coords.len() as u64 / 2 {
+        if !coords.len().is_multiple_of(2) || total != coords.len() as u64 / 2 {
             return Err(Error::new(format!(
                 "{} coordinates do not make the {total} points of the contours' counts",
                 coords.len()
@@ -463,7 +463,14 @@ mod tests {
         // Arcs.
         let s = Shape::from_path("M0 50 A50 50 0 1 1 100 50 A50 50 0 1 1 0 50 Z").unwrap();
         assert!((s.inner.area().abs() - std::f64::consts::PI * 2500.0).abs() < 25.0);
-        for bad in ["M0 0 L", "M0 0 L1e13 0 L0 1 Z", "M0 0 A1e300 1 0 0 1 5 5 Z", "M 1e999 0", "M5 5", "Q"] {
+        for bad in [
+            "M0 0 L",
+            "M0 0 L1e13 0 L0 1 Z",
+            "M0 0 A1e300 1 0 0 1 5 5 Z",
+            "M 1e999 0",
+            "M5 5",
+            "Q",
+        ] {
             assert!(Shape::from_path(bad).is_err(), "{bad}");
         }
         assert!(check_numbers("M-1e12-5.5e3.5 .5").is_ok());
@@ -509,7 +516,10 @@ mod tests {
             assert_eq!(flat, expected);
         }
         let counts = m.vertex_counts();
-        assert_eq!(counts.iter().sum::<u32>() as usize * 2, m.frame_flat(0.0).unwrap().len());
+        assert_eq!(
+            counts.iter().sum::<u32>() as usize * 2,
+            m.frame_flat(0.0).unwrap().len()
+        );
         // The ends are the inputs' vertices (a square's corners among them).
         let first = m.frame_flat(0.0).unwrap();
         assert!(first
@@ -531,8 +541,18 @@ mod tests {
             .collect();
         // Every bundled stage: the 13 the plugins register.
         let mut all = [
-            "covariance", "cyclic-offset", "every-sample", "index", "intrinsic", "ipan",
-            "linear", "position", "procrustes", "sample-dp", "simple", "skip-dp",
+            "covariance",
+            "cyclic-offset",
+            "every-sample",
+            "index",
+            "intrinsic",
+            "ipan",
+            "linear",
+            "position",
+            "procrustes",
+            "sample-dp",
+            "simple",
+            "skip-dp",
             "turning-angle",
         ];
         let mut sorted = tags.clone();
