@@ -32,6 +32,8 @@ export class Morph {
   frame(t: number): Float64Array[];
   /** The frame at t as SVG path data within `tolerance` (default 1e-3 of its size). */
   framePath(t: number, tolerance?: number): string;
+  /** The frame at t as SVG path data of its polygons (flubber's output; cheap). */
+  framePolygons(t: number): string;
   /** Which contour became which. */
   pairs(): ContourPair[];
   /** What the library could not do as asked. */
@@ -68,7 +70,7 @@ export interface InterpolateOptions {
   maxSegmentLength?: number | false;
   /** "keep" (default: the shapes share a frame) or "free" (any rotation, scale, position). */
   pose?: "keep" | "free";
-  /** The path data's curves within this distance of the exact frame. */
+  /** Path data of cubic Béziers within this distance of the exact frame (default: polygons). */
   tolerance?: number;
   /** A whole pipeline spec. */
   spec?: Spec;

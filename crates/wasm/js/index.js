@@ -128,6 +128,11 @@ export class Morph {
     return guard(() => this.#raw.framePath(t, tolerance ?? undefined));
   }
 
+  /** The frame at `t` as SVG path data of its polygons (flubber's output; cheap). */
+  framePolygons(t) {
+    return guard(() => this.#raw.framePolygons(t));
+  }
+
   /** Which contour became which: [{source, target, cost}], null for no partner. */
   pairs() {
     return JSON.parse(guard(() => this.#raw.pairsJson()));
@@ -224,7 +229,8 @@ function densify(flat, max) {
  * correspondence. Options: `string` (default true: SVG path data; false: [x, y] points, one
  * ring or, for shapes of several contours, an array of rings), `maxSegmentLength` (points
  * output: no edge longer; false for the morph's own vertices), `pose` ("keep" or "free"),
- * `tolerance` (of the path data's curves), `spec` (a whole pipeline spec). `t` outside
+ * `tolerance` (path data of cubic Béziers within it; by default the frame's polygons, as flubber
+ * draws), `spec` (a whole pipeline spec). `t` outside
  * [0, 1] is clamped; at the ends, path data given as a string comes back as given (as
  * flubber does).
  */
@@ -257,7 +263,9 @@ export function interpolate(fromShape, toShape, options = {}) {
     return (t) => {
       if (typeof fromShape === "string" && t < 1e-4) return fromShape;
       if (typeof toShape === "string" && 1 - t < 1e-4) return toShape;
-      return m.framePath(clamp(t), tolerance);
+      return tolerance === undefined
+        ? guard(() => m.framePolygons(clamp(t)))
+        : m.framePath(clamp(t), tolerance);
     };
   }
   return (t) => {

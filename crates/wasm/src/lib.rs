@@ -389,6 +389,40 @@ impl Morph {
         Ok(shapemorph::svg::bezpath_d(&path, decimals_for(tol)))
     }
 
+    /// The frame at `t` as SVG path data of its polygons (what flubber draws: every vertex
+    /// a line's end), coordinates rounded within 1e-5 of the frame's bounding-box diagonal.
+    /// Much cheaper than [`Morph::frame_path`]'s curves.
+    ///
+    /// # Errors
+    /// `t` outside `[0, 1]` or not a number.
+    #[wasm_bindgen(js_name = framePolygons)]
+    pub fn frame_polygons(&self, t: f64) -> Result<String, Error> {
+        let t = check_t(t)?;
+        let mut frame = Vec::new();
+        self.inner.frame_into(t, &mut frame);
+        let mut path = BezPath::new();
+        for (k, contour) in frame.iter().enumerate() {
+            for (i, p) in contour.iter().enumerate() {
+                if i == 0 {
+                    path.move_to(*p);
+                } else {
+                    path.line_to(*p);
+                }
+            }
+            if self.inner.is_closed(k) && !contour.is_empty() {
+                path.close_path();
+            }
+        }
+        let b = path.bounding_box();
+        let size = b.width().hypot(b.height());
+        let decimals = if size > 0.0 && size.is_finite() {
+            decimals_for(1e-4 * size)
+        } else {
+            17
+        };
+        Ok(shapemorph::svg::bezpath_d(&path, decimals))
+    }
+
     /// The number of contours of every frame.
     #[wasm_bindgen(getter, js_name = contourCount)]
     #[must_use]
@@ -492,6 +526,8 @@ mod tests {
             assert!(m.frame_path(t, None).is_err());
         }
         assert!(m.frame_path(0.5, Some(0.0)).is_err());
+        assert!(m.frame_polygons(f64::NAN).is_err());
+        assert!(m.frame_polygons(0.0).unwrap().starts_with("M0 0 L"));
         assert!(m.frame_path(0.5, Some(f64::NAN)).is_err());
         let e = Pipeline::new(Some(r#"{"matcher": {"type": "nope"}}"#.into())).unwrap_err();
         assert!(e.to_string().contains("nope"), "{e}");

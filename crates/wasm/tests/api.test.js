@@ -187,6 +187,17 @@ test("flubber's README calls: interpolate path data, t => path data", () => {
   // In between, a closed shape of an area between the two.
   const mid = Math.abs(area(pathRings(ours(0.5))[0]));
   assert.ok(mid > 1000 && mid < 8000, `${mid}`);
+  // By default the frame's polygons (flubber's output): a vertex of the frame is a line's
+  // end, to the path data's rounding; with a tolerance, Béziers within it.
+  const m = morph(square, star);
+  const poly = pathRings(ours(0.5))[0];
+  const exact = m.frame(0.5)[0];
+  assert.equal(poly.length, exact.length);
+  assert.ok(poly.every((x, i) => Math.abs(x - exact[i]) < 1e-3), "polygon vertices");
+  assert.equal(m.framePolygons(0.5), ours(0.5));
+  assert.doesNotMatch(ours(0.5), /C/);
+  assert.equal(interpolate(square, star, { tolerance: 0.5 })(0.5), m.framePath(0.5, 0.5));
+  m.free();
   // Eases that overshoot: t is clamped, never an error.
   assert.equal(typeof ours(1.2), "string");
   assert.equal(typeof ours(-0.1), "string");
