@@ -1,7 +1,7 @@
 //! The pose: `keep` (the default) keeps shapes drawn in one frame upright, in place and at
 //! their size; `free` is the paper's invariance to rotation, scale and position.
 
-use shapemorph::kurbo::{Affine, BezPath, Circle, Point, Shape as _};
+use shapemorph::kurbo::{Affine, Circle, Point, Shape as _};
 use shapemorph::{fixtures, pose, Contour, Pipeline, Pose, Shape, Similarity};
 
 fn with_pose(pose: Pose) -> Pipeline {
