@@ -24,7 +24,7 @@ use kurbo::{BezPath, Circle, PathEl, Point, Rect, Shape as _};
 use shapemorph::fixtures::Lcg;
 use shapemorph::{one_to_one, Contour, Pipeline, Pose, Shape, Similarity};
 
-use crate::geometry::{perimeter, resample};
+use crate::geometry::{perimeter, resample, signed_area};
 
 /// Where Debian's `fonts-dejavu-core` puts DejaVu Sans Bold.
 pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
@@ -275,16 +275,6 @@ fn push_glyphs(
     }
 }
 
-fn area(p: &[Point]) -> f64 {
-    let n = p.len();
-    let mut s = 0.0;
-    for k in 0..n {
-        let (a, b) = (p[k], p[(k + 1) % n]);
-        s += a.x * b.y - b.x * a.y;
-    }
-    0.5 * s
-}
-
 fn bbox(frame: &[Vec<Point>]) -> Rect {
     let mut r: Option<Rect> = None;
     for p in frame.iter().flatten() {
@@ -339,14 +329,14 @@ pub fn measure(pipeline: &Pipeline, pair: &PosePair) -> Result<PoseFigures, Stri
         .ok_or("no paired contour")?;
     let (f0, f1) = (&frames[0], &frames[20]);
     let turn = Similarity::fit(&f0[main], &f1[main]).map_or(0.0, |s| s.rotation.abs().to_degrees());
-    let (a0, a1) = (area(&f0[main]).abs(), area(&f1[main]).abs());
+    let (a0, a1) = (signed_area(&f0[main]).abs(), signed_area(&f1[main]).abs());
     let mut lo = f64::INFINITY;
     let mut hi = 0.0f64;
     for (k, f) in frames.iter().enumerate() {
         let t = k as f64 / 20.0;
         let blend = a0 + t * (a1 - a0);
         if blend > 0.0 {
-            let r = area(&f[main]).abs() / blend;
+            let r = signed_area(&f[main]).abs() / blend;
             lo = lo.min(r);
             hi = hi.max(r);
         }

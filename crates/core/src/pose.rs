@@ -168,7 +168,6 @@ pub fn implied_similarity(
         let (s0, t0) = pairs[0];
         pairs.push((s0 + 1.0, if descending { t0 - 1.0 } else { t0 + 1.0 }));
     }
-    let at = point_at;
     let (lo, hi) = (pairs[0].0, pairs[pairs.len() - 1].0);
     let mut sp = Vec::with_capacity(IMPLIED_POINTS);
     let mut tp = Vec::with_capacity(IMPLIED_POINTS);
@@ -184,8 +183,8 @@ pub fn implied_similarity(
         } else {
             0.0
         };
-        sp.push(at(ss, u));
-        tp.push(at(ts, t0 + f * (t1 - t0)));
+        sp.push(point_at(ss, u));
+        tp.push(point_at(ts, t0 + f * (t1 - t0)));
     }
     Similarity::fit(&sp, &tp)
 }
