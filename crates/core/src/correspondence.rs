@@ -1,11 +1,12 @@
 //! From feature pairs to a vertex correspondence (paper §4): one-to-one pairs, then the
 //! proportional-length principle between consecutive pairs.
 
-use kurbo::{ParamCurve, PathSeg, Point, Vec2};
+use kurbo::{ParamCurve, PathSeg, Point};
 use serde::{Deserialize, Serialize};
 
 use crate::contour::Contour;
 use crate::error::{check_range_open_low, Error, SpecError};
+use crate::geom::{self, Chord};
 use crate::stage::FeaturePair;
 
 /// Parameters of the vertex correspondence (the `[correspondence]` section of a spec).
@@ -690,88 +691,57 @@ impl JointDp<'_> {
         }
     }
 
+    /// The vertices kept strictly inside the span `(i, j)` ([`geom::douglas_peucker`];
+    /// halves of spans at least [`PARALLEL_SPAN`] long run in parallel).
     fn span(&self, i: usize, j: usize) -> Vec<usize> {
-        let &JointDp { a, b, wa, wb } = self;
-        let n = a.len();
+        let n = self.a.len();
         // Spans run at most once round (`j < i + n`): one subtraction wraps an index.
         let at = |k: usize| if k >= n { k - n } else { k };
-        let mut kept = Vec::new();
-        let mut stack = vec![(i, j)];
-        // The span's errors, computed in one loop without a branch (it vectorises), then
-        // searched.
-        let mut errors: Vec<f64> = Vec::new();
-        while let Some((i, j)) = stack.pop() {
-            if j <= i + 1 {
-                continue;
-            }
-            let (ca, cb) = (
-                Chord::new(a[at(i)], a[at(j)]),
-                Chord::new(b[at(i)], b[at(j)]),
-            );
-            // The interior `i + 1 .. j` as at most two runs of the arrays, in order.
-            errors.clear();
-            let first = (i + 1).min(n)..j.min(n);
-            let second = (i + 1).max(n) - n..j.saturating_sub(n);
-            for run in [first, second] {
-                errors.extend(a[run.clone()].iter().zip(&b[run]).map(|(&pa, &pb)| {
-                    let (ea, eb) = (ca.distance_sq(pa) * wa, cb.distance_sq(pb) * wb);
-                    // A plain select, not `f64::max` (no NaN here: the points are finite).
-                    if ea > eb {
-                        ea
-                    } else {
-                        eb
-                    }
-                }));
-            }
-            // The first largest error over 1 (the same vertex the step-by-step search chose).
-            let mut best = (0usize, 1.0f64);
-            for (x, &e) in errors.iter().enumerate() {
-                if e > best.1 {
-                    best = (i + 1 + x, e);
-                }
-            }
-            if best.1 > 1.0 {
-                let m = best.0;
-                kept.push(at(m));
-                if j - i >= PARALLEL_SPAN {
-                    let (l, r) = crate::parallel::join(|| self.span(i, m), || self.span(m, j));
-                    kept.extend(l);
-                    kept.extend(r);
-                } else {
-                    stack.push((i, m));
-                    stack.push((m, j));
-                }
-            }
+        let split = |i: usize, j: usize, errors: &mut Vec<f64>| self.split(i, j, errors);
+        let mut kept = geom::douglas_peucker(i, j, Some(PARALLEL_SPAN), &split);
+        for k in &mut kept {
+            *k = at(*k);
         }
         kept
     }
-}
 
-/// A segment, for the squared distances of many points from it.
-struct Chord {
-    start: Point,
-    dir: Vec2,
-    /// `1 / |dir|²`, 0 for a point.
-    inv_len2: f64,
-}
-
-impl Chord {
-    fn new(start: Point, end: Point) -> Chord {
-        let dir = end - start;
-        let len2 = dir.hypot2();
-        Chord {
-            start,
-            dir,
-            inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+    /// The vertex strictly inside the span `(i, j)` of the first largest error, when that
+    /// error is over 1; `errors` is scratch.
+    fn split(&self, i: usize, j: usize, errors: &mut Vec<f64>) -> Option<usize> {
+        let &JointDp { a, b, wa, wb } = self;
+        if j <= i + 1 {
+            return None;
         }
-    }
-
-    /// The squared distance from `p` to the segment.
-    #[inline]
-    fn distance_sq(&self, p: Point) -> f64 {
-        let v = p - self.start;
-        let t = (v.dot(self.dir) * self.inv_len2).clamp(0.0, 1.0);
-        (v - self.dir * t).hypot2()
+        let n = a.len();
+        let at = |k: usize| if k >= n { k - n } else { k };
+        let (ca, cb) = (
+            Chord::new(a[at(i)], a[at(j)]),
+            Chord::new(b[at(i)], b[at(j)]),
+        );
+        // The span's errors, computed in one loop without a branch (it vectorises), then
+        // searched. The interior `i + 1 .. j` as at most two runs of the arrays, in order.
+        errors.clear();
+        let first = (i + 1).min(n)..j.min(n);
+        let second = (i + 1).max(n) - n..j.saturating_sub(n);
+        for run in [first, second] {
+            errors.extend(a[run.clone()].iter().zip(&b[run]).map(|(&pa, &pb)| {
+                let (ea, eb) = (ca.distance_sq(pa) * wa, cb.distance_sq(pb) * wb);
+                // A plain select, not `f64::max` (no NaN here: the points are finite).
+                if ea > eb {
+                    ea
+                } else {
+                    eb
+                }
+            }));
+        }
+        // The first largest error over 1 (the same vertex the step-by-step search chose).
+        let mut best = (0usize, 1.0f64);
+        for (x, &e) in errors.iter().enumerate() {
+            if e > best.1 {
+                best = (i + 1 + x, e);
+            }
+        }
+        (best.1 > 1.0).then_some(best.0)
     }
 }
 

@@ -251,11 +251,7 @@ fn fit_structure(
     // Corners of any frame.
     let turn = |f: &[Point], k: usize| -> f64 {
         let (a, b, c) = (f[(k + n - 1) % n], f[k], f[(k + 1) % n]);
-        let (u, v) = (b - a, c - b);
-        if u.hypot2() == 0.0 || v.hypot2() == 0.0 {
-            return 0.0;
-        }
-        u.cross(v).atan2(u.dot(v)).abs()
+        crate::geom::turning_angle(b - a, c - b).abs()
     };
     let inner = if closed { 0..n } else { 1..n - 1 };
     let corner: Vec<bool> = (0..n)
@@ -685,13 +681,7 @@ fn sagitta(f: &[Point], k: usize) -> f64 {
     if l > 2.0 * u.hypot().min(w.hypot()) {
         return 0.0;
     }
-    let angle = |a: Vec2, b: Vec2| {
-        if a.hypot2() == 0.0 || b.hypot2() == 0.0 {
-            0.0
-        } else {
-            a.cross(b).atan2(a.dot(b)).abs()
-        }
-    };
+    let angle = |a: Vec2, b: Vec2| crate::geom::turning_angle(a, b).abs();
     l * 0.5 * (angle(u, v) + angle(v, w)) / 8.0
 }
 

@@ -14,6 +14,9 @@ mod error;
 /// benchmarks; not part of the API.
 #[doc(hidden)]
 pub mod fixtures;
+/// Plane geometry written once: turning angles, polygon areas and centroids, segment
+/// distances, Douglas-Peucker.
+pub mod geom;
 mod moments;
 pub mod morph;
 mod open_closed;

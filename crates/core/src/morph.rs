@@ -62,8 +62,8 @@ impl Morph {
     pub(crate) fn with_blended_area(mut self) -> Morph {
         if self.correspondence.closed {
             let (a, b) = (
-                polygon_area(&self.correspondence.source).abs(),
-                polygon_area(&self.correspondence.target).abs(),
+                crate::geom::polygon_area(&self.correspondence.source).abs(),
+                crate::geom::polygon_area(&self.correspondence.target).abs(),
             );
             if a.is_finite() && b.is_finite() && a + b > 0.0 {
                 self.area = Some((a, b));
@@ -251,22 +251,10 @@ impl Morph {
 /// for [`Morph::is_at_rest`].
 pub const AT_REST: f64 = 1e-4;
 
-/// The signed area of a closed polygon (shoelace, about its first vertex).
-fn polygon_area(p: &[Point]) -> f64 {
-    let Some(&o) = p.first() else {
-        return 0.0;
-    };
-    let mut s = 0.0;
-    for w in p.windows(2) {
-        s += (w[0] - o).cross(w[1] - o);
-    }
-    0.5 * s
-}
-
 /// Scales `points` about their vertex centroid to area `target` (see
 /// `Morph::with_blended_area`).
 fn scale_to_area(points: &mut [Point], target: f64) {
-    let now = polygon_area(points).abs();
+    let now = crate::geom::polygon_area(points).abs();
     let k = (target / now).sqrt();
     if !(k.is_finite() && k > 1.0 / 4.0 && k < 4.0) || k == 1.0 {
         return;

@@ -261,17 +261,10 @@ fn nearest_on_polyline(pts: &[Point], closed: bool, q: Point) -> (Point, Vec2, f
     let mut best = (pts[0], Vec2::ZERO, f64::INFINITY);
     for k in 0..m {
         let (a, b) = (pts[k], pts[(k + 1) % n]);
-        let ab = b - a;
-        let len2 = ab.hypot2();
-        let t = if len2 > 0.0 {
-            ((q - a).dot(ab) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = a + t * ab;
+        let c = crate::geom::nearest_on_segment(q, a, b);
         let d2 = (q - c).hypot2();
         if d2 < best.2 {
-            best = (c, ab, d2);
+            best = (c, b - a, d2);
         }
     }
     let len = best.1.hypot();

@@ -136,25 +136,7 @@ fn stats(a: &ShapeAnalysis) -> Vec<Stats> {
 /// The centroid of the region a closed polygon encloses (its length centroid when it
 /// encloses none).
 fn area_centroid(p: &[Point]) -> Point {
-    let n = p.len();
-    if n == 0 {
-        return Point::ORIGIN;
-    }
-    // About the first vertex, for precision.
-    let o = p[0].to_vec2();
-    let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
-    for k in 0..n {
-        let u = p[k] - o;
-        let v = p[(k + 1) % n] - o;
-        let cross = u.x * v.y - v.x * u.y;
-        a += cross;
-        cx += (u.x + v.x) * cross;
-        cy += (u.y + v.y) * cross;
-    }
-    if a == 0.0 || !a.is_finite() {
-        return length_centroid(p);
-    }
-    Point::new(cx / (3.0 * a), cy / (3.0 * a)) + o
+    shapemorph_core::geom::area_centroid(p).unwrap_or_else(|| length_centroid(p))
 }
 
 /// The centroid of a polyline, weighted by length.

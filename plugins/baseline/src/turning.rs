@@ -26,6 +26,7 @@
 //! preferred to a pair only when the two turns differ by more than about 29°).
 
 use serde::{Deserialize, Serialize};
+use shapemorph_core::geom::turning_angle;
 use shapemorph_core::{
     check_range, check_range_open_low, CostMatrix, CostTables, Descriptor, Descriptors, Error,
     Feature, SampledContour, SpecError,
@@ -59,17 +60,13 @@ shapemorph_core::register_stage!(
 const ANGLE: &str = "turning_angle";
 const STEP: &str = "step";
 
-/// Signed angle from `u` to `v` in `(-π, π]`; 0 when either is degenerate.
+/// Signed angle from `u` to `v` in `(-π, π]` ([`turning_angle`]); 0 when either is
+/// degenerate (the product of the lengths at most 1e-24).
 fn signed_angle(u: kurbo::Vec2, v: kurbo::Vec2) -> f64 {
     if u.hypot() * v.hypot() <= 1e-24 {
         return 0.0;
     }
-    let a = u.cross(v).atan2(u.dot(v));
-    if a <= -std::f64::consts::PI {
-        std::f64::consts::PI
-    } else {
-        a
-    }
+    turning_angle(u, v)
 }
 
 /// The sample polyline's turning function: the arc length of every sample and the prefix sums

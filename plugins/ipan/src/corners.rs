@@ -6,6 +6,7 @@ use std::cmp::Ordering;
 use std::f64::consts::{PI, TAU};
 
 use kurbo::{Point, Vec2};
+use shapemorph_core::geom::turning_angle;
 use shapemorph_core::{SampledContour, SmoothedGrid};
 
 use shapemorph_core::next_sample as step;
@@ -568,7 +569,7 @@ fn min_angle(a: &[Vec2], b: &[Vec2], angles: &mut Vec<f64>) -> f64 {
             .copied()
             .find(|&y| x.dot(y) == best)
             .unwrap_or(b[0]);
-        return x.cross(y).abs().atan2(x.dot(y));
+        return turning_angle(x, y).abs();
     }
     // The nearest direction of `a` to `y` on the circle is a cyclic neighbour of `y`'s
     // insertion point in the sorted angles.
@@ -760,7 +761,7 @@ fn snap_target(c: &SampledContour, j: usize) -> bool {
             };
             let q = c.points();
             let (a, b) = (q[j] - q[l], q[r] - q[j]);
-            b.cross(a).atan2(b.dot(a)).abs() > STRAIGHT
+            turning_angle(b, a).abs() > STRAIGHT
         }
     }
 }

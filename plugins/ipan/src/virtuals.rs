@@ -3,6 +3,7 @@
 //! smoothing grid of a dense closed contour: [`Outline`]).
 
 use kurbo::Point;
+use shapemorph_core::geom::{self, segment_distance};
 use shapemorph_core::{SampledContour, SmoothedGrid};
 
 use crate::corners::nearest_to_arc;
@@ -35,17 +36,6 @@ impl Outline<'_> {
 /// difference a shape can show at the sampling density (a sample step is 2e-3 at 512
 /// samples), so ties between symmetric samples break by a rule rather than by rounding.
 const TIE: f64 = 1e-5;
-
-/// Distance from `p` to the segment `a b`.
-fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let ab = b - a;
-    let len2 = ab.hypot2();
-    if len2 <= 0.0 {
-        return p.distance(a);
-    }
-    let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
-    p.distance(a + t * ab)
-}
 
 /// The samples strictly between features `i` and `j`, walking forward (wrapping on closed
 /// contours).
@@ -145,16 +135,10 @@ fn douglas_peucker(
     tol: f64,
     out: &mut Vec<usize>,
 ) {
-    let mut stack = vec![(i, j)];
-    while let Some((a, b)) = stack.pop() {
-        if let Some((k, d)) = farthest(c, o, a, b) {
-            if d > tol {
-                out.push(k);
-                stack.push((a, k));
-                stack.push((k, b));
-            }
-        }
-    }
+    let split = |a: usize, b: usize, _: &mut ()| {
+        farthest(c, o, a, b).and_then(|(k, d)| (d > tol).then_some(k))
+    };
+    out.extend(geom::douglas_peucker(i, j, None, &split));
 }
 
 /// The virtual features to add to `features` (sorted sample indices; on an open contour they
