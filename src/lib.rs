@@ -35,10 +35,15 @@
 //! interpolations.
 //!
 //! ```
-//! use shapemorph::{fixtures, Contour, Shape};
+//! use shapemorph::{Contour, Shape};
 //! let pipeline = shapemorph::default_pipeline();
+//! // A five-pointed star of outer radius `r`, first tip on +x.
 //! let star = |r: f64| -> Result<Shape, Box<dyn std::error::Error>> {
-//!     Ok(Shape::from_contours(vec![Contour::polygon(&fixtures::star(5, r, 0.4 * r))?])?)
+//!     let tips = (0..10).map(|k| {
+//!         let (a, r) = (std::f64::consts::TAU * k as f64 / 10.0, if k % 2 == 0 { r } else { 0.4 * r });
+//!         shapemorph::kurbo::Point::new(r * a.cos(), r * a.sin())
+//!     });
+//!     Ok(Shape::from_contours(vec![Contour::polygon(&tips.collect::<Vec<_>>())?])?)
 //! };
 //! let (big, small) = (star(50.0)?, star(30.0)?);
 //! let matching = pipeline.match_shapes(&big, &small)?;
@@ -55,11 +60,16 @@
 //!
 //! ```
 //! use std::sync::Arc;
-//! use shapemorph::{fixtures, kurbo::Point, simplicity::{is_simple, Mended}, Contour, Shape};
+//! use shapemorph::{kurbo::Point, simplicity::{is_simple, Mended}, Contour, Shape};
 //! let mut pipeline = shapemorph::default_pipeline();
 //! pipeline.interpolator = Arc::new(shapemorph::simple::Simple::default());
+//! // A five-pointed star of outer radius `r`, first tip on +x.
 //! let star = |r: f64| -> Result<Shape, Box<dyn std::error::Error>> {
-//!     Ok(Shape::from_contours(vec![Contour::polygon(&fixtures::star(5, r, 0.4 * r))?])?)
+//!     let tips = (0..10).map(|k| {
+//!         let (a, r) = (std::f64::consts::TAU * k as f64 / 10.0, if k % 2 == 0 { r } else { 0.4 * r });
+//!         shapemorph::kurbo::Point::new(r * a.cos(), r * a.sin())
+//!     });
+//!     Ok(Shape::from_contours(vec![Contour::polygon(&tips.collect::<Vec<_>>())?])?)
 //! };
 //! let morph = pipeline.morph_shapes(&star(50.0)?, &star(30.0)?)?;
 //! let mut frame = Vec::new();

@@ -1,8 +1,8 @@
 //! Curve frames: `Morph::frame_bezpath` and `ShapeMorph::frame_bezpath` against closed forms.
 
-use shapemorph::fixtures;
 use shapemorph::kurbo::{Circle, ParamCurve, ParamCurveNearest, PathEl, Point, Shape as _};
 use shapemorph::{Contour, Shape};
+use shapemorph_fixtures as fixtures;
 
 fn cubics(p: &shapemorph::kurbo::BezPath) -> usize {
     p.elements()

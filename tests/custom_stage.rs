@@ -5,9 +5,10 @@
 use serde::{Deserialize, Serialize};
 use shapemorph::kurbo::Point;
 use shapemorph::{
-    fixtures, Contour, Error, Feature, FeatureDetector, FeatureKind, Interpolation,
-    PathInterpolator, Pipeline, SampledContour, StageKind,
+    Contour, Error, Feature, FeatureDetector, FeatureKind, Interpolation, PathInterpolator,
+    Pipeline, SampledContour, StageKind,
 };
+use shapemorph_fixtures as fixtures;
 
 /// Every `step`-th sample is a feature (and an open contour's two ends).
 #[derive(Debug, Serialize, Deserialize)]

@@ -1,8 +1,8 @@
 //! The embedder's API: pipelines held in configurations (Clone, Deserialize), cheap clones of
 //! morphs, and the thread-safety of what an embedder shares.
 
-use shapemorph::fixtures;
 use shapemorph::{Analysis, Contour, Morph, Pipeline, Shape, ShapeAnalysis, ShapeMorph};
+use shapemorph_fixtures as fixtures;
 
 #[derive(Clone, Debug, serde::Deserialize)]
 struct Config {

@@ -9,7 +9,8 @@ use std::f64::consts::TAU;
 
 use proptest::prelude::*;
 use shapemorph::kurbo::{Affine, BezPath, ParamCurve, Point, Vec2};
-use shapemorph::{fixtures, Contour, ContourError, Error, Morph, Pipeline, MAX_SEGMENTS};
+use shapemorph::{Contour, ContourError, Error, Morph, Pipeline, MAX_SEGMENTS};
+use shapemorph_fixtures as fixtures;
 
 fn pts(v: &[(f64, f64)]) -> Vec<Point> {
     v.iter().map(|&(x, y)| Point::new(x, y)).collect()

@@ -2,9 +2,9 @@
 //! cut where matching costs least, the pair morphed as two open contours whose ends are the
 //! inputs.
 
-use shapemorph::fixtures;
 use shapemorph::kurbo::Point;
 use shapemorph::{Contour, Shape};
+use shapemorph_fixtures as fixtures;
 
 fn square() -> Vec<Point> {
     fixtures::square(4.0)

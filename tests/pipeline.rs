@@ -2,7 +2,8 @@
 //! inputs, the correspondence is sound, and the same input gives the same output.
 
 use shapemorph::kurbo::{Affine, Point};
-use shapemorph::{fixtures, Contour, Error, Pipeline};
+use shapemorph::{Contour, Error, Pipeline};
+use shapemorph_fixtures as fixtures;
 
 /// Every input vertex appears, in order (either direction for closed polygons: frames run
 /// in the source's direction), among the frame's vertices, and every frame vertex lies on

@@ -2,7 +2,8 @@
 //! their size; `free` is the paper's invariance to rotation, scale and position.
 
 use shapemorph::kurbo::{Affine, Circle, Point, Shape as _};
-use shapemorph::{fixtures, pose, Contour, Pipeline, Pose, Shape, Similarity};
+use shapemorph::{pose, Contour, Pipeline, Pose, Shape, Similarity};
+use shapemorph_fixtures as fixtures;
 
 fn with_pose(pose: Pose) -> Pipeline {
     Pipeline {

@@ -3,9 +3,9 @@
 
 use std::f64::consts::PI;
 
-use shapemorph::fixtures::{self, Lcg};
 use shapemorph::kurbo::{Affine, BezPath, Point, Shape as _};
 use shapemorph::{Contour, Error, FillRule, Pipeline, Shape, ShapeMorph};
+use shapemorph_fixtures::{self, Lcg};
 
 fn shape_of(polys: &[Vec<Point>]) -> Shape {
     Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap()

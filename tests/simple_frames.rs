@@ -7,10 +7,10 @@ use std::f64::consts::TAU;
 use std::sync::Arc;
 
 use proptest::prelude::*;
-use shapemorph::fixtures::Lcg;
 use shapemorph::kurbo::Point;
 use shapemorph::simplicity::{is_simple_brute_force, segments_meet};
 use shapemorph::{Contour, Pipeline, Shape};
+use shapemorph_fixtures::Lcg;
 
 /// A polygon star-shaped about `c`, radii in `[r0, r1]`, counter-clockwise unless `hole`.
 fn star(rng: &mut Lcg, n: usize, c: Point, r0: f64, r1: f64, hole: bool) -> Vec<Point> {

@@ -9,9 +9,10 @@ use shapemorph::covariance::CovarianceDescriptor;
 use shapemorph::kurbo::Point;
 use shapemorph::skip_dp::SkipDp;
 use shapemorph::{
-    fixtures, Contour, CostTables, Descriptor, Descriptors, Error, Feature, FeatureDetector,
-    Interpolation, MatchProblem, Matcher, Matching, PathInterpolator, Pipeline, SampledContour,
+    Contour, CostTables, Descriptor, Descriptors, Error, Feature, FeatureDetector, Interpolation,
+    MatchProblem, Matcher, Matching, PathInterpolator, Pipeline, SampledContour,
 };
+use shapemorph_fixtures as fixtures;
 
 /// The covariance descriptor, with one output broken as `fault` says.
 #[derive(Debug, Serialize, Deserialize)]

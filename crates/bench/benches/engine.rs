@@ -3,12 +3,12 @@
 //! `cargo bench -p shapemorph-bench --bench engine`
 
 use divan::{black_box, Bencher};
-use shapemorph::fixtures::Lcg;
 use shapemorph::{
     Contour, CostMatrix, CostTables, Descriptor, FeatureDetector, MatchProblem, Matcher,
     PathInterpolator, SampledContour, SamplingParams,
 };
 use shapemorph_bench::{spiky_polygon, wavy_polygon};
+use shapemorph_fixtures::Lcg;
 
 fn main() {
     divan::main();

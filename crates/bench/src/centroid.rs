@@ -187,7 +187,8 @@ impl ContourAssigner for Centroid {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use shapemorph::{fixtures, Contour, Shape};
+    use shapemorph::{Contour, Shape};
+    use shapemorph_fixtures as fixtures;
 
     fn shape(polys: &[Vec<Point>]) -> Shape {
         Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap()

@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use kurbo::{Affine, Point, Vec2};
-use shapemorph::fixtures::Lcg;
+use shapemorph_fixtures::Lcg;
 
 /// Shoelace signed area of a closed polygon.
 #[must_use]
@@ -306,7 +306,7 @@ mod tests {
         // Both answers occur in the sample.
         assert!(crossing > 20 && crossing < 390, "{crossing}");
         // A convex polygon does not self-intersect; a bow tie does.
-        let sq = shapemorph::fixtures::square(1.0);
+        let sq = shapemorph_fixtures::square(1.0);
         assert!(!self_intersects(&sq));
         let bow = [
             Point::new(0.0, 0.0),
@@ -319,7 +319,7 @@ mod tests {
 
     #[test]
     fn resampling_stays_on_the_outline() {
-        let sq = shapemorph::fixtures::square(2.0);
+        let sq = shapemorph_fixtures::square(2.0);
         let r = resample(&sq, 8, 0.0);
         assert_eq!(r[0], Point::new(0.0, 0.0));
         assert_eq!(r[1], Point::new(1.0, 0.0));
@@ -336,12 +336,12 @@ mod tests {
 
     #[test]
     fn crossings_between_polygons_and_winding() {
-        let sq = shapemorph::fixtures::square(10.0);
-        let inner: Vec<Point> = shapemorph::fixtures::square(2.0)
+        let sq = shapemorph_fixtures::square(10.0);
+        let inner: Vec<Point> = shapemorph_fixtures::square(2.0)
             .iter()
             .map(|p| *p + Vec2::new(4.0, 4.0))
             .collect();
-        let across: Vec<Point> = shapemorph::fixtures::square(4.0)
+        let across: Vec<Point> = shapemorph_fixtures::square(4.0)
             .iter()
             .map(|p| *p + Vec2::new(8.0, 4.0))
             .collect();

@@ -3,7 +3,7 @@
 use std::f64::consts::TAU;
 
 use kurbo::Point;
-use shapemorph::fixtures::Lcg;
+use shapemorph_fixtures::Lcg;
 
 /// A wavy closed polygon of `n` vertices: a circle of radius 100 with 7 lobes and a little
 /// deterministic noise, so the detector finds a realistic number of features.

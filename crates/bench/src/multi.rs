@@ -12,8 +12,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use kurbo::{Affine, BezPath, ParamCurve, ParamCurveNearest, PathEl, Point};
-use shapemorph::fixtures::Lcg;
 use shapemorph::{Contour, Pipeline, Placement, Shape, ShapeAnalysis, ShapeMorph};
+use shapemorph_fixtures::Lcg;
 
 use crate::centroid::Centroid;
 use crate::geometry::{
@@ -1374,10 +1374,10 @@ mod tests {
 
     #[test]
     fn a_copy_keeps_the_nesting_under_its_permutation() {
-        let ring = shapemorph::fixtures::ring();
+        let ring = shapemorph_fixtures::ring();
         let mut path = ring.clone();
-        path.extend(shapemorph::fixtures::compound(&[
-            shapemorph::fixtures::circle_polygon(Point::new(300.0, 0.0), 10.0, 32, true),
+        path.extend(shapemorph_fixtures::compound(&[
+            shapemorph_fixtures::circle_polygon(Point::new(300.0, 0.0), 10.0, 32, true),
         ]));
         let s = Shape::from_bezpath(&path).unwrap();
         assert!(s.len() >= 3);
@@ -1396,7 +1396,7 @@ mod tests {
 
     #[test]
     fn the_default_pipeline_pairs_a_reordered_letter() {
-        let b = shapemorph::fixtures::compound(&shapemorph::fixtures::letter_b());
+        let b = shapemorph_fixtures::compound(&shapemorph_fixtures::letter_b());
         let s = Shape::from_bezpath(&b).unwrap();
         assert_eq!((s.len(), s.is_hole(1), s.is_hole(2)), (3, true, true));
         let dense: Vec<Vec<Point>> = s.contours().iter().map(dense_outline).collect();

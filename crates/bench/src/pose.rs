@@ -21,8 +21,8 @@ use std::path::Path;
 
 use kurbo::Affine;
 use kurbo::{BezPath, Circle, PathEl, Point, Rect, Shape as _};
-use shapemorph::fixtures::Lcg;
 use shapemorph::{one_to_one, Contour, Pipeline, Pose, Shape, Similarity};
+use shapemorph_fixtures::Lcg;
 
 use crate::geometry::{perimeter, resample, signed_area};
 

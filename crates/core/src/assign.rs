@@ -435,6 +435,12 @@ pub trait ContourAssigner: Debug + Send + Sync {
     fn assign(&self, problem: &AssignProblem<'_>) -> Result<Assignment, Error>;
 }
 
+impl crate::stage::Tagged for dyn ContourAssigner + '_ {
+    fn type_tag(&self) -> &'static str {
+        self.typetag_name()
+    }
+}
+
 /// Checks an assigner's answer against the problem and puts it in frame order.
 pub(crate) fn check_assignment(
     a: &mut Assignment,

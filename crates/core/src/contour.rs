@@ -335,7 +335,7 @@ impl Contour {
     /// length (open contours).
     ///
     /// ```
-    /// let c = shapemorph_core::Contour::polygon(&shapemorph_core::fixtures::square(1e300))?;
+    /// let c = shapemorph_core::Contour::polygon(&[(0.0, 0.0), (1e300, 0.0), (1e300, 1e300), (0.0, 1e300)].map(shapemorph_core::kurbo::Point::from))?;
     /// assert!((c.size() / 1e300 - 1.0).abs() < 1e-12);
     /// # Ok::<(), shapemorph_core::ContourError>(())
     /// ```

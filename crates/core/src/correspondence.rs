@@ -1022,9 +1022,9 @@ mod tests {
     /// open, with one anchor and with several; and the same on one thread as on the pool.
     #[test]
     fn joint_simplification_is_plain_douglas_peucker() {
-        let mut rng = crate::fixtures::Lcg(17);
+        let mut rng = shapemorph_fixtures::Lcg(17);
         let n = 3 * PARALLEL_SPAN + 123;
-        let noisy = |rng: &mut crate::fixtures::Lcg, lobes: f64, noise: f64| -> Vec<Point> {
+        let noisy = |rng: &mut shapemorph_fixtures::Lcg, lobes: f64, noise: f64| -> Vec<Point> {
             (0..n)
                 .map(|k| {
                     let a = std::f64::consts::TAU * k as f64 / n as f64;

@@ -4,47 +4,74 @@
 //!
 //! Stages live in plugin crates; the `shapemorph` facade crate links the bundled ones.
 
-mod analysis;
-mod assign;
+// The models: contours, their closure and shapes.
+/// `Contour`: one validated outline or stroke of lines and Bézier segments.
 mod contour;
-mod correspondence;
-pub mod curves;
-mod error;
-/// Test support (hand-drawn shapes, a seeded generator) shared by the workspace's tests and
-/// benchmarks; not part of the API.
-#[doc(hidden)]
-pub mod fixtures;
+/// Open contours into closed ones (strokes into outlines) and back.
+mod open_closed;
+/// `Shape`: contours with their nesting and fill rule.
+mod shape;
+
+// The geometry and numerics the stages share.
 /// Plane geometry written once: turning angles, polygon areas and centroids, segment
 /// distances, Douglas-Peucker.
 pub mod geom;
+/// Length-weighted moments of a polyline over any arc range.
 mod moments;
-pub mod morph;
-mod open_closed;
+/// Data parallelism that follows the `rayon` feature.
 pub mod parallel;
-mod pipeline;
-pub mod pose;
-mod registration;
-mod registry;
+/// Dense semi-uniform sampling by arc length (paper §2).
 mod sampling;
-mod shape;
-mod shape_matching;
-mod shape_morph;
-mod shape_simplicity;
+/// Similarity transforms and their least-squares fit.
 mod similarity;
+/// Exact simplicity of frames and the bounded repair that keeps frames valid.
 pub mod simplicity;
+/// Arc-length Gaussian smoothing of sample positions.
 pub mod smoothing;
-mod spec;
-mod spec_write;
+
+// The stages and what they produce.
+/// What a pipeline knows of one input: samples, features, descriptors.
+mod analysis;
+/// The contour assigner trait and its problem (which contour becomes which).
+mod assign;
+/// The list of stage types, for `shapemorph stages` and error messages.
+mod registry;
+/// The five stage traits and the values they exchange.
 mod stage;
+/// The checks of every stage's output.
 mod stage_checks;
+
+// The runs: pipeline, spec, matching and morphs.
+/// The vertex correspondence of two matched contours.
+mod correspondence;
+/// Frames as curves: polygons fitted with cubic Béziers, corners kept.
+pub mod curves;
+/// The core's error types.
+mod error;
+/// The morph of one contour into another.
+pub mod morph;
+/// The pipeline: one stage of each kind and the runs of contours.
+mod pipeline;
+/// The pose: whether a matching keeps the drawing's frame or is free of it.
+pub mod pose;
+/// The morph of one shape of several contours into another.
+mod shape_morph;
+/// Whole frames of a shape morph kept valid.
+mod shape_simplicity;
+/// The runs of shapes: contour pairing, its prior and registration, the shape matching.
+mod shapes;
+/// The spec: reading a pipeline from TOML or JSON.
+mod spec;
+/// The spec written as a user would, only what differs from the defaults.
+mod spec_write;
 
 pub use analysis::{Analysis, FeaturePoint, ShapeAnalysis};
 pub use assign::{AssignProblem, Assignment, ContourAssigner, ContourPair, PairOverride};
 pub use morph::{polygon_path, MatchedPair, Morph};
 pub use pose::{ParsePoseError, Pose};
 pub use shape::{FillRule, Shape};
-pub use shape_matching::{ContourMatching, ShapeMatching};
 pub use shape_morph::{ContourParams, Placement, ShapeMorph};
+pub use shapes::matching::{ContourMatching, ShapeMatching};
 pub use similarity::Similarity;
 
 pub use contour::{Contour, ARCLEN_ACCURACY, MAX_SEGMENTS};

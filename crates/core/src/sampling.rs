@@ -11,7 +11,7 @@ use crate::contour::{
 };
 use crate::error::SpecError;
 use crate::moments::{Moments, PolylineMoments};
-use crate::smoothing::{GridCache, SmoothedGrid};
+use crate::smoothing::grid::{GridCache, SmoothedGrid};
 
 /// Sampling parameters (the `[sampling]` section of a spec).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -343,10 +343,16 @@ impl SampledContour {
     /// once per `sigma` and kept: the stages that smooth at the same scale share it.
     ///
     /// ```
-    /// use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+    /// use shapemorph_core::{Contour, SampledContour, SamplingParams};
     /// use std::sync::Arc;
     ///
-    /// let c = Contour::polygon(&fixtures::star(5, 50.0, 20.0)).unwrap();
+    /// // A regular star of 5 tips, first tip on +x.
+    /// let star = |n: usize, r_out: f64, r_in: f64| -> Vec<shapemorph_core::kurbo::Point> {
+    ///     let a = |k: usize| std::f64::consts::TAU * k as f64 / (2 * n) as f64;
+    ///     let r = |k: usize| if k % 2 == 0 { r_out } else { r_in };
+    ///     (0..2 * n).map(|k| shapemorph_core::kurbo::Point::new(r(k) * a(k).cos(), r(k) * a(k).sin())).collect()
+    /// };
+    /// let c = Contour::polygon(&star(5, 50.0, 20.0)).unwrap();
     /// let s = SampledContour::new(&c, &SamplingParams { samples: 2048 }).unwrap();
     /// let grid = s.smoothed_grid(0.008).unwrap();
     /// assert_eq!(grid.points().len(), 1000); // a step of sigma / 8 around the perimeter
@@ -670,12 +676,12 @@ mod tests {
         // Shapes without symmetry: a symmetric one (a cross) has several equally good anchors
         // and its samples are then the same only up to the symmetry.
         for (name, pts) in [
-            ("animal", crate::fixtures::animal()),
+            ("animal", shapemorph_fixtures::animal()),
             (
                 "random",
-                crate::fixtures::random_polygon(&mut crate::fixtures::Lcg(5), 40, 100.0),
+                shapemorph_fixtures::random_polygon(&mut shapemorph_fixtures::Lcg(5), 40, 100.0),
             ),
-            ("l_shape", crate::fixtures::l_shape()),
+            ("l_shape", shapemorph_fixtures::l_shape()),
         ] {
             let base = SampledContour::new(
                 &Contour::polygon(&pts).unwrap(),
@@ -683,7 +689,7 @@ mod tests {
             )
             .unwrap();
             for k in 1..pts.len() {
-                let moved = crate::fixtures::rotate_start(&pts, k);
+                let moved = shapemorph_fixtures::rotate_start(&pts, k);
                 let s = SampledContour::new(
                     &Contour::polygon(&moved).unwrap(),
                     &SamplingParams { samples: 300 },

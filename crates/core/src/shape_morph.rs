@@ -667,7 +667,7 @@ impl ShapeMorph {
     pub fn analyses(&self, k: usize) -> (Option<&Analysis>, Option<&Analysis>) {
         match self.morph(k) {
             Some(m) => (Some(m.source()), Some(m.target())),
-            None => crate::shape_matching::shape_analyses(
+            None => crate::shapes::matching::shape_analyses(
                 &self.assignment.pairs,
                 &self.source,
                 &self.target,

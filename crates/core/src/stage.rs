@@ -5,7 +5,6 @@ use std::fmt::Debug;
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
-use crate::assign::ContourAssigner;
 use crate::error::{Error, SpecError};
 use crate::sampling::SampledContour;
 
@@ -507,13 +506,7 @@ macro_rules! tagged {
         }
     )*};
 }
-tagged!(
-    FeatureDetector,
-    Descriptor,
-    Matcher,
-    PathInterpolator,
-    ContourAssigner
-);
+tagged!(FeatureDetector, Descriptor, Matcher, PathInterpolator);
 
 impl<T: Tagged + ?Sized> Tagged for Box<T> {
     fn type_tag(&self) -> &'static str {

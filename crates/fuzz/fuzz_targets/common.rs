@@ -8,7 +8,8 @@
 #![allow(dead_code)]
 
 use shapemorph::kurbo::{BezPath, PathEl, Point, Shape as _};
-use shapemorph::{fixtures, Contour, Pipeline, Shape};
+use shapemorph_fixtures as fixtures;
+use shapemorph::{Contour, Pipeline, Shape};
 
 pub const MAX_INPUT: usize = 64 * 1024;
 pub const MAX_SEGMENTS: usize = 2_000;

@@ -8,7 +8,8 @@
 mod common;
 
 use libfuzzer_sys::fuzz_target;
-use shapemorph::{fixtures, Contour, Pipeline};
+use shapemorph_fixtures as fixtures;
+use shapemorph::{Contour, Pipeline};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else {

@@ -319,7 +319,7 @@ fn sliced_view_box_maps_back_too() {
 
 #[test]
 fn no_panic_on_garbled_input() {
-    use shapemorph::fixtures::Lcg;
+    use shapemorph_fixtures::Lcg;
     let alphabet: Vec<char> = "[]0123456789.,-+eENaIinfty \n{}\"x".chars().collect();
     let mut rng = Lcg(7);
     for _ in 0..3000 {

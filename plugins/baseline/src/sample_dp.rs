@@ -960,8 +960,9 @@ mod tests {
     use crate::{EverySample, TurningAngle};
     use kurbo::{Affine, Point};
     use shapemorph_core::{
-        fixtures, Contour, Descriptor, FeatureDetector, SampleKind, SampledContour, SamplingParams,
+        Contour, Descriptor, FeatureDetector, SampleKind, SampledContour, SamplingParams,
     };
+    use shapemorph_fixtures as fixtures;
 
     /// A five-pointed star with two tips changed, so that no rotation maps it to itself.
     fn lopsided_star() -> Vec<Point> {

@@ -251,7 +251,8 @@ mod tests {
     use super::*;
     use crate::EverySample;
     use kurbo::Point;
-    use shapemorph_core::{fixtures, Contour, FeatureDetector, SamplingParams};
+    use shapemorph_core::{Contour, FeatureDetector, SamplingParams};
+    use shapemorph_fixtures as fixtures;
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn sampled(points: &[Point], closed: bool, samples: usize) -> SampledContour {

@@ -4,10 +4,10 @@
 mod common;
 
 use common::*;
-use shapemorph_core::fixtures::{self, Lcg};
 use shapemorph_core::kurbo::{Affine, Point};
 use shapemorph_core::Descriptor;
 use shapemorph_covariance::{FeatureRow, RegionOfSupport, COLUMNS};
+use shapemorph_fixtures::{self, Lcg};
 
 /// The V corner's ratio, derived by hand.
 ///

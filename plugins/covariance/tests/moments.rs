@@ -4,10 +4,10 @@
 mod common;
 
 use common::*;
-use shapemorph_core::fixtures::{self, Lcg};
 use shapemorph_core::kurbo::Point;
 use shapemorph_core::{Covariance, SampledContour};
 use shapemorph_covariance::{FeatureElement, RegionOfSupport};
+use shapemorph_fixtures::{self, Lcg};
 
 /// An independent walker over the sample polyline (its own cumulative lengths).
 struct Walker {

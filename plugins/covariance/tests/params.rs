@@ -4,8 +4,9 @@
 mod common;
 
 use common::*;
-use shapemorph_core::{fixtures, stages, Descriptor, Error, Feature, FeatureKind, StageKind};
+use shapemorph_core::{stages, Descriptor, Error, Feature, FeatureKind, StageKind};
 use shapemorph_covariance::{CovarianceDescriptor, COLUMNS};
+use shapemorph_fixtures as fixtures;
 
 fn with(f: impl FnOnce(&mut CovarianceDescriptor)) -> CovarianceDescriptor {
     let mut d = CovarianceDescriptor::default();

@@ -4,8 +4,8 @@
 mod common;
 
 use common::*;
-use shapemorph_core::fixtures;
 use shapemorph_covariance::{CovarianceDescriptor, COLUMNS};
+use shapemorph_fixtures as fixtures;
 
 fn fmt(v: f64) -> String {
     let s = format!("{:.6}", v);

@@ -853,7 +853,7 @@ mod tests {
     /// lanes), frames whose closing pins flipped edges, and headings past the fast range.
     #[test]
     fn frames_are_the_same_bits_without_lanes() {
-        use shapemorph_core::fixtures::{random_polygon, Lcg};
+        use shapemorph_fixtures::{random_polygon, Lcg};
         let mut rng = Lcg(2718);
         let mut pinned = 0;
         let mut cases = Vec::new();

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use kurbo::{Affine, Point, Vec2};
-use shapemorph_core::fixtures::{self, Lcg};
 use shapemorph_core::{Error, Interpolation, PathInterpolator};
+use shapemorph_fixtures::{self, Lcg};
 use shapemorph_intrinsic::{Anchor, Intrinsic, IntrinsicInterpolation};
 use shapemorph_linear::Linear;
 
@@ -733,7 +733,7 @@ fn large_polygons_reproduce_the_ends_and_close() {
 /// an edge by more than twice the first solve's largest change).
 #[test]
 fn flipped_edges_are_pinned() {
-    use shapemorph_core::fixtures::random_polygon;
+    use shapemorph_fixtures::random_polygon;
     let mut rng = Lcg(41);
     let (mut flipping, mut fixed) = (0usize, 0usize);
     for _ in 0..300 {

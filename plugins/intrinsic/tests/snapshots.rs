@@ -3,8 +3,8 @@
 use std::fmt::Write;
 
 use kurbo::Point;
-use shapemorph_core::fixtures;
 use shapemorph_core::PathInterpolator;
+use shapemorph_fixtures as fixtures;
 // Linked for its typetag registration (the stage is built from its spec).
 use shapemorph_intrinsic as _;
 

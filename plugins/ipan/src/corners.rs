@@ -840,7 +840,7 @@ mod tests {
 
     #[test]
     fn min_angle_agrees_with_brute_force_on_angles() {
-        let mut rng = shapemorph_core::fixtures::Lcg(7);
+        let mut rng = shapemorph_fixtures::Lcg(7);
         let mut scratch = Vec::new();
         // Both ways: few pairs (dot products) and many (sorted angles).
         for _ in 0..400 {
@@ -869,7 +869,8 @@ mod tests {
     /// corners and curves, both ways, for strides 1 to 4.
     #[test]
     fn grid_sides_are_a_plain_walk_over_the_stride() {
-        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        use shapemorph_core::{Contour, SampledContour, SamplingParams};
+        use shapemorph_fixtures as fixtures;
         let shapes = [
             Contour::polygon(&fixtures::star(7, 10.0, 4.0)).unwrap(),
             Contour::polygon(&fixtures::animal()).unwrap(),
@@ -929,7 +930,8 @@ mod tests {
     /// points among the uniform ones), windows from a few samples to past half a turn.
     #[test]
     fn suppression_by_blocks_is_the_plain_check() {
-        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        use shapemorph_core::{Contour, SampledContour, SamplingParams};
+        use shapemorph_fixtures as fixtures;
         let mut rng = fixtures::Lcg(11);
         let star = fixtures::star(9, 10.0, 4.0);
         let shapes = [
@@ -992,7 +994,8 @@ mod tests {
     /// the sample nearest an arc length against a search of every sample.
     #[test]
     fn grid_peaks_and_nearest_sample_are_the_plain_searches() {
-        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        use shapemorph_core::{Contour, SampledContour, SamplingParams};
+        use shapemorph_fixtures as fixtures;
         let mut rng = fixtures::Lcg(3);
         let mut kept = 0;
         for m in [5, 64, 1000] {
@@ -1046,7 +1049,8 @@ mod tests {
     /// of arc, then the first at or past a spacing beyond the last, out to `d_max`).
     #[test]
     fn open_sides_are_the_plain_walks() {
-        use shapemorph_core::{fixtures, Contour, SampledContour, SamplingParams};
+        use shapemorph_core::{Contour, SampledContour, SamplingParams};
+        use shapemorph_fixtures as fixtures;
         let p = IpanParams {
             d_min: 0.01,
             d_max: 0.02,

@@ -67,8 +67,8 @@
 //! rounded the most at the coarser scale, and a few of them are lost at 1% noise.
 //!
 //! ```
-//! use shapemorph_core::{fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
-//! let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
+//! use shapemorph_core::{Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
+//! let c = Contour::polygon(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(shapemorph_core::kurbo::Point::from)).unwrap();
 //! let s = SampledContour::new(&c, &SamplingParams::default()).unwrap();
 //! let f = shapemorph_ipan::Ipan::default().detect(&s).unwrap();
 //! assert_eq!(f.len(), 4);
@@ -178,8 +178,8 @@ impl Ipan {
     /// index, each with its sharpness `π - α` in radians.
     ///
     /// ```
-    /// use shapemorph_core::{fixtures, Contour, SampleKind, SampledContour, SamplingParams};
-    /// let c = Contour::polygon(&fixtures::square(10.0)).unwrap();
+    /// use shapemorph_core::{Contour, SampleKind, SampledContour, SamplingParams};
+    /// let c = Contour::polygon(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(shapemorph_core::kurbo::Point::from)).unwrap();
     /// // More samples than the smoothing grid's 1000 points: the corners come from the grid,
     /// // and still land on the square's vertices.
     /// let s = SampledContour::new(&c, &SamplingParams { samples: 4096 }).unwrap();

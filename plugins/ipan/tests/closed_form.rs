@@ -4,9 +4,8 @@ mod common;
 
 use common::*;
 use kurbo::{BezPath, Point};
-use shapemorph_core::{
-    fixtures, Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams,
-};
+use shapemorph_core::{Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
+use shapemorph_fixtures as fixtures;
 use shapemorph_ipan::Ipan;
 
 /// Indices of the inserted samples (polygon vertices here).

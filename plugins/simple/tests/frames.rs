@@ -6,9 +6,9 @@ use std::f64::consts::TAU;
 
 use kurbo::Point;
 use proptest::prelude::*;
-use shapemorph_core::fixtures::Lcg;
 use shapemorph_core::simplicity::{is_simple, is_simple_brute_force, Mended};
 use shapemorph_core::{Interpolation, PathInterpolator};
+use shapemorph_fixtures::Lcg;
 use shapemorph_intrinsic::Intrinsic;
 use shapemorph_simple::{Simple, SimpleInterpolation};
 

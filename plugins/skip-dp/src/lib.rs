@@ -516,7 +516,7 @@ mod tests {
     /// lowest start and the diagonal, not a one-to-many detour that is cheaper by 1e-16.
     #[test]
     fn rounding_noise_does_not_break_ties() {
-        let mut rng = shapemorph_core::fixtures::Lcg(3);
+        let mut rng = shapemorph_fixtures::Lcg(3);
         let n = 6;
         let t = CostTables {
             similarity: CostMatrix::from_fn(n, n, |_, _| 1e-14 * rng.next_f64()),

@@ -8,8 +8,8 @@
 //! The search below enumerates those sequences from every start pair `(a, b)` (all `a`, not
 //! only the DP's `a <= C`) and prices each from that definition, without the DP recurrence.
 
-use shapemorph_core::fixtures::Lcg;
 use shapemorph_core::{Alignment, CostMatrix, CostTables, MatchProblem, Matcher, Matching};
+use shapemorph_fixtures::Lcg;
 use shapemorph_skip_dp::SkipDp;
 
 /// Costs this close count as a tie in the checks below: far above rounding, far below the

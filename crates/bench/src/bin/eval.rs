@@ -19,12 +19,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use kurbo::{Affine, PathEl, Point};
-use shapemorph::fixtures::Lcg;
 use shapemorph::{one_to_one, Contour, Interpolation, PathInterpolator, Pipeline};
 use shapemorph_bench::geometry::{
     add_normal_noise, perimeter, random_similarity, resample, signed_area, Warp,
 };
 use shapemorph_bench::plot::{loglog_svg, Series};
+use shapemorph_fixtures::Lcg;
 
 struct Args {
     command: String,
@@ -1503,7 +1503,7 @@ fn limits(args: &Args) -> Res<()> {
     );
     let _ = writeln!(md, "|---|---|---|---|---|");
     let square =
-        Contour::polygon(&shapemorph::fixtures::square(100.0)).map_err(|e| e.to_string())?;
+        Contour::polygon(&shapemorph_fixtures::square(100.0)).map_err(|e| e.to_string())?;
     for &n in &sizes {
         let a =
             Contour::polygon(&shapemorph_bench::wavy_polygon(n, 9)).map_err(|e| e.to_string())?;

@@ -3,8 +3,9 @@
 
 use kurbo::{BezPath, ParamCurve, PathSeg, Point};
 use shapemorph_core::{
-    fixtures, Contour, Feature, FeatureDetector, FeatureKind, SampledContour, SamplingParams,
+    Contour, Feature, FeatureDetector, FeatureKind, SampledContour, SamplingParams,
 };
+use shapemorph_fixtures as fixtures;
 use shapemorph_ipan::Ipan;
 
 /// Samples a path with `samples` uniform samples (the defaults otherwise).

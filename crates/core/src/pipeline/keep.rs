@@ -1,0 +1,109 @@
+//! The matching of two contours drawn in one frame ([`Pose::Keep`](crate::pose::Pose::Keep)):
+//! the matcher's own alignment against upright ones, scored by their descriptors' cost and
+//! the motion they imply.
+
+use crate::analysis::Analysis;
+use crate::error::Error;
+use crate::pose;
+use crate::similarity::Similarity;
+use crate::stage::Matching;
+use crate::stage_checks::check_costs;
+
+use super::Pipeline;
+
+impl Pipeline {
+    /// The matching of two contours drawn in one frame ([`Pose::Keep`](crate::pose::Pose::Keep)): the matcher's own
+    /// best alignment, the alignments it finds with a position prior in the upright frame
+    /// (no turn; the two contours' box centres and size ratio) at the weights
+    /// [`KEEP_PRIORS`], and for closed contours the features paired along the cyclic offset
+    /// that lays the two outlines nearest each other in that frame (flubber's alignment), each
+    /// scored by its descriptors' cost (pairs' similarity and discards, as the skip DP counts
+    /// them at `λ = 1`) plus [`KEEP_WEIGHT`] times the
+    /// motion it implies ([`pose::motion_penalty`] of [`pose::implied_similarity`]) in units
+    /// of the cost of discarding every feature of both contours (half their discard costs'
+    /// sum); the least score wins, ties to the matcher's own. When the matcher's own
+    /// alignment already implies next to no motion (below [`KEEP_AT_REST`]) it is taken
+    /// as it is, without the other runs.
+    pub fn match_kept(&self, source: &Analysis, target: &Analysis) -> Result<Matching, Error> {
+        let m0 = self.match_free(source, target)?;
+        let ratio = target.contour.size() / source.contour.size();
+        let penalty = |m: &Matching| {
+            pose::implied_similarity(source, target, m).map(|f| pose::motion_penalty(&f, ratio))
+        };
+        let Some(p0) = penalty(&m0) else {
+            return Ok(m0);
+        };
+        let upright = upright_frame(source, target);
+        if p0 <= KEEP_AT_REST || !upright.is_finite() {
+            return Ok(m0);
+        }
+        let tables = self
+            .descriptor
+            .costs(&source.descriptors, &target.descriptors)?;
+        check_costs(
+            &tables,
+            source.features.len(),
+            target.features.len(),
+            &*self.descriptor,
+        )?;
+        let whole = 0.5
+            * (tables.discard_source.iter().sum::<f64>()
+                + tables.discard_target.iter().sum::<f64>());
+        let unit = if whole.is_finite() && whole > 0.0 {
+            KEEP_WEIGHT * whole
+        } else {
+            KEEP_WEIGHT
+        };
+        let score = |m: &Matching, p: f64| pose::descriptor_cost(m, &tables) + unit * p;
+        let mut best_score = score(&m0, p0);
+        let mut best = m0;
+        let mut consider = |m: Matching| {
+            if let Some(p) = penalty(&m) {
+                let s = score(&m, p);
+                if s < best_score * (1.0 - 1e-9) {
+                    best_score = s;
+                    best = m;
+                }
+            }
+        };
+        for w in KEEP_PRIORS {
+            consider(self.match_with_prior(source, target, &upright, w)?.0);
+        }
+        // Built here, in range by construction (not the matcher's answer).
+        if let Some(m) = pose::offset_matching(source, target, &upright, &tables) {
+            consider(m);
+        }
+        Ok(best)
+    }
+}
+
+/// The position-prior weights of the upright alignments [`Pipeline::match_kept`] tries
+/// beside the matcher's own.
+pub const KEEP_PRIORS: [f64; 4] = [0.5, 3.0, 10.0, 40.0];
+
+/// The weight of the implied motion against the descriptors' cost in
+/// [`Pipeline::match_kept`], in units of the cost of discarding both contours' features.
+/// Measured by `eval pose` (weights 1, 2, 4, 8): glyph pairs turning at most 15 degrees
+/// 52, 67, 74, 83%; MPEG-7 copies turned by up to 30 degrees still 98-100% of feature
+/// pairs within 2.5% of their true image (97.4% under `free`).
+pub const KEEP_WEIGHT: f64 = 8.0;
+
+/// A matching that implies a motion penalty at most this ([`pose::motion_penalty`]: a turn
+/// of about 2 degrees) is kept without trying upright alignments.
+pub const KEEP_AT_REST: f64 = 0.01;
+
+/// The frame of no turn between two contours: their box centres laid over each other, scaled
+/// by their size ratio.
+pub(crate) fn upright_frame(source: &Analysis, target: &Analysis) -> Similarity {
+    let (ca, cb) = (&source.contour, &target.contour);
+    let (ba, bb) = (
+        kurbo::Shape::bounding_box(&ca.to_bezpath()),
+        kurbo::Shape::bounding_box(&cb.to_bezpath()),
+    );
+    let scale = cb.size() / ca.size();
+    Similarity {
+        scale,
+        rotation: 0.0,
+        translation: bb.center().to_vec2() - ba.center().to_vec2() * scale,
+    }
+}
