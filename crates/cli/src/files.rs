@@ -1,13 +1,14 @@
 //! Reading inputs and writing outputs: every output goes to a temporary file in the same
-//! directory first and is renamed into place, so a failure leaves nothing behind.
+//! directory first and is renamed into place (shapemorph-svg's [`shapemorph_svg::write_atomic`]),
+//! so a failure leaves nothing behind; `-` is standard input or output.
 
 use std::fs;
 use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use shapemorph::Shape;
-use shapemorph_svg::{read_shape, Input, InputKind};
+use shapemorph_svg::{read_shape, Input, InputKind, Rendered, WriteError};
 
 use crate::Failure;
 
@@ -119,62 +120,22 @@ pub fn refuse_overwrite(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
     if is_stdio(out) {
         return Ok(());
     }
-    let Ok(o) = fs::canonicalize(out) else {
-        // An output that does not exist yet cannot be an input.
-        return Ok(());
-    };
-    for i in inputs {
-        if let Ok(c) = fs::canonicalize(i) {
-            if c == o {
-                return Err(Failure::BadInput(format!(
-                    "the output {} is the input {}; refusing to overwrite an input",
-                    out.display(),
-                    i.display()
-                )));
-            }
+    shapemorph_svg::refuse_overwrite(out, inputs).map_err(failure)
+}
+
+/// A write error as the command reports it: the paths' fault is bad input.
+fn failure(e: WriteError) -> Failure {
+    match e {
+        WriteError::NotADirectory(_) => {
+            Failure::BadInput(format!("{e} (--format frames writes a directory)"))
         }
+        WriteError::Io { path, source } => Failure::Other(format!(
+            "cannot write {}: {}",
+            path.display(),
+            io_reason(&source)
+        )),
+        e => Failure::BadInput(e.to_string()),
     }
-    Ok(())
-}
-
-static COUNTER: AtomicUsize = AtomicUsize::new(0);
-
-fn temp_name(dir: &Path, name: &str) -> PathBuf {
-    let k = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(".{name}.tmp-{}-{k}", std::process::id()))
-}
-
-fn parent_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    }
-}
-
-fn file_name(path: &Path) -> Result<String, Failure> {
-    path.file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| Failure::BadInput(format!("{}: not a file name", path.display())))
-}
-
-fn write_temp(
-    tmp: &Path,
-    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    let f = fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(tmp)?;
-    let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
-    write(&mut w)?;
-    // Flushed, not synced: the rename that follows is what keeps a partial file from ever
-    // standing at `path` (an error or a killed process leaves only the temporary file, which
-    // the caller removes). Waiting for the disk (`sync_all`) would make a 165 MB output take
-    // 0.2 s longer for a guarantee against power loss only, which compilers and the usual
-    // command-line tools leave to the file system too.
-    w.into_inner()
-        .map(drop)
-        .map_err(std::io::IntoInnerError::into_error)
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename; to
@@ -202,82 +163,14 @@ pub fn write_atomic_with(
             Ok(()) => Ok(()),
         };
     }
-    if path.is_dir() {
-        return Err(Failure::BadInput(format!(
-            "the output {} is a directory",
-            path.display()
-        )));
-    }
-    let tmp = temp_name(parent_of(path), &file_name(path)?);
-    let res = write_temp(&tmp, &mut write).and_then(|()| fs::rename(&tmp, path));
-    res.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        Failure::Other(format!(
-            "cannot write {}: {}",
-            path.display(),
-            io_reason(&e)
-        ))
-    })
+    shapemorph_svg::write_atomic_with(path, write).map_err(failure)
 }
 
-/// Writes named files into the directory `dir` (created when missing). A new directory is
-/// built under a temporary name and renamed into place; into an existing one every file is
-/// written to a temporary name first and renamed only once all of them are written.
-pub fn write_dir_atomic(
-    dir: &Path,
-    files: &[(String, String)],
-    inputs: &[&Path],
-) -> Result<(), Failure> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(Failure::BadInput(format!(
-            "the output {} exists and is not a directory (--format frames writes a directory)",
-            dir.display()
-        )));
+/// A rendered morph written to `out` (standard output for `-`, not for frames): see
+/// [`shapemorph_svg::Rendered::write`].
+pub fn write_rendered(out: &Path, rendered: &Rendered, inputs: &[&Path]) -> Result<(), Failure> {
+    match rendered {
+        Rendered::File(text) => write_atomic(out, text.as_bytes()),
+        Rendered::Dir(_) => rendered.write(out, inputs).map_err(failure),
     }
-    if dir.is_dir() {
-        for (name, _) in files {
-            refuse_overwrite(&dir.join(name), inputs)?;
-        }
-        let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
-        for (name, text) in files {
-            let tmp = temp_name(dir, name);
-            if let Err(e) = write_temp(&tmp, &mut |w| w.write_all(text.as_bytes())) {
-                let _ = fs::remove_file(&tmp);
-                for (t, _) in &temps {
-                    let _ = fs::remove_file(t);
-                }
-                return Err(Failure::Other(format!(
-                    "cannot write {}: {}",
-                    dir.join(name).display(),
-                    io_reason(&e)
-                )));
-            }
-            temps.push((tmp, dir.join(name)));
-        }
-        for (k, (tmp, dest)) in temps.iter().enumerate() {
-            if let Err(e) = fs::rename(tmp, dest) {
-                for (t, _) in &temps[k..] {
-                    let _ = fs::remove_file(t);
-                }
-                return Err(Failure::Other(format!(
-                    "cannot write {}: {}",
-                    dest.display(),
-                    io_reason(&e)
-                )));
-            }
-        }
-        return Ok(());
-    }
-    let tmp = temp_name(parent_of(dir), &file_name(dir)?);
-    let res = (|| -> std::io::Result<()> {
-        fs::create_dir(&tmp)?;
-        for (name, text) in files {
-            write_temp(&tmp.join(name), &mut |w| w.write_all(text.as_bytes()))?;
-        }
-        fs::rename(&tmp, dir)
-    })();
-    res.map_err(|e| {
-        let _ = fs::remove_dir_all(&tmp);
-        Failure::Other(format!("cannot write {}: {}", dir.display(), io_reason(&e)))
-    })
 }

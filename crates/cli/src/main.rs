@@ -1,15 +1,22 @@
 //! The `shapemorph` command: morph two shapes, show their correspondence and their features,
 //! print the default spec and list the stage types.
+//!
+//! [`args`] is the command line, [`input`] reads the shapes and the spec, [`commands`] holds
+//! one module a command, [`schema`] the JSON they print, [`files`] the file reading and
+//! writing and [`style`] how `morph` paints its frames.
 
+mod args;
 mod commands;
 mod files;
+mod input;
+mod schema;
 mod style;
 
 use std::process::ExitCode;
 
 use clap::Parser;
 
-use crate::commands::Cli;
+use crate::args::Cli;
 
 /// A failure, with the exit code it gives: 2 for bad input, 1 for anything else.
 #[derive(Debug)]

@@ -4,7 +4,9 @@
 //! turned into curves), every filled element and subpath a contour of one shape
 //! ([`Input::shape`]; [`Input::contour`] takes the largest outline alone), and JSON point
 //! lists `[[x, y], ...]` of one contour or `[[[x, y], ...], ...]` of several. Writing: an animated SVG (SMIL), one SVG per frame, a self-contained HTML
-//! preview, JSON frames, a Lottie animation, and the paper's feature and correspondence plots. Every writer is a
+//! preview, JSON frames, a Lottie animation, and the paper's feature and correspondence plots;
+//! [`render`] draws a morph's frames as any of them and [`Rendered::write`] writes the files
+//! atomically, never over an input ([`write_atomic`], [`write_dir_atomic`]). Every drawing is a
 //! pure function: the same input gives the same bytes, coordinates rounded to a chosen
 //! number of decimals.
 //!
@@ -14,6 +16,7 @@
 mod ease;
 mod elements;
 mod error;
+mod files;
 mod fixed;
 mod lottie;
 mod number;
@@ -26,6 +29,11 @@ mod read;
 
 pub use ease::{Easing, EasingError};
 pub use error::InputError;
+pub use files::{
+    default_tolerance, fit_curves, refuse_overwrite, render, write_atomic, write_atomic_with,
+    write_dir_atomic, Format, Rendered, WriteError, DEFAULT_PRECISION, MAX_OUTPUT_POINTS,
+    RELATIVE_TOLERANCE,
+};
 pub use lottie::{lottie, LOTTIE_FRAME_RATE};
 pub use number::{
     bezpath_d, compact_d, fmt_exact, fmt_num, polygon_d, push_exact, push_num, xml_escape,
