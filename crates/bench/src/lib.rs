@@ -1,45 +1,21 @@
-//! Shared inputs for shapemorph's benchmarks and its evaluation harness.
+//! shapemorph's benchmarks (`benches/`, divan) and its evaluation harness (the `eval`
+//! binary): a table of experiments, each a module of [`experiments`].
+//!
+//! ```text
+//! cargo run --release -p shapemorph-bench --bin eval -- NAME [--datasets PATH] [--quick] ...
+//! ```
 
-use std::f64::consts::TAU;
-
-use kurbo::Point;
-use shapemorph::fixtures::Lcg;
-
-/// A wavy closed polygon of `n` vertices: a circle of radius 100 with 7 lobes and a little
-/// deterministic noise, so the detector finds a realistic number of features.
-#[must_use]
-pub fn wavy_polygon(n: usize, seed: u64) -> Vec<Point> {
-    let mut rng = Lcg(seed);
-    (0..n)
-        .map(|k| {
-            let a = TAU * k as f64 / n as f64;
-            let r = 100.0 * (1.0 + 0.25 * (7.0 * a).sin() + 0.1 * (3.0 * a + 1.0).cos())
-                + rng.range(-0.2, 0.2);
-            Point::new(r * a.cos(), r * a.sin())
-        })
-        .collect()
-}
-
-/// A star-like polygon of `n` vertices with `tips` sharp tips.
-#[must_use]
-pub fn spiky_polygon(n: usize, tips: usize) -> Vec<Point> {
-    (0..n)
-        .map(|k| {
-            let a = TAU * k as f64 / n as f64;
-            let phase = (a * tips as f64 / TAU).fract();
-            let tri = 1.0 - 2.0 * (phase - 0.5).abs();
-            let r = 60.0 + 40.0 * tri;
-            Point::new(r * a.cos(), r * a.sin())
-        })
-        .collect()
-}
-
-pub mod centroid;
-pub mod curves;
+/// The experiments, one module each, and their table.
+pub mod experiments;
+/// Polygon helpers of the experiments: perimeter, resampling, noise, warps, crossings.
 pub mod geometry;
-pub mod multi;
-pub mod multi_strips;
-pub mod plot;
-pub mod pose;
+/// Generated polygons, the datasets' shapes and font glyphs.
+pub mod inputs;
+/// The methods compared: the pipelines and the centroid assigner.
+pub mod methods;
+/// Writing the reports: markdown files and SVG plots.
+pub mod report;
+/// Bitmaps of shapes and their outlines traced back (marching squares).
 pub mod trace;
-pub mod validity;
+
+pub use inputs::{spiky_polygon, wavy_polygon};

@@ -16,7 +16,9 @@ use kurbo::{
 };
 use shapemorph::ShapeMorph;
 
-use crate::multi_strips::load;
+use crate::experiments::strips_multi::load;
+use crate::experiments::{Args, Res};
+use crate::report::write;
 
 /// The pairs measured: the README's cat and dog, and the multi-contour strip's examples.
 pub const PAIRS: [(&str, &str); 6] = [
@@ -364,7 +366,7 @@ fn rows(morph: &ShapeMorph, tol: f64) -> [Row; 3] {
 }
 
 /// The results as markdown, and a log line per pair.
-pub fn run(examples: &Path) -> Result<(String, Vec<String>), String> {
+pub fn markdown(examples: &Path) -> Result<(String, Vec<String>), String> {
     let pipe = shapemorph::default_pipeline();
     let mut md = String::new();
     let mut log = Vec::new();
@@ -432,4 +434,13 @@ pub fn run(examples: &Path) -> Result<(String, Vec<String>), String> {
          --release -p shapemorph-bench --bin eval -- curves`"
     );
     Ok((md, log))
+}
+/// Runs the experiment (`eval curves`) and writes its report.
+pub fn run(args: &Args) -> Res<()> {
+    let dir = args.examples();
+    let (md, log) = markdown(&dir)?;
+    for line in log {
+        eprintln!("curves: {line}");
+    }
+    write(args, "curves.md", &md)
 }

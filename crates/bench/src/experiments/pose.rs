@@ -24,7 +24,11 @@ use kurbo::{BezPath, Circle, PathEl, Point, Rect, Shape as _};
 use shapemorph::fixtures::Lcg;
 use shapemorph::{one_to_one, Contour, Pipeline, Pose, Shape, Similarity};
 
+use crate::experiments::{Args, Res};
 use crate::geometry::{perimeter, resample, signed_area};
+use crate::inputs::glyphs::{dense_outline, glyph_path};
+use crate::report::write;
+use std::path::PathBuf;
 
 /// Where Debian's `fonts-dejavu-core` puts DejaVu Sans Bold.
 pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
@@ -56,33 +60,6 @@ pub struct PoseFigures {
     pub rest: Option<f64>,
 }
 
-struct GlyphSink(BezPath);
-
-impl ttf_parser::OutlineBuilder for GlyphSink {
-    fn move_to(&mut self, x: f32, y: f32) {
-        self.0.move_to((f64::from(x), -f64::from(y)));
-    }
-    fn line_to(&mut self, x: f32, y: f32) {
-        self.0.line_to((f64::from(x), -f64::from(y)));
-    }
-    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
-        self.0.quad_to(
-            (f64::from(x1), -f64::from(y1)),
-            (f64::from(x), -f64::from(y)),
-        );
-    }
-    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
-        self.0.curve_to(
-            (f64::from(x1), -f64::from(y1)),
-            (f64::from(x2), -f64::from(y2)),
-            (f64::from(x), -f64::from(y)),
-        );
-    }
-    fn close(&mut self) {
-        self.0.close_path();
-    }
-}
-
 /// The glyph outlines of `chars` in the font file, y down (as SVG), on one baseline.
 fn glyphs(font: &Path, chars: &str, notes: &mut Vec<String>) -> Vec<(char, BezPath)> {
     let data = match std::fs::read(font) {
@@ -103,9 +80,7 @@ fn glyphs(font: &Path, chars: &str, notes: &mut Vec<String>) -> Vec<(char, BezPa
         .chars()
         .filter_map(|ch| {
             let id = face.glyph_index(ch)?;
-            let mut sink = GlyphSink(BezPath::new());
-            face.outline_glyph(id, &mut sink)?;
-            Some((ch, sink.0))
+            Some((ch, glyph_path(&face, id, true)?))
         })
         .collect()
 }
@@ -369,17 +344,7 @@ pub fn measure(pipeline: &Pipeline, pair: &PosePair) -> Result<PoseFigures, Stri
 
 /// The outline of a one-contour shape as a polygon (curves flattened finely).
 fn outline(shape: &Shape) -> Option<Vec<Point>> {
-    let c = shape.contours().first()?;
-    let tol = (c.perimeter() * 1e-5).max(1e-9);
-    let mut v: Vec<Point> = Vec::new();
-    kurbo::flatten(c.to_bezpath().iter(), tol, |el| {
-        if let PathEl::MoveTo(p) | PathEl::LineTo(p) = el {
-            v.push(p);
-        }
-    });
-    if v.len() > 1 && v.first() == v.last() {
-        v.pop();
-    }
+    let v = dense_outline(shape.contours().first()?);
     (v.len() >= 3).then_some(v)
 }
 
@@ -426,7 +391,7 @@ pub fn copies(pipeline: &Pipeline, outlines: &[Vec<Point>], turn: f64) -> (f64, 
 ///
 /// # Errors
 /// When the default pipeline cannot be built.
-pub fn run(font: &Path, datasets: Option<&Path>, command: &str) -> Result<String, String> {
+pub fn markdown(font: &Path, datasets: Option<&Path>, command: &str) -> Result<String, String> {
     let mut notes = Vec::new();
     let pairs = load(font, datasets, &mut notes);
     if let Some(dir) = std::env::var_os("POSE_DUMP") {
@@ -554,4 +519,19 @@ pub fn run(font: &Path, datasets: Option<&Path>, command: &str) -> Result<String
     }
     let _ = writeln!(md, "\nRegenerate: `{command}`");
     Ok(md)
+}
+/// Runs the experiment (`eval pose`) and writes its report.
+pub fn run(args: &Args) -> Res<()> {
+    let font = args.fonts.clone().map_or_else(
+        || PathBuf::from(DEFAULT_FONT),
+        |d| d.join("DejaVuSans-Bold.ttf"),
+    );
+    let mut command =
+        String::from("cargo run --release -p shapemorph-bench --bin eval -- pose --datasets PATH");
+    if args.fonts.is_some() {
+        command.push_str(" --fonts DIR");
+    }
+    let md = markdown(&font, args.datasets.as_deref(), &command)?;
+    println!("{md}");
+    write(args, "pose.md", &md)
 }

@@ -15,8 +15,10 @@ use std::path::Path;
 use kurbo::{Affine, Point, Rect};
 use shapemorph::{Contour, Pipeline, Shape, ShapeMorph};
 
-use crate::centroid::Centroid;
+use crate::experiments::{Args, Res};
 use crate::geometry::{crossing_pairs, self_intersects, winding_number};
+use crate::methods::centroid::Centroid;
+use crate::report::write;
 
 /// One strip: source and target file stems in the examples folder, and a turn (degrees,
 /// about the centre of its bounding box) applied to the target after reading.
@@ -535,6 +537,16 @@ pub fn strips_svg(dir: &Path, pairs: &[PairSpec]) -> Result<(String, Vec<String>
     }
     svg.push_str("</svg>\n");
     Ok((svg, log))
+}
+
+/// Runs the experiment (`eval strips-multi`) and writes its report.
+pub fn run(args: &Args) -> Res<()> {
+    let dir = args.examples();
+    let (svg, log) = strips_svg(&dir, &PAIRS)?;
+    for line in log {
+        eprintln!("strips-multi: {line}");
+    }
+    write(args, "multi-strips.svg", &svg)
 }
 
 #[cfg(test)]

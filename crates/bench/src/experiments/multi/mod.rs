@@ -11,15 +11,18 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use kurbo::{Affine, BezPath, ParamCurve, ParamCurveNearest, PathEl, Point};
+use kurbo::{Affine, BezPath, ParamCurve, ParamCurveNearest, Point};
 use shapemorph::fixtures::Lcg;
 use shapemorph::{Contour, Pipeline, Placement, Shape, ShapeAnalysis, ShapeMorph};
 
-use crate::centroid::Centroid;
+use crate::experiments::{Args, Res};
 use crate::geometry::{
     add_normal_noise, crossing_pairs, perimeter, random_similarity, resample, signed_area,
     winding_number,
 };
+use crate::inputs::glyphs::{dense_outline, glyph_path};
+use crate::methods::centroid::Centroid;
+use crate::report::write;
 
 /// Where Debian's `fonts-liberation` puts its TrueType files.
 pub const DEFAULT_FONTS: &str = "/usr/share/fonts/truetype/liberation";
@@ -277,32 +280,6 @@ pub struct Inputs {
     pub single: usize,
 }
 
-/// A kurbo path out of a glyph outline.
-struct PathSink(BezPath);
-
-impl ttf_parser::OutlineBuilder for PathSink {
-    fn move_to(&mut self, x: f32, y: f32) {
-        self.0.move_to((f64::from(x), f64::from(y)));
-    }
-    fn line_to(&mut self, x: f32, y: f32) {
-        self.0.line_to((f64::from(x), f64::from(y)));
-    }
-    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
-        self.0
-            .quad_to((f64::from(x1), f64::from(y1)), (f64::from(x), f64::from(y)));
-    }
-    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
-        self.0.curve_to(
-            (f64::from(x1), f64::from(y1)),
-            (f64::from(x2), f64::from(y2)),
-            (f64::from(x), f64::from(y)),
-        );
-    }
-    fn close(&mut self) {
-        self.0.close_path();
-    }
-}
-
 /// The glyphs of two or more contours of the fonts in `dir` (font units, y up).
 fn load_glyphs(dir: &Path, out: &mut Inputs) {
     if !dir.is_dir() {
@@ -345,12 +322,11 @@ fn load_glyphs(dir: &Path, out: &mut Inputs) {
             let Some(id) = face.glyph_index(ch) else {
                 continue;
             };
-            let mut sink = PathSink(BezPath::new());
-            if face.outline_glyph(id, &mut sink).is_none() {
+            let Some(path) = glyph_path(&face, id, false) else {
                 continue;
-            }
+            };
             let name = format!("{label} '{ch}'");
-            match Shape::from_bezpath(&sink.0) {
+            match Shape::from_bezpath(&path) {
                 Ok(s) if s.len() >= 2 => {
                     kept.push(ch);
                     out.shapes.push(Input {
@@ -444,22 +420,6 @@ pub fn load(fonts: &Path, icons: &Path) -> Inputs {
         ));
     }
     out
-}
-
-/// Contour `c` flattened finely (to 1e-5 of its perimeter), in its own direction, without a
-/// repeated last point.
-fn dense_outline(c: &Contour) -> Vec<Point> {
-    let tol = (c.perimeter() * 1e-5).max(1e-9);
-    let mut v: Vec<Point> = Vec::new();
-    kurbo::flatten(c.to_bezpath(), tol, |el| {
-        if let PathEl::MoveTo(p) | PathEl::LineTo(p) = el {
-            v.push(p);
-        }
-    });
-    if v.len() > 1 && v.first() == v.last() {
-        v.pop();
-    }
-    v
 }
 
 /// A copy of a shape and what is known of it.
@@ -934,7 +894,7 @@ fn analyse(
 }
 
 /// Runs the evaluation; returns the markdown report.
-pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> {
+pub fn markdown(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> {
     let inputs = load(fonts, icons);
     for n in &inputs.notes {
         eprintln!("multi: {n}");
@@ -1359,6 +1319,25 @@ pub fn run(fonts: &Path, icons: &Path, command: &str) -> Result<String, String> 
     }
     let _ = writeln!(md, "\nRegenerate: `{command}`");
     Ok(md)
+}
+
+/// Runs the experiment (`eval multi`) and writes its report.
+pub fn run(args: &Args) -> Res<()> {
+    let d = args.datasets.as_deref().ok_or(
+        "the multi-contour evaluation needs --datasets PATH (the folder holding icons/); none given",
+    )?;
+    let fonts = args
+        .fonts
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_FONTS));
+    let mut command =
+        String::from("cargo run --release -p shapemorph-bench --bin eval -- multi --datasets PATH");
+    if args.fonts.is_some() {
+        command.push_str(" --fonts DIR");
+    }
+    let md = markdown(&fonts, &d.join("icons"), &command)?;
+    println!("{md}");
+    write(args, "multi-contour.md", &md)
 }
 
 #[cfg(test)]
