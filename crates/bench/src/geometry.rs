@@ -5,19 +5,12 @@ use std::f64::consts::TAU;
 
 use kurbo::{Affine, Point, Vec2};
 use shapemorph::fixtures::Lcg;
+use shapemorph::geom;
 
-/// Shoelace signed area of a closed polygon.
+/// Shoelace signed area of a closed polygon ([`geom::polygon_area`]).
 #[must_use]
 pub fn signed_area(p: &[Point]) -> f64 {
-    let n = p.len();
-    (0..n)
-        .map(|i| {
-            let a = p[i];
-            let b = p[(i + 1) % n];
-            a.x * b.y - b.x * a.y
-        })
-        .sum::<f64>()
-        * 0.5
+    geom::polygon_area(p)
 }
 
 /// Perimeter of a closed polygon.
@@ -278,6 +271,32 @@ pub fn box_diagonal(p: &[Point]) -> f64 {
             r.union_pt(*q)
         });
     r.width().hypot(r.height())
+}
+
+/// The angle (degrees, in [-180, 180]) by which point list `b` is turned from `a` (least
+/// squares, about their centroids; the lists correspond one to one, the longer one cut to
+/// the shorter; 0 when either is empty).
+#[must_use]
+pub fn best_turn(a: &[Point], b: &[Point]) -> f64 {
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return 0.0;
+    }
+    let ga = a[..n]
+        .iter()
+        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
+        / n as f64;
+    let gb = b[..n]
+        .iter()
+        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
+        / n as f64;
+    let (mut dot, mut cross) = (0.0, 0.0);
+    for (p, q) in a[..n].iter().zip(&b[..n]) {
+        let (u, v) = (p.to_vec2() - ga, q.to_vec2() - gb);
+        dot += u.dot(v);
+        cross += u.cross(v);
+    }
+    cross.atan2(dot).to_degrees()
 }
 
 #[cfg(test)]

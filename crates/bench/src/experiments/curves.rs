@@ -14,6 +14,7 @@ use kurbo::{
     fit_to_bezpath_opt, BezPath, CurveFitSample, ParamCurveFit, ParamCurveNearest, PathEl, Point,
     Vec2,
 };
+use shapemorph::geom;
 use shapemorph::ShapeMorph;
 
 use crate::experiments::strips_multi::load;
@@ -128,7 +129,7 @@ fn kurbo_fit(points: &[Point], closed: bool, tol: f64, path: &mut BezPath) {
     let turn = |k: usize| -> f64 {
         let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
         let (u, v) = (b - a, c - b);
-        u.cross(v).atan2(u.dot(v)).abs()
+        geom::turning_angle(u, v).abs()
     };
     let corner = shapemorph::curves::CORNER_TURN;
     let corners: Vec<usize> = if closed {

@@ -16,9 +16,10 @@ use kurbo::{Affine, Point, Rect};
 use shapemorph::{Contour, Pipeline, Shape, ShapeMorph};
 
 use crate::experiments::{Args, Res};
-use crate::geometry::{crossing_pairs, self_intersects, winding_number};
+use crate::geometry::{best_turn, crossing_pairs, self_intersects, winding_number};
 use crate::methods::centroid::Centroid;
 use crate::report::write;
+use shapemorph::geom;
 
 /// One strip: source and target file stems in the examples folder, and a turn (degrees,
 /// about the centre of its bounding box) applied to the target after reading.
@@ -125,23 +126,6 @@ fn degenerate(p: &[Point]) -> bool {
         .is_none_or(|a| p.iter().all(|q| (*q - *a).hypot() < 1e-9))
 }
 
-/// The angle (degrees) that best turns `a` onto `b` (corresponding vertices) about their
-/// centroids.
-fn turn(a: &[Point], b: &[Point]) -> f64 {
-    let centre = |p: &[Point]| {
-        p.iter().fold(kurbo::Vec2::ZERO, |s, q| s + q.to_vec2()) / p.len().max(1) as f64
-    };
-    let (ca, cb) = (centre(a), centre(b));
-    let (mut dot, mut cross) = (0.0, 0.0);
-    for (p, q) in a.iter().zip(b) {
-        let u = p.to_vec2() - ca;
-        let v = q.to_vec2() - cb;
-        dot += u.dot(v);
-        cross += u.cross(v);
-    }
-    cross.atan2(dot).to_degrees()
-}
-
 /// Frame checks of `morph` (see [`Checks`]).
 #[must_use]
 pub fn check(morph: &ShapeMorph) -> Checks {
@@ -229,7 +213,7 @@ pub fn check(morph: &ShapeMorph) -> Checks {
         .iter()
         .enumerate()
         .filter(|(_, p)| p.source.is_some() && p.target.is_some())
-        .map(|(k, _)| (k, turn(&f0[k], &f1[k])))
+        .map(|(k, _)| (k, best_turn(&f0[k], &f1[k])))
         .collect();
     c
 }
@@ -334,10 +318,9 @@ fn keep(p: &[Point], tol: f64) -> Vec<bool> {
     }
     kept[far] = true;
     // Chains as index ranges [i, j] with j up to n (n is vertex 0 again).
-    let mut stack = vec![(0usize, far), (far, n)];
-    while let Some((i, j)) = stack.pop() {
+    let split = |i: usize, j: usize, (): &mut ()| -> Option<usize> {
         if j <= i + 1 {
-            continue;
+            return None;
         }
         let (a, b) = (p[i], p[j % n]);
         let ab = b - a;
@@ -357,10 +340,11 @@ fn keep(p: &[Point], tol: f64) -> Vec<bool> {
                 at = k;
             }
         }
-        if worst > tol {
-            kept[at] = true;
-            stack.push((i, at));
-            stack.push((at, j));
+        (worst > tol).then_some(at)
+    };
+    for (i, j) in [(0usize, far), (far, n)] {
+        for k in geom::douglas_peucker(i, j, None, &split) {
+            kept[k] = true;
         }
     }
     kept

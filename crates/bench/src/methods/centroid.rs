@@ -5,7 +5,9 @@
 
 use kurbo::{Point, Vec2};
 use serde::{Deserialize, Serialize};
-use shapemorph::{AssignProblem, Assignment, ContourAssigner, ContourPair, Error, Similarity};
+use shapemorph::{
+    geom, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, Similarity,
+};
 
 shapemorph::register_stage!(
     Assigner,
@@ -23,28 +25,16 @@ pub const MAX_PERMUTED: usize = 8;
 #[serde(deny_unknown_fields)]
 pub struct Centroid {}
 
-/// The area centroid of a closed polygon (its vertex mean when it encloses nothing).
+/// The area centroid of a closed polygon ([`geom::area_centroid`]), its vertex mean when it
+/// encloses nothing (the origin when empty).
 #[must_use]
-pub fn area_centroid(p: &[Point]) -> Point {
-    let n = p.len();
-    if n == 0 {
+pub fn centroid_or_mean(p: &[Point]) -> Point {
+    if p.is_empty() {
         return Point::ORIGIN;
     }
-    let mean = p.iter().fold(Vec2::ZERO, |s, q| s + q.to_vec2()) / n as f64;
-    let o = p[0].to_vec2();
-    let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
-    for k in 0..n {
-        let u = p[k] - o;
-        let v = p[(k + 1) % n] - o;
-        let cross = u.x * v.y - v.x * u.y;
-        a += cross;
-        cx += (u.x + v.x) * cross;
-        cy += (u.y + v.y) * cross;
-    }
-    if a == 0.0 || !a.is_finite() {
-        return mean.to_point();
-    }
-    Point::new(cx / (3.0 * a), cy / (3.0 * a)) + o
+    geom::area_centroid(p).unwrap_or_else(|| {
+        (p.iter().fold(Vec2::ZERO, |s, q| s + q.to_vec2()) / p.len() as f64).to_point()
+    })
 }
 
 /// flubber's `bestOrder`: the permutation of `0..n` with the least sum of `cost[i][order[i]]`,
@@ -92,7 +82,7 @@ impl ContourAssigner for Centroid {
                     let pts: Vec<Point> = (0..c.sampled.len())
                         .map(|k| c.sampled.input_point(k))
                         .collect();
-                    area_centroid(&pts)
+                    centroid_or_mean(&pts)
                 })
                 .collect()
         };

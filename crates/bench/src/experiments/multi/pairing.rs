@@ -6,8 +6,8 @@ use shapemorph::{Pipeline, Shape, ShapeMorph};
 
 use super::copies::{describe, distance_to_polygon, kinds, make_copy, Copy, Symmetry};
 use super::inputs::{Input, Set};
-use super::rotation::turn_between;
 use super::{analyse, Tallies, CONDITIONS, NEAR, TURNED};
+use crate::geometry::best_turn;
 use crate::methods::centroid::Centroid;
 
 /// Pairing and point-accuracy counts of one method, condition and set.
@@ -134,7 +134,7 @@ pub(super) fn score_pairing(
                 ..Pairing::default()
             };
             // Fewer than 3 features say nothing about a turn.
-            if truths.len() >= 3 && turn_between(&truths, &partners).abs() > TURNED {
+            if truths.len() >= 3 && best_turn(&truths, &partners).abs() > TURNED {
                 c.turned = 1;
             }
             for (truth, q) in truths.iter().zip(&partners) {

@@ -6,31 +6,7 @@ use shapemorph::{Pipeline, Placement, Shape, ShapeMorph};
 use super::copies::kinds;
 use super::inputs::{Input, Set};
 use super::{analyse, Tallies, FRAMES};
-use crate::geometry::{crossing_pairs, signed_area, winding_number};
-
-/// The angle (degrees, in (-180, 180]) by which point list `b` is turned from `a` (least
-/// squares, about their centroids; the lists correspond one to one).
-pub(super) fn turn_between(a: &[Point], b: &[Point]) -> f64 {
-    let n = a.len().min(b.len());
-    if n == 0 {
-        return 0.0;
-    }
-    let ga = a[..n]
-        .iter()
-        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
-        / n as f64;
-    let gb = b[..n]
-        .iter()
-        .fold(kurbo::Vec2::ZERO, |s, p| s + p.to_vec2())
-        / n as f64;
-    let (mut dot, mut cross) = (0.0, 0.0);
-    for (p, q) in a[..n].iter().zip(&b[..n]) {
-        let (u, v) = (p.to_vec2() - ga, q.to_vec2() - gb);
-        dot += u.dot(v);
-        cross += u.cross(v);
-    }
-    cross.atan2(dot).to_degrees()
-}
+use crate::geometry::{best_turn, crossing_pairs, signed_area, winding_number};
 
 /// Rotation-morph counts of one method, angle and set.
 #[derive(Clone, Copy, Debug, Default)]
@@ -169,7 +145,7 @@ pub(super) fn score_rotation(
     case.turns = pairs
         .iter()
         .enumerate()
-        .filter_map(|(k, p)| p.source.map(|i| (i, turn_between(&f0[k], &f1[k]))))
+        .filter_map(|(k, p)| p.source.map(|i| (i, best_turn(&f0[k], &f1[k]))))
         .collect();
     case
 }
