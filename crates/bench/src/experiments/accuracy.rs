@@ -252,7 +252,7 @@ pub fn run(args: &Args) -> Res<()> {
          (0.5-2), translation, start point and resampling to 250-900 vertices; then the same with \
          Gaussian normal noise (standard deviation 0.1%, 0.3%, 0.5%, 1% and 2% of the perimeter, on every vertex), and with a smooth sine warp of 2% \
          of the bounding-box diagonal; 'traced' renders the shape, turned by a random angle, to a bitmap whose longer side spans 256 or 64 pixels \
-         (a pixel is set where its centre is inside), traces the bitmap back by marching squares (`crate::trace`; the outline of the most points) \
+         (a pixel is set where its centre is inside), traces the bitmap back by marching squares (`shapemorph_bench::trace`; the outline of the most points) \
          and matches the traced outline, with the true map the turn and the fit; 'clean, not rotated' drops the rotation (flubber's own best \
          case: its offset search compares positions, so it is not rotation invariant). For every one-to-one feature pair, the error is the distance \
          between the source point's true image and its partner, over the target's perimeter.\n",

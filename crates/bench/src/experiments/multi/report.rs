@@ -16,6 +16,15 @@ pub(super) fn pct(a: usize, b: usize) -> String {
     }
 }
 
+/// `sum / n` as a percentage with 2 decimals, `n/a` for no `n`.
+fn mean_pct(sum: f64, n: usize) -> String {
+    if n > 0 {
+        format!("{:.2}", 100.0 * sum / n as f64)
+    } else {
+        "n/a".into()
+    }
+}
+
 /// The rows of one method and condition: each set's, and both sets' together.
 pub(super) fn set_rows(a: &[Pairing; 2]) -> Vec<(&'static str, Pairing)> {
     let mut all = a[0];
@@ -122,11 +131,7 @@ pub(super) fn report_accuracy(
     for (mi, (mname, _, _)) in methods.iter().enumerate() {
         for (c, (cname, _, _)) in CONDITIONS.iter().enumerate() {
             for (set, t) in set_rows(&tally.pairing[mi][c]) {
-                let mean = if t.feature_pairs > 0 {
-                    format!("{:.2}", 100.0 * t.err_sum / t.feature_pairs as f64)
-                } else {
-                    "n/a".into()
-                };
+                let mean = mean_pct(t.err_sum, t.feature_pairs);
                 let _ = writeln!(
                     md,
                     "| {mname} | {cname} | {set} | {} | {} | {} | {} | {} | {mean} | {} |",
@@ -168,11 +173,7 @@ pub(super) fn report_accuracy(
     for (kk, kname) in KINDS.iter().enumerate() {
         for (c, (cname, _, _)) in CONDITIONS.iter().enumerate() {
             let t = tally.by_kind[c][kk];
-            let mean = if t.feature_pairs > 0 {
-                format!("{:.2}", 100.0 * t.err_sum / t.feature_pairs as f64)
-            } else {
-                "n/a".into()
-            };
+            let mean = mean_pct(t.err_sum, t.feature_pairs);
             let _ = writeln!(
                 md,
                 "| {kname} | {cname} | {} | {} | {} | {} | {} | {mean} |",
@@ -208,11 +209,7 @@ pub(super) fn report_rotation(
                 (Set::Icons.name(), a[1]),
                 ("all", all),
             ] {
-                let mean = if t.morphs > 0 {
-                    format!("{:.2}", 100.0 * t.worst_sum / t.morphs as f64)
-                } else {
-                    "n/a".into()
-                };
+                let mean = mean_pct(t.worst_sum, t.morphs);
                 let _ = writeln!(
                     md,
                     "| {mname} | {turn} | {set} | {} | {} | {} | {:.2} | {mean} | {:.2} | {} |",
@@ -228,7 +225,8 @@ pub(super) fn report_rotation(
     }
 }
 
-/// The cases: wrong pairings and failed rotation morphs of the default pipeline, touching contours, changed nestings and failures.
+/// The cases: wrong pairings and failed rotation morphs of the default pipeline, touching
+/// contours, changed nestings and failures.
 pub(super) fn report_cases(
     md: &mut String,
     methods: &[(&'static str, Pipeline, usize)],
