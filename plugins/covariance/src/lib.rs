@@ -30,6 +30,43 @@
 //! 99.5 / 97.7 / 91.9 / 86.9 / 69.3; warp 94.1 -> 94.2. `smoothing = 0` gives the paper's
 //! descriptor on the raw samples, with the closed forms below.
 //!
+//! **Noise and the discard cost (`noise_threshold`, `noise_discard`; a measured change from
+//! the paper).** Which terms boundary noise moves, measured by `eval accuracy`'s protocol
+//! (239 Kimia-99 and MPEG-7 shapes against resampled, moved, noisy copies): for each source
+//! feature with a target feature within 2.5% of the perimeter of its true image, the mean
+//! difference of each term between the two, against that between the source feature and the
+//! target's other features (more than 5% away), and the share of such wrong partners the
+//! true one is nearer than (clean / 0.3% / 1% noise):
+//!
+//! | term | true pair | wrong pair | true nearer |
+//! |---|---|---|---|
+//! | `σ` | 0.008 / 0.041 / 0.098 | 0.35 / 0.35 / 0.40 | 98% / 93% / 86% |
+//! | `σ(ROL)`, `σ(ROR)` | 0.004 / 0.014 / 0.022 | 0.025 / 0.028 / 0.027 | 93% / 72% / 58% |
+//! | `ρ_L`, `ρ_R` | 0.003 / 0.013 / 0.025 | 0.042 / 0.042 / 0.046 | 95% / 81% / 72% |
+//!
+//! The side variation and the sizes depend on the neighbouring features, and noise moves
+//! those: it is the features that shift (at 0.5% noise a quarter of the source corners have
+//! their nearest target feature 1-2.5% of the perimeter away, 9% more than 2.5%), more than
+//! the descriptor values at a place. A feature whose partner has moved away is then paired
+//! with a neighbour rather than dropped, because the paper's discard cost charges its size
+//! `ω_ρ ρ` however plain it is: a flat feature on a smooth arc is as dear to drop as a
+//! corner of the same span. So on a contour whose estimated noise passes `noise_threshold`
+//! (0: any estimate; an outline of few vertices, vector art, estimates 0 and keeps the
+//! paper's cost exactly), the size term of the discard cost is weighed by `noise_discard`
+//! (0.25). The estimate travels with the descriptors as the [`NOISE_COLUMN`] (only on such
+//! a contour), and each side's discard costs follow their own contour's. Measured by `eval
+//! accuracy` (within 2.5%, clean / 0.1 / 0.3 / 0.5 / 1 / 2% noise): 99.7 / 96.0 / 92.1 /
+//! 88.1 / 78.1 / 41.7 with the paper's cost, 99.9 / 96.2 / 92.9 / 89.3 / 79.0 / 42.9 with
+//! 0.25 (warp 93.6 -> 93.9, traced 256 / 64 px 99.0 / 91.9 -> 99.1 / 92.2), with 1% fewer
+//! pairs; the right pairs stay as many (the pairs it drops are wrong ones). Tuned on the
+//! even-numbered shapes over three seeds, checked on the odd ones (noise 0.3%: 91.8 -> 92.6,
+//! 1%: 75.9 -> 76.9); 0.1 and 0 gain a little more share but drop right pairs too, and
+//! thresholds of 0.1-0.4% gain less. The bundled example shapes (vector art) match byte for
+//! byte as before. Measured and not kept: taking the noise's expected residual variance
+//! off `λ_N` (no gain; more than that loses at 1-2% noise), and describing a noisy
+//! contour on a copy smoothed to its noise (the two sides are then described at different
+//! scales: 1% noise 76 -> 70% at 1.5 times the noise).
+//!
 //! Conventions: an end of an open contour has one element, the missing one counts as `σ = 0`,
 //! `ρ = 0`. A closed contour with a single feature has the whole loop as both its elements
 //! (`ρ_L = ρ_R = 1`).
@@ -60,6 +97,26 @@ pub const COLUMNS: [&str; 7] = [
     "right_size",
     "size",
 ];
+
+/// The name of the column that carries the contour's estimated boundary noise
+/// (`shapemorph_core::smoothing::noise_level`, a fraction of the smoothed length), the same
+/// on every row, after the [`COLUMNS`]: present only where the estimate passes
+/// [`CovarianceDescriptor::noise_threshold`] (see "Noise and the discard cost" in the crate
+/// docs), so a clean outline's descriptors are exactly the paper's columns.
+///
+/// ```
+/// use shapemorph_core::{fixtures, Contour, Descriptor, Feature, FeatureKind, SampledContour, SamplingParams};
+/// use shapemorph_covariance::{CovarianceDescriptor, COLUMNS, NOISE_COLUMN};
+///
+/// let square = Contour::polygon(&fixtures::square(10.0)).unwrap();
+/// let c = SampledContour::new(&square, &SamplingParams::default()).unwrap();
+/// let f = [Feature { index: 0, kind: FeatureKind::Corner, strength: 1.0 }];
+/// // A polygon of four vertices estimates no noise: the paper's columns only.
+/// let d = CovarianceDescriptor::default().describe(&c, &f).unwrap();
+/// assert_eq!(d.names, COLUMNS);
+/// assert!(d.column(NOISE_COLUMN).is_none());
+/// ```
+pub const NOISE_COLUMN: &str = "noise";
 
 /// How far the weights may be from summing to 1.
 pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-9;
@@ -110,6 +167,16 @@ pub struct CovarianceDescriptor {
     /// 0.008, the detector's: the measured better choice under noise, see the crate docs; 0
     /// measures on the raw samples, as the paper does).
     pub smoothing: f64,
+    /// The boundary noise, estimated from the contour itself as a fraction of its smoothed
+    /// length (`shapemorph_core::smoothing::noise_level` at `smoothing`), above which the
+    /// contour's discard costs weigh the feature size by `noise_discard`, in `[0, 1]`
+    /// (default 0: any outline with an estimate, which an outline of few vertices, vector
+    /// art, does not have; 1: never). See "Noise and the discard cost" in the crate docs.
+    pub noise_threshold: f64,
+    /// On a contour whose noise passes `noise_threshold`, the weight of the size term in the
+    /// discard cost relative to the paper's (`ω_ρ ρ`), in `[0, 1]` (default 0.25, measured;
+    /// 1 is the paper's cost everywhere).
+    pub noise_discard: f64,
 }
 
 impl Default for CovarianceDescriptor {
@@ -120,6 +187,8 @@ impl Default for CovarianceDescriptor {
             w_tau: 1.0 / 3.0,
             w_rho: 1.0 / 3.0,
             smoothing: 0.008,
+            noise_threshold: 0.0,
+            noise_discard: 0.25,
         }
     }
 }
@@ -220,6 +289,41 @@ impl CovarianceDescriptor {
     }
 }
 
+impl CovarianceDescriptor {
+    /// The contour's estimated boundary noise where it passes `noise_threshold` and the
+    /// discard cost depends on it (`noise_discard` below 1, a smoothed copy); `None`
+    /// elsewhere.
+    fn noise(&self, contour: &SampledContour) -> Option<f64> {
+        if self.noise_discard >= 1.0 || self.noise_threshold >= 1.0 || self.smoothing <= 0.0 {
+            return None;
+        }
+        let level = shapemorph_core::smoothing::noise_level(contour, self.smoothing);
+        (level > self.noise_threshold).then_some(level)
+    }
+}
+
+/// The value of the [`NOISE_COLUMN`] of `d` (the same on every row; the first row's), or
+/// `None` without that column or without rows.
+fn noise_of(d: &Descriptors, what: &str) -> Result<Option<f64>, Error> {
+    let Some(c) = d.column(NOISE_COLUMN) else {
+        return Ok(None);
+    };
+    let Some(row) = d.rows.first() else {
+        return Ok(None);
+    };
+    match row.get(c) {
+        Some(v) if v.is_finite() && *v >= 0.0 => Ok(Some(*v)),
+        Some(v) => Err(stage_error(format!(
+            "{what} descriptor row 0, `{NOISE_COLUMN}` is {v}: it must be a finite number, not negative"
+        ))),
+        None => Err(stage_error(format!(
+            "{what} descriptor row 0 has {} values for {} columns",
+            row.len(),
+            d.names.len()
+        ))),
+    }
+}
+
 /// The typed rows of `d`, columns looked up by name.
 fn parse(d: &Descriptors, what: &str) -> Result<Vec<FeatureRow>, Error> {
     let mut idx = [0usize; 7];
@@ -283,6 +387,8 @@ impl Descriptor for CovarianceDescriptor {
             )
         })?;
         check_range("smoothing", self.smoothing, 0.0, 0.1)?;
+        check_range("noise_threshold", self.noise_threshold, 0.0, 1.0)?;
+        check_range("noise_discard", self.noise_discard, 0.0, 1.0)?;
         for (field, w) in [
             ("w_sigma", self.w_sigma),
             ("w_tau", self.w_tau),
@@ -309,7 +415,14 @@ impl Descriptor for CovarianceDescriptor {
         contour: &SampledContour,
         features: &[Feature],
     ) -> Result<Descriptors, Error> {
-        Ok(to_descriptors(&self.feature_rows(contour, features)?))
+        let mut d = to_descriptors(&self.feature_rows(contour, features)?);
+        if let Some(level) = self.noise(contour) {
+            d.names.push(NOISE_COLUMN.to_owned());
+            for row in &mut d.rows {
+                row.push(level);
+            }
+        }
+        Ok(d)
     }
 
     fn reversed(&self, descriptors: &Descriptors) -> Result<Descriptors, Error> {
@@ -318,7 +431,14 @@ impl Descriptor for CovarianceDescriptor {
             .rev()
             .map(FeatureRow::reversed)
             .collect();
-        Ok(to_descriptors(&rows))
+        let mut d = to_descriptors(&rows);
+        if let Some(level) = noise_of(descriptors, "given")? {
+            d.names.push(NOISE_COLUMN.to_owned());
+            for row in &mut d.rows {
+                row.push(level);
+            }
+        }
+        Ok(d)
     }
 
     fn costs(&self, source: &Descriptors, target: &Descriptors) -> Result<CostTables, Error> {
@@ -326,12 +446,22 @@ impl Descriptor for CovarianceDescriptor {
         let s = parse(source, "source")?;
         let t = parse(target, "target")?;
         let w = [self.w_sigma, self.w_tau, self.w_rho];
+        // The discard weights of each side: the size term weighed down on a noisy contour.
+        let discard_w = |d: &Descriptors, what: &str| -> Result<[f64; 3], Error> {
+            Ok(match noise_of(d, what)? {
+                Some(level) if level > self.noise_threshold => {
+                    [w[0], w[1], w[2] * self.noise_discard]
+                }
+                _ => w,
+            })
+        };
+        let (ws, wt) = (discard_w(source, "source")?, discard_w(target, "target")?);
         Ok(CostTables {
             similarity: CostMatrix::from_fn(s.len(), t.len(), |i, j| {
                 similarity_cost(&s[i], &t[j], w)
             }),
-            discard_source: s.iter().map(|r| discard_cost(r, w)).collect(),
-            discard_target: t.iter().map(|r| discard_cost(r, w)).collect(),
+            discard_source: s.iter().map(|r| discard_cost(r, ws)).collect(),
+            discard_target: t.iter().map(|r| discard_cost(r, wt)).collect(),
         })
     }
 }
