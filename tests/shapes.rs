@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use shapemorph::kurbo::{Affine, BezPath, Point, Shape as _};
 use shapemorph::{Contour, Error, FillRule, Pipeline, Shape, ShapeMorph};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 fn shape_of(polys: &[Vec<Point>]) -> Shape {
     Shape::from_contours(polys.iter().map(|p| Contour::polygon(p).unwrap()).collect()).unwrap()

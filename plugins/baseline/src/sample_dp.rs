@@ -574,7 +574,8 @@ impl Matcher for SampleDp {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use shapemorph_core::{fixtures::Lcg, CostMatrix};
+    use shapemorph_core::CostMatrix;
+    use shapemorph_fixtures::Lcg;
 
     const MODES: [Steps; 3] = [Steps::Dtw, Steps::Edit, Steps::Mixed];
 

@@ -7,7 +7,7 @@ use common::*;
 use shapemorph_core::kurbo::{Affine, Point};
 use shapemorph_core::Descriptor;
 use shapemorph_covariance::{FeatureRow, RegionOfSupport, COLUMNS};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 /// The V corner's ratio, derived by hand.
 ///

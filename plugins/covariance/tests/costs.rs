@@ -7,7 +7,7 @@ use shapemorph_core::{CostTables, Descriptor, Descriptors, Error, SampleKind};
 use shapemorph_covariance::{
     discard_cost, similarity_cost, CovarianceDescriptor, FeatureRow, COLUMNS,
 };
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 /// The fixtures' descriptors, features at their inserted points plus every 50th sample.
 fn fixture_descriptors(d: &CovarianceDescriptor) -> Vec<(&'static str, Descriptors)> {

@@ -7,7 +7,7 @@ mod common;
 use common::*;
 use shapemorph_core::kurbo::{Affine, BezPath, Point};
 use shapemorph_covariance::CovarianceDescriptor;
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 /// The invariance tolerance the issue asks for.
 const TOL: f64 = 1e-3;

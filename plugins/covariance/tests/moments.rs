@@ -7,7 +7,7 @@ use common::*;
 use shapemorph_core::kurbo::Point;
 use shapemorph_core::{Covariance, SampledContour};
 use shapemorph_covariance::{FeatureElement, RegionOfSupport};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 /// An independent walker over the sample polyline (its own cumulative lengths).
 struct Walker {

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use kurbo::{Point, Vec2};
-use shapemorph_core::fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 use shapemorph_core::{smoothing::noise_level, Descriptor, Descriptors, Error, SampledContour};
 use shapemorph_covariance::{
     discard_cost, similarity_cost, CovarianceDescriptor, FeatureRow, COLUMNS, NOISE_COLUMN,

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use kurbo::{Affine, Point, Vec2};
 use shapemorph_core::{Error, Interpolation, PathInterpolator};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 use shapemorph_intrinsic::{Anchor, Intrinsic, IntrinsicInterpolation};
 use shapemorph_linear::Linear;
 

@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use kurbo::{Affine, BezPath};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 const TOL: f64 = 0.005;
 

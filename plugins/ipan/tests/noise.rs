@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use kurbo::{Point, Vec2};
 use shapemorph_core::{Contour, FeatureDetector, FeatureKind, SampledContour, SamplingParams};
-use shapemorph_fixtures::{self, Lcg};
+use shapemorph_fixtures::{self as fixtures, Lcg};
 use shapemorph_ipan::Ipan;
 
 /// The detector that never adapts (and otherwise the defaults).
