@@ -193,7 +193,8 @@ impl Chord {
 /// use shapemorph_core::geom::{douglas_peucker, segment_distance};
 /// use shapemorph_core::kurbo::Point;
 ///
-/// let p: Vec<Point> = [(0.0, 0.0), (1.0, 0.1), (2.0, 2.0), (3.0, 0.0), (4.0, 0.0)]
+/// // A tent with two vertices near its sides: only the apex is beyond 0.5.
+/// let p: Vec<Point> = [(0.0, 0.0), (1.0, 0.9), (2.0, 2.0), (3.0, 1.1), (4.0, 0.0)]
 ///     .iter()
 ///     .map(|&(x, y)| Point::new(x, y))
 ///     .collect();

@@ -105,10 +105,12 @@ pub const COLUMNS: [&str; 7] = [
 /// docs), so a clean outline's descriptors are exactly the paper's columns.
 ///
 /// ```
-/// use shapemorph_core::{fixtures, Contour, Descriptor, Feature, FeatureKind, SampledContour, SamplingParams};
+/// use shapemorph_core::kurbo::Point;
+/// use shapemorph_core::{Contour, Descriptor, Feature, FeatureKind, SampledContour, SamplingParams};
 /// use shapemorph_covariance::{CovarianceDescriptor, COLUMNS, NOISE_COLUMN};
 ///
-/// let square = Contour::polygon(&fixtures::square(10.0)).unwrap();
+/// let corners = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+/// let square = Contour::polygon(&corners).unwrap();
 /// let c = SampledContour::new(&square, &SamplingParams::default()).unwrap();
 /// let f = [Feature { index: 0, kind: FeatureKind::Corner, strength: 1.0 }];
 /// // A polygon of four vertices estimates no noise: the paper's columns only.
