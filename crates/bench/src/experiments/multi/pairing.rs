@@ -1,8 +1,8 @@
 //! The pairing step: copies matched by each pairing method, their contour pairs and feature pairs scored.
 
 use kurbo::{Affine, ParamCurve, Point};
-use shapemorph_fixtures::Lcg;
 use shapemorph::{Pipeline, Shape, ShapeMorph};
+use shapemorph_fixtures::Lcg;
 
 use super::copies::{describe, distance_to_polygon, kinds, make_copy, Copy, Symmetry};
 use super::inputs::{Input, Set};
@@ -327,7 +327,7 @@ pub(super) fn wrong_pairing(
     // Whether the wrong pairs are as good a fit as the truth (only when
     // every contour has a partner).
     let fit = if wrong.iter().all(|(_, g)| g.is_some()) {
-        let r = pairing_residual(&dense, &copy, &morph);
+        let r = pairing_residual(dense, copy, morph);
         format!(
                 ". Under the assigner's own transform the chosen pairs fit the copy to {:.2}% of its size{}",
                 100.0 * r,
