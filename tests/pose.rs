@@ -79,7 +79,7 @@ fn keep_still_matches_a_turned_copy() {
         assert!(truth.distance(got) / per < 0.025, "{pair:?}");
     }
     // The implied similarity is the true one.
-    let f = pose::implied_similarity(&aa, &bb, &m).unwrap();
+    let f = pose::implied_similarity(&aa, &bb, &m, &p.correspondence).unwrap();
     assert!((f.rotation.to_degrees() - 20.0).abs() < 1.0, "{f:?}");
     assert!((f.scale - 1.7).abs() < 0.05, "{f:?}");
 }
@@ -131,4 +131,46 @@ fn pose_reads_from_a_spec_and_bad_values_name_the_field() {
     assert_eq!(text, "pose = \"free\"\n\n[sampling]\nsamples = 300\n");
     assert_eq!(Pipeline::from_toml(&text).unwrap(), q);
     assert_ne!(q, shapemorph::default_pipeline());
+}
+
+/// The bounding-box diagonal of a polygon.
+fn diagonal(p: &[Point]) -> f64 {
+    let (mut lo, mut hi) = (p[0], p[0]);
+    for q in p {
+        lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));
+        hi = Point::new(hi.x.max(q.x), hi.y.max(q.y));
+    }
+    lo.distance(hi)
+}
+
+/// A hook bent up into the same hook bent down: the intrinsic in-between blends the turn
+/// at the bend from +90 to -90 degrees, so half way it is a straight bar 1.2 times as long
+/// as either end is across. `keep` holds every inner frame within `REACH` of the larger
+/// end; `free` (the paper's interpolation) lets it reach.
+#[test]
+fn keep_limits_the_reach_of_a_hook_that_straightens() {
+    let hook = |up: f64| -> Contour {
+        let mut p: Vec<Point> = (0..=40).map(|k| Point::new(k as f64 * 0.5, 0.0)).collect();
+        p.extend((1..=12).map(|k| Point::new(20.0, up * k as f64 * 0.5)));
+        Contour::polyline(&p).unwrap()
+    };
+    let (a, b) = (hook(1.0), hook(-1.0));
+    let reach = |m: &shapemorph::Morph| {
+        let ends = diagonal(&m.frame(0.0)).max(diagonal(&m.frame(1.0)));
+        (1..32)
+            .map(|k| diagonal(&m.frame(k as f64 / 32.0)) / ends)
+            .fold(0.0, f64::max)
+    };
+    let free = with_pose(Pose::Free).morph(&a, &b).unwrap();
+    let keep = with_pose(Pose::Keep).morph(&a, &b).unwrap();
+    assert!(reach(&free) > 1.15, "{}", reach(&free));
+    assert!(!free.limits_reach());
+    assert!(keep.limits_reach());
+    assert!(
+        reach(&keep) <= shapemorph::morph::REACH + 1e-3,
+        "{}",
+        reach(&keep)
+    );
+    // The ends are the inputs' own.
+    assert_eq!(keep.frame(0.0), free.frame(0.0));
 }

@@ -32,6 +32,9 @@ pub struct Morph {
     /// The two ends' areas (absolute), when every inner frame is scaled about its vertex
     /// centroid to the linear blend of them (see [`Morph::blends_area`]).
     area: Option<(f64, f64)>,
+    /// How far each inner frame is blended toward the linear in-between, sampled at
+    /// `t = k / REACH_STEPS` (empty: not at all; see [`Morph::with_limited_reach`]).
+    reach: Vec<f64>,
 }
 
 impl Morph {
@@ -49,6 +52,7 @@ impl Morph {
             correspondence,
             interpolation: interpolation.into(),
             area: None,
+            reach: Vec::new(),
         }
     }
 
@@ -72,6 +76,118 @@ impl Morph {
         self
     }
 
+    /// The same morph with every inner frame kept within [`REACH`] times the larger end's
+    /// bounding-box diagonal (the pipeline does it under [`crate::Pose::Keep`], after
+    /// [`Morph::with_blended_area`]): an intrinsic in-between keeps its edge lengths, so a
+    /// stroke that swings round to its new place (the top of a 2 into the stem of a 6, a
+    /// spiral unrolling) sweeps far past both ends. Where a frame would reach farther, it
+    /// is blended toward the linear in-between of the two ends (vertex by vertex) by the
+    /// least share that brings it within while keeping the blended area (a coarse scan,
+    /// then bisection, at `t = k / REACH_STEPS`, interpolated linearly between); frames
+    /// that stay within, and those no share brings within, are the interpolator's own.
+    #[must_use]
+    pub(crate) fn with_limited_reach(mut self) -> Morph {
+        let c = &self.correspondence;
+        if c.source.is_empty() || c.source.len() != c.target.len() {
+            return self;
+        }
+        let limit = REACH * diagonal(&c.source).max(diagonal(&c.target));
+        if !(limit.is_finite() && limit > 0.0) {
+            return self;
+        }
+        let mut shares = vec![0.0; REACH_STEPS + 1];
+        let mut raw = Vec::with_capacity(c.source.len());
+        let mut blend = Vec::with_capacity(c.source.len());
+        for (k, share) in shares.iter_mut().enumerate().take(REACH_STEPS).skip(1) {
+            let t = k as f64 / REACH_STEPS as f64;
+            self.interpolation.frame_into(t, &mut raw);
+            // Within the limit, and (a closed contour) at the blended area: a linear
+            // in-between of two different outlines can fold to next to no area, which no
+            // scaling restores.
+            let fits = |a: f64, blend: &mut Vec<Point>| {
+                self.blend_into(&raw, t, a, blend);
+                diagonal(blend) <= limit
+                    && self.area.is_none_or(|(a0, a1)| {
+                        let r = crate::geom::polygon_area(blend).abs() / (a0 + t * (a1 - a0));
+                        (REACH_AREA..=1.0 / REACH_AREA).contains(&r)
+                    })
+            };
+            if diagonal({
+                self.blend_into(&raw, t, 0.0, &mut blend);
+                &blend
+            }) <= limit
+            {
+                continue;
+            }
+            // The first share of a coarse scan that fits, then bisection below it; none
+            // fits: the interpolator's frame stays.
+            let Some(j) =
+                (1..=REACH_SCAN).find(|&j| fits(j as f64 / REACH_SCAN as f64, &mut blend))
+            else {
+                continue;
+            };
+            let (mut lo, mut hi) = (
+                (j - 1) as f64 / REACH_SCAN as f64,
+                j as f64 / REACH_SCAN as f64,
+            );
+            for _ in 0..REACH_BISECTIONS {
+                let mid = 0.5 * (lo + hi);
+                if fits(mid, &mut blend) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            *share = hi;
+        }
+        if shares.iter().any(|&a| a > 0.0) {
+            self.reach = shares;
+        }
+        self
+    }
+
+    /// Whether some inner frames are blended toward the linear in-between to keep within
+    /// [`REACH`] (see the pipeline's [`crate::Pose`]).
+    ///
+    /// ```
+    /// // Under `pose = "keep"` (the default) a morph whose intrinsic frames sweep far past
+    /// // both ends limits them; the `shapemorph` facade's tests show one.
+    /// assert!(shapemorph_core::morph::REACH > 1.0);
+    /// ```
+    #[must_use]
+    pub fn limits_reach(&self) -> bool {
+        !self.reach.is_empty()
+    }
+
+    /// `raw` (the interpolator's frame at `t`) blended toward the linear in-between by
+    /// `share`, then scaled to the blended area when the morph does that, into `out`.
+    fn blend_into(&self, raw: &[Point], t: f64, share: f64, out: &mut Vec<Point>) {
+        out.clear();
+        out.extend_from_slice(raw);
+        if share > 0.0 {
+            let c = &self.correspondence;
+            for ((p, a), b) in out.iter_mut().zip(&c.source).zip(&c.target) {
+                *p = p.lerp(a.lerp(*b, t), share);
+            }
+        }
+        if let Some((a, b)) = self.area {
+            if t > 0.0 && t < 1.0 {
+                scale_to_area(out, a + t * (b - a));
+            }
+        }
+    }
+
+    /// The share of the linear in-between in the frame at `t` (0 when reach is not limited).
+    fn reach_share(&self, t: f64) -> f64 {
+        if self.reach.is_empty() || t <= 0.0 || t >= 1.0 {
+            return 0.0;
+        }
+        let x = t * REACH_STEPS as f64;
+        let k = (x.floor() as usize).min(REACH_STEPS - 1);
+        let f = x - k as f64;
+        self.reach[k] + f * (self.reach[k + 1] - self.reach[k])
+    }
+
     /// Whether the two ends are the same polygon, vertex for vertex, within [`AT_REST`] of
     /// the larger bounding-box diagonal: a part that does not change (the dot of an i into
     /// the dot of a j).
@@ -84,16 +200,10 @@ impl Morph {
     #[must_use]
     pub fn is_at_rest(&self) -> bool {
         let c = &self.correspondence;
-        let diag = |p: &[Point]| {
-            let b = p
-                .iter()
-                .fold(kurbo::Rect::from_points(p[0], p[0]), |r, q| r.union_pt(*q));
-            b.width().hypot(b.height())
-        };
         if c.source.is_empty() || c.source.len() != c.target.len() {
             return false;
         }
-        let tol = AT_REST * diag(&c.source).max(diag(&c.target));
+        let tol = AT_REST * diagonal(&c.source).max(diagonal(&c.target));
         c.source
             .iter()
             .zip(&c.target)
@@ -207,8 +317,17 @@ impl Morph {
     pub fn frame_into(&self, t: f64, out: &mut Vec<Point>) {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         self.interpolation.frame_into(t, out);
+        let share = self.reach_share(t);
+        if share > 0.0 {
+            let c = &self.correspondence;
+            for ((p, a), b) in out.iter_mut().zip(&c.source).zip(&c.target) {
+                *p = p.lerp(a.lerp(*b, t), share);
+            }
+        }
         if let Some((a, b)) = self.area {
-            if t > 0.0 && t < 1.0 {
+            if t > 0.0 && t < 1.0 && !scale_to_area(out, a + t * (b - a)) && share > 0.0 {
+                // The blend between two checked shares folded: the interpolator's frame.
+                self.interpolation.frame_into(t, out);
                 scale_to_area(out, a + t * (b - a));
             }
         }
@@ -251,18 +370,53 @@ impl Morph {
 /// for [`Morph::is_at_rest`].
 pub const AT_REST: f64 = 1e-4;
 
+/// The largest bounding-box diagonal of an inner frame, per the larger end's, under
+/// [`crate::Pose::Keep`] (see `Morph::with_limited_reach`).
+pub const REACH: f64 = 1.1;
+
+/// Inner frames at `t = k / REACH_STEPS` are checked against [`REACH`].
+const REACH_STEPS: usize = 32;
+
+/// Shares of the linear in-between tried in turn (`j / REACH_SCAN`) before the bisection.
+const REACH_SCAN: usize = 16;
+
+/// Bisection steps for the share of the linear in-between (to 1/1024).
+const REACH_BISECTIONS: usize = 6;
+
+/// A blend toward the linear in-between must keep this share of the blended area (and at
+/// most its inverse) after scaling to it.
+const REACH_AREA: f64 = 0.8;
+
+/// The diagonal of the bounding box of `p` (0 when empty).
+fn diagonal(p: &[Point]) -> f64 {
+    let Some(&first) = p.first() else {
+        return 0.0;
+    };
+    let b = p
+        .iter()
+        .fold(kurbo::Rect::from_points(first, first), |r, q| {
+            r.union_pt(*q)
+        });
+    b.width().hypot(b.height())
+}
+
 /// Scales `points` about their vertex centroid to area `target` (see
-/// `Morph::with_blended_area`).
-fn scale_to_area(points: &mut [Point], target: f64) {
+/// `Morph::with_blended_area`); false, and `points` left as they are, when that takes a
+/// factor of 16 or more (or the area is zero or not finite).
+fn scale_to_area(points: &mut [Point], target: f64) -> bool {
     let now = crate::geom::polygon_area(points).abs();
     let k = (target / now).sqrt();
-    if !(k.is_finite() && k > 1.0 / 4.0 && k < 4.0) || k == 1.0 {
-        return;
+    if !(k.is_finite() && k > 1.0 / 4.0 && k < 4.0) {
+        return false;
+    }
+    if k == 1.0 {
+        return true;
     }
     let c = crate::similarity::mean(points);
     for p in points.iter_mut() {
         *p = c + (*p - c) * k;
     }
+    true
 }
 
 /// A polygon or polyline as a kurbo path.

@@ -15,7 +15,7 @@ use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::Analysis;
-use crate::correspondence::one_to_one;
+use crate::correspondence::{correspond, one_to_one, CorrespondenceParams};
 use crate::sampling::SampledContour;
 use crate::similarity::Similarity;
 use crate::stage::{Alignment, CostTables, FeaturePair, Matching};
@@ -105,11 +105,12 @@ impl FromStr for Pose {
 }
 
 /// The similarity a matching implies between two analysed contours: the least-squares fit
-/// (rotation and translation; scale from the spreads, see [`Similarity::fit`]) of
-/// [`IMPLIED_POINTS`] source points evenly spaced by arc length onto the points the
-/// matching takes them to (the arcs between matched features mapped by proportional
-/// length, as the vertex correspondence maps them). `None` when fewer than two one-to-one
-/// pairs, or the points of one side have no spread.
+/// (rotation and translation; scale from the spreads, see [`Similarity::fit`]) of the
+/// vertices of the correspondence it gives ([`correspond`] with `params`: the arcs between
+/// matched features mapped by proportional length) onto their partners. It is the rotation
+/// a morph's frames show from `t = 0` to `t = 1`, vertex for vertex. `None` when fewer than
+/// two one-to-one pairs, the correspondence fails, or the vertices of one side have no
+/// spread.
 ///
 /// The `shapemorph` facade's tests check it against the rotation of turned copies;
 /// `shapemorph match` reports it.
@@ -118,75 +119,33 @@ pub fn implied_similarity(
     source: &Analysis,
     target: &Analysis,
     matching: &Matching,
+    params: &CorrespondenceParams,
 ) -> Option<Similarity> {
-    let (ss, ts) = (&source.sampled, &target.sampled);
-    let closed = ss.is_closed();
-    let mut pairs: Vec<(f64, f64)> = one_to_one(&matching.pairs)
-        .iter()
-        .filter_map(|p| {
-            let fs = source.features.get(p.source)?;
-            let ft = target.features.get(p.target)?;
-            Some((ss.samples().get(fs.index)?.u, ts.samples().get(ft.index)?.u))
-        })
-        .collect();
-    if pairs.len() < 2 {
+    if one_to_one(&matching.pairs).len() < 2 {
         return None;
     }
-    // Unwrap both sides into monotone runs: the source ascending, the target ascending or
-    // descending as the path runs (a closed path wraps once on each side).
-    let descending = {
-        let mut up = 0usize;
-        for w in pairs.windows(2) {
-            if w[1].1 > w[0].1 {
-                up += 1;
-            }
-        }
-        2 * up < pairs.len() - 1
-    };
-    if closed {
-        // Start the run at the pair of least source position.
-        let k0 = (0..pairs.len())
-            .min_by(|&x, &y| pairs[x].0.total_cmp(&pairs[y].0))
-            .unwrap_or(0);
-        pairs.rotate_left(k0);
-        for k in 1..pairs.len() {
-            let (ps, pt) = pairs[k - 1];
-            let (s, t) = &mut pairs[k];
-            while *s < ps {
-                *s += 1.0;
-            }
-            if descending {
-                while *t > pt {
-                    *t -= 1.0;
-                }
-            } else {
-                while *t < pt {
-                    *t += 1.0;
-                }
-            }
-        }
-        let (s0, t0) = pairs[0];
-        pairs.push((s0 + 1.0, if descending { t0 - 1.0 } else { t0 + 1.0 }));
-    }
-    let (lo, hi) = (pairs[0].0, pairs[pairs.len() - 1].0);
-    let mut sp = Vec::with_capacity(IMPLIED_POINTS);
-    let mut tp = Vec::with_capacity(IMPLIED_POINTS);
-    let mut seg = 0usize;
-    for k in 0..IMPLIED_POINTS {
-        let u = lo + (hi - lo) * (k as f64 + 0.5) / IMPLIED_POINTS as f64;
-        while seg + 2 < pairs.len() && pairs[seg + 1].0 <= u {
-            seg += 1;
-        }
-        let ((s0, t0), (s1, t1)) = (pairs[seg], pairs[seg + 1]);
-        let f = if s1 > s0 {
-            ((u - s0) / (s1 - s0)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        sp.push(point_at(ss, u));
-        tp.push(point_at(ts, t0 + f * (t1 - t0)));
-    }
-    Similarity::fit(&sp, &tp)
+    let su = feature_positions(source);
+    let tu = feature_positions(target);
+    let reversed = matches!(matching.alignment, Alignment::Open { reversed: true });
+    let c = correspond(
+        &source.contour,
+        &target.contour,
+        &su,
+        &tu,
+        &matching.pairs,
+        reversed,
+        params,
+    )
+    .ok()?;
+    Similarity::fit(&c.source, &c.target)
+}
+
+/// The processing-order arc-length fraction of every feature of `a`.
+pub(crate) fn feature_positions(a: &Analysis) -> Vec<f64> {
+    a.features
+        .iter()
+        .map(|f| a.sampled.samples()[f.index].u)
+        .collect()
 }
 
 /// The point of a sampled contour at arc-length fraction `u` (processing order), in input
@@ -259,11 +218,7 @@ pub(crate) fn offset_matching(
         }
     }
     let delta = best?.1 as f64 / n as f64;
-    let tu: Vec<f64> = target
-        .features
-        .iter()
-        .map(|f| ts.samples()[f.index].u)
-        .collect();
+    let tu = feature_positions(target);
     let cyc = |a: f64, b: f64| {
         let d = (a - b).rem_euclid(1.0);
         d.min(1.0 - d)
@@ -346,9 +301,6 @@ pub(crate) fn descriptor_cost(m: &Matching, tables: &CostTables) -> f64 {
         .sum();
     pairs + ds + dt
 }
-
-/// The source points [`implied_similarity`] follows.
-pub const IMPLIED_POINTS: usize = 64;
 
 /// The motion a similarity implies, beyond what the shapes explain: its turn as
 /// `|rotation| / π` (0 upright, 1/6 for 30 degrees, 1 upside down) plus the squared log of its scale

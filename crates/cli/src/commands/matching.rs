@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use shapemorph::{Alignment, FeaturePoint, Pose, ShapeMatching, Similarity};
+use shapemorph::{Alignment, FeaturePoint, Pipeline, Pose, ShapeMatching, Similarity};
 use shapemorph_svg::{correspondence_plot, PlotShape, WriteOptions, DEFAULT_PRECISION};
 
 use super::features::flat_features;
@@ -54,7 +54,7 @@ pub(super) fn run(src: &Path, tgt: &Path, report: &Report, common: &Common) -> R
     // The feature matching only: no vertex correspondence, no interpolation.
     let matching = pipe.match_shape_analyses(&a, &b).map_err(failure)?;
     drop((a, b));
-    let found = MatchReport::new(&matching, pipe.pose);
+    let found = MatchReport::new(&matching, &pipe);
     drop(matching);
     let prec = common.precision.unwrap_or(DEFAULT_PRECISION);
     let output = if report.json {
@@ -225,7 +225,8 @@ fn side_features(
 }
 
 impl MatchReport {
-    fn new(m: &ShapeMatching, pose: Pose) -> MatchReport {
+    fn new(m: &ShapeMatching, pipe: &Pipeline) -> MatchReport {
+        let pose = pipe.pose;
         let (a, so) = matched_features(m, Side::Source);
         let (b, to) = matched_features(m, Side::Target);
         let pairs = contour_pairs(m, &so, &to);
@@ -255,7 +256,12 @@ impl MatchReport {
         let implied: Vec<Option<Similarity>> = (0..m.contour_count())
             .map(|k| {
                 m.matching(k).and_then(|c| {
-                    shapemorph::pose::implied_similarity(&c.source, &c.target, &c.matching)
+                    shapemorph::pose::implied_similarity(
+                        &c.source,
+                        &c.target,
+                        &c.matching,
+                        &pipe.correspondence,
+                    )
                 })
             })
             .collect();

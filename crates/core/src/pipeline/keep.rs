@@ -28,7 +28,8 @@ impl Pipeline {
         let m0 = self.match_free(source, target)?;
         let ratio = target.contour.size() / source.contour.size();
         let penalty = |m: &Matching| {
-            pose::implied_similarity(source, target, m).map(|f| pose::motion_penalty(&f, ratio))
+            pose::implied_similarity(source, target, m, &self.correspondence)
+                .map(|f| pose::motion_penalty(&f, ratio))
         };
         let Some(p0) = penalty(&m0) else {
             return Ok(m0);
@@ -83,9 +84,11 @@ pub const KEEP_PRIORS: [f64; 4] = [0.5, 3.0, 10.0, 40.0];
 
 /// The weight of the implied motion against the descriptors' cost in
 /// [`Pipeline::match_kept`], in units of the cost of discarding both contours' features.
-/// Measured by `eval pose` (weights 1, 2, 4, 8): glyph pairs turning at most 15 degrees
-/// 52, 67, 74, 83%; MPEG-7 copies turned by up to 30 degrees still 98-100% of feature
-/// pairs within 2.5% of their true image (97.4% under `free`).
+/// Measured by `eval pose` with the motion of the vertex correspondence (weights 4, 8, 12,
+/// 16): glyph pairs turning at most 15 degrees 88, 95, 95, 95%, MPEG-7 cross-class pairs
+/// 85, 88, 90, 90%; MPEG-7 copies turned by up to 30 degrees 99.7, 98.1, 95.2, 92.5% of
+/// feature pairs within 2.5% of their true image (97.4% under `free`): 8 is the largest
+/// weight that still matches a turned copy as well as `free` does.
 pub const KEEP_WEIGHT: f64 = 8.0;
 
 /// A matching that implies a motion penalty at most this ([`pose::motion_penalty`]: a turn

@@ -291,16 +291,8 @@ impl Pipeline {
         matching: Matching,
         turn: Option<f64>,
     ) -> Result<Morph, Error> {
-        let su: Vec<f64> = a
-            .features
-            .iter()
-            .map(|f| a.sampled.samples()[f.index].u)
-            .collect();
-        let tu: Vec<f64> = b
-            .features
-            .iter()
-            .map(|f| b.sampled.samples()[f.index].u)
-            .collect();
+        let su = crate::pose::feature_positions(&a);
+        let tu = crate::pose::feature_positions(&b);
         let reversed = matches!(matching.alignment, Alignment::Open { reversed: true });
         let correspondence = correspond(
             &a.contour,
@@ -333,7 +325,7 @@ impl Pipeline {
         )?;
         let morph = Morph::from_parts(a, b, matching, correspondence, interpolation);
         Ok(match self.pose {
-            Pose::Keep => morph.with_blended_area(),
+            Pose::Keep => morph.with_blended_area().with_limited_reach(),
             Pose::Free => morph,
         })
     }
