@@ -10,9 +10,9 @@ use std::f64::consts::TAU;
 
 use shapemorph::kurbo::{Affine, Point, Vec2};
 use shapemorph::skip_dp::SkipDp;
-use shapemorph_fixtures::Lcg;
 use shapemorph::{one_to_one, Analysis, Contour, Matching, SamplingParams};
 use shapemorph_fixtures as fixtures;
+use shapemorph_fixtures::Lcg;
 
 /// The default pipeline's analysis with `samples` uniform samples.
 fn analyze(c: &Contour, samples: usize) -> Analysis {

@@ -4,8 +4,8 @@
 use std::f64::consts::TAU;
 
 use kurbo::{Affine, Point, Vec2};
-use shapemorph_fixtures::Lcg;
 use shapemorph::geom;
+use shapemorph_fixtures::Lcg;
 
 /// Shoelace signed area of a closed polygon ([`geom::polygon_area`]).
 #[must_use]

@@ -6,11 +6,11 @@ mod common;
 
 use common::*;
 use kurbo::{Point, Vec2};
-use shapemorph_fixtures::{self as fixtures, Lcg};
 use shapemorph_core::{smoothing::noise_level, Descriptor, Descriptors, Error, SampledContour};
 use shapemorph_covariance::{
     discard_cost, similarity_cost, CovarianceDescriptor, FeatureRow, COLUMNS, NOISE_COLUMN,
 };
+use shapemorph_fixtures::{self as fixtures, Lcg};
 
 /// The paper's discard cost everywhere.
 fn paper() -> CovarianceDescriptor {

@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use kurbo::{Affine, Point};
-use shapemorph_fixtures::Lcg;
 use shapemorph::{one_to_one, Contour, Pipeline};
+use shapemorph_fixtures::Lcg;
 
 use crate::experiments::{Args, Res};
 use crate::geometry::{add_normal_noise, perimeter, random_similarity, resample, Warp};

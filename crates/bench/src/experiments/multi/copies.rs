@@ -1,8 +1,8 @@
 //! Copies of a shape under a known similarity, its own symmetries, and its contours named.
 
 use kurbo::{Affine, ParamCurveNearest, Point};
-use shapemorph_fixtures::Lcg;
 use shapemorph::{Contour, Shape};
+use shapemorph_fixtures::Lcg;
 
 use super::SYMMETRY;
 use crate::geometry::{add_normal_noise, perimeter, random_similarity, resample};

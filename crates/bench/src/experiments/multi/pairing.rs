@@ -1,8 +1,8 @@
 //! The pairing step: copies matched by each pairing method, their contour pairs and feature pairs scored.
 
 use kurbo::{Affine, ParamCurve, Point};
-use shapemorph_fixtures::Lcg;
 use shapemorph::{Pipeline, Shape, ShapeMorph};
+use shapemorph_fixtures::Lcg;
 
 use super::copies::{describe, distance_to_polygon, kinds, make_copy, Copy, Symmetry};
 use super::inputs::{Input, Set};
