@@ -6,7 +6,7 @@ use super::compatible::fit_compatible;
 
 /// `points` (a polygon when `closed`, else a polyline) as cubic Béziers that keep within
 /// `tolerance` (input units) of every point, starting at `points[0]`; corners (see
-/// [`CORNER_TURN`]) stay corners, a closed path ends with
+/// [`CORNER_TURN`](super::CORNER_TURN)) stay corners, a closed path ends with
 /// `ClosePath`. A `tolerance` that is not positive and finite is taken as 1e-9 of the
 /// points' extent. Repeated points are dropped; a path of one distinct point is a
 /// `MoveTo` (and `ClosePath`).

@@ -12,7 +12,7 @@ use super::{Part, PartKind, Reference, ShapeMorph};
 
 impl ShapeMorph {
     /// The frame at `t`, clamped to `[0, 1]` (NaN is taken as 0, the source; see
-    /// [`Morph::frame`]): one point list per contour.
+    /// [`Morph::frame`](crate::Morph::frame)): one point list per contour.
     #[must_use]
     pub fn frame(&self, t: f64) -> Vec<Vec<Point>> {
         let mut out = Vec::new();
@@ -128,7 +128,7 @@ impl ShapeMorph {
     }
 
     /// The frame at `t` as cubic Béziers within `tolerance` (input units), every contour a
-    /// subpath in frame order, corners kept as corners (see [`Morph::frame_bezpath`], also for
+    /// subpath in frame order, corners kept as corners (see [`Morph::frame_bezpath`](crate::Morph::frame_bezpath), also for
     /// a `tolerance` that is not a positive finite number). A vanished contour is a
     /// degenerate subpath (`MoveTo`, `ClosePath`).
     #[must_use]
@@ -141,7 +141,7 @@ impl ShapeMorph {
     }
 
     /// The frames at `ts` as cubic Béziers of one command structure, every contour a
-    /// subpath fitted compatibly across the frames (see [`Morph::frames_bezpath`]).
+    /// subpath fitted compatibly across the frames (see [`Morph::frames_bezpath`](crate::Morph::frames_bezpath)).
     #[must_use]
     pub fn frames_bezpath(&self, ts: &[f64], tolerance: f64) -> Vec<BezPath> {
         let frames: Vec<Vec<Vec<Point>>> = ts.iter().map(|&t| self.frame(t)).collect();

@@ -6,7 +6,7 @@ use crate::sampling::SampledContour;
 
 use super::{next_sample, smoothed_at, smoothed_samples};
 
-/// The same smoothed curve as [`smooth_points`], evaluated at every sample and, between two
+/// The same smoothed curve as [`smooth_points`](super::smooth_points), evaluated at every sample and, between two
 /// samples farther apart than `sigma / 4`, at evenly spaced points in between, so that the
 /// polyline through the result follows the smoothed curve at any sampling density. Returns
 /// the points and, for each sample, the index of its point.

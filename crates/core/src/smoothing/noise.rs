@@ -18,7 +18,7 @@ const NOISE_MAX_VERTICES: usize = 4096;
 const HALF_NORMAL_MEDIAN: f64 = 0.674_489_75;
 
 /// The boundary noise of `c` estimated from the contour itself, as a fraction of the length
-/// of its smoothed copy (deviation `sigma`, see [`smooth_points`]; noise does not lengthen
+/// of its smoothed copy (deviation `sigma`, see [`smooth_points`](super::smooth_points); noise does not lengthen
 /// that copy the way it lengthens the raw polyline): the standard deviation of a Gaussian
 /// displacement of every vertex that would give the vertices' distances from the smoothed
 /// copy their median size.
