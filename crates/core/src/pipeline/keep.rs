@@ -67,14 +67,36 @@ impl Pipeline {
                 }
             }
         };
-        for w in KEEP_PRIORS {
-            consider(self.match_with_prior(source, target, &upright, w)?.0);
+        // The upright runs side by side (each a whole skip DP over every start: most of
+        // the time keep adds to free), considered in the order of KEEP_PRIORS, so the
+        // answer is the same whatever the thread count.
+        let run = |w: f64| {
+            self.match_with_prior(source, target, &upright, w)
+                .map(|(m, _)| m)
+        };
+        for m in each_side_by_side(&KEEP_PRIORS, &run) {
+            consider(m?);
         }
         // Built here, in range by construction (not the matcher's answer).
         if let Some(m) = pose::offset_matching(source, target, &upright, &tables) {
             consider(m);
         }
         Ok(best)
+    }
+}
+
+/// `f` of every item, in order, the halves on two threads ([`crate::parallel::join`]).
+fn each_side_by_side<T: Send>(items: &[f64], f: &(dyn Fn(f64) -> T + Sync)) -> Vec<T> {
+    match items {
+        [] => Vec::new(),
+        [x] => vec![f(*x)],
+        _ => {
+            let (l, r) = items.split_at(items.len() / 2);
+            let (mut a, b) =
+                crate::parallel::join(|| each_side_by_side(l, f), || each_side_by_side(r, f));
+            a.extend(b);
+            a
+        }
     }
 }
 
