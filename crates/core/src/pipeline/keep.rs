@@ -106,11 +106,13 @@ pub const KEEP_PRIORS: [f64; 4] = [0.5, 3.0, 10.0, 40.0];
 
 /// The weight of the implied motion against the descriptors' cost in
 /// [`Pipeline::match_kept`], in units of the cost of discarding both contours' features.
-/// Measured by `eval pose` with the motion of the vertex correspondence (weights 4, 8, 12,
-/// 16): glyph pairs turning at most 15 degrees 88, 95, 95, 95%, MPEG-7 cross-class pairs
-/// 85, 88, 90, 90%; MPEG-7 copies turned by up to 30 degrees 99.7, 98.1, 95.2, 92.5% of
-/// feature pairs within 2.5% of their true image (97.4% under `free`): 8 is the largest
-/// weight that still matches a turned copy as well as `free` does.
+/// Measured by `eval pose` with the motion of the vertex correspondence (weights 6, 8, 10,
+/// 12, 16, 24): glyph pairs turning at most 15 degrees 93, 95, 95, 95, 95, 95%, dotted
+/// letters 75, 75, 75, 88, 88, 88%, MPEG-7 cross-class pairs 88, 90, 90, 90, 90, 90%;
+/// MPEG-7 copies turned by up to 30 degrees 98.7, 98.7, 98.7, 98.5, 95.9, 92.1% of feature
+/// pairs within 2.5% of their true image (97.6% under `free`). From 12 on, the motion
+/// outweighs plain corners: the bundled L into V drops the pairs of their top corners (5
+/// pairs and 3 discards at 8, 3 and 7 at 12), so 8.
 pub const KEEP_WEIGHT: f64 = 8.0;
 
 /// A matching that implies a motion penalty at most this ([`pose::motion_penalty`]: a turn
