@@ -128,6 +128,30 @@ impl PairOverride {
         &self.entries
     }
 
+    /// The entries as contour pairs of cost 0, in the order written: where an assigner's
+    /// list of pairs starts.
+    ///
+    /// ```
+    /// use shapemorph_core::PairOverride;
+    ///
+    /// let o: PairOverride = "0=1,2=-".parse()?;
+    /// let pairs = o.contour_pairs();
+    /// assert_eq!((pairs[0].source, pairs[0].target, pairs[0].cost), (Some(0), Some(1), 0.0));
+    /// assert_eq!((pairs[1].source, pairs[1].target), (Some(2), None));
+    /// # Ok::<(), shapemorph_core::SpecError>(())
+    /// ```
+    #[must_use]
+    pub fn contour_pairs(&self) -> Vec<ContourPair> {
+        self.entries
+            .iter()
+            .map(|&(source, target)| ContourPair {
+                source,
+                target,
+                cost: 0.0,
+            })
+            .collect()
+    }
+
     /// Whether nothing is fixed.
     #[must_use]
     pub fn is_empty(&self) -> bool {

@@ -526,16 +526,7 @@ pub struct Index {}
 impl ContourAssigner for Index {
     fn assign(&self, problem: &AssignProblem<'_>) -> Result<Assignment, Error> {
         let (m, n) = (problem.source().len(), problem.target().len());
-        let mut pairs: Vec<ContourPair> = problem
-            .fixed()
-            .entries()
-            .iter()
-            .map(|&(source, target)| ContourPair {
-                source,
-                target,
-                cost: 0.0,
-            })
-            .collect();
+        let mut pairs: Vec<ContourPair> = problem.fixed().contour_pairs();
         let free_s: Vec<usize> = (0..m)
             .filter(|&i| problem.fixed().for_source(i).is_none())
             .collect();

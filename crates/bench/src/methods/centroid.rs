@@ -115,16 +115,7 @@ impl ContourAssigner for Centroid {
         } else {
             (0..k).map(|x| (free_s[x], free_t[x])).collect()
         };
-        let mut pairs: Vec<ContourPair> = problem
-            .fixed()
-            .entries()
-            .iter()
-            .map(|&(source, target)| ContourPair {
-                source,
-                target,
-                cost: 0.0,
-            })
-            .collect();
+        let mut pairs: Vec<ContourPair> = problem.fixed().contour_pairs();
         let mut used_s = vec![false; cs.len()];
         let mut used_t = vec![false; ct.len()];
         for (i, j) in chosen {

@@ -106,29 +106,7 @@ pub struct ShapeMorph {
 }
 
 impl ShapeMorph {
-    /// The source shape's analysis.
-    #[must_use]
-    pub fn source(&self) -> &ShapeAnalysis {
-        &self.source
-    }
-
-    /// The target shape's analysis.
-    #[must_use]
-    pub fn target(&self) -> &ShapeAnalysis {
-        &self.target
-    }
-
-    /// The contour assignment, in frame order.
-    #[must_use]
-    pub fn assignment(&self) -> &Assignment {
-        &self.assignment
-    }
-
-    /// The contour pairs with their costs, in frame order: entry `k` is frame contour `k`.
-    #[must_use]
-    pub fn pairs(&self) -> &[ContourPair] {
-        &self.assignment.pairs
-    }
+    crate::shapes::matching::shape_pair_accessors!();
 
     /// The number of contours of every frame.
     #[must_use]

@@ -58,6 +58,37 @@ pub(crate) fn shape_analyses<'a>(
     )
 }
 
+/// The accessors [`ShapeMatching`] and [`crate::ShapeMorph`] share: both hold the two
+/// shapes' analyses (`source`, `target`) and their contour `assignment`.
+macro_rules! shape_pair_accessors {
+    () => {
+        /// The source shape's analysis.
+        #[must_use]
+        pub fn source(&self) -> &ShapeAnalysis {
+            &self.source
+        }
+
+        /// The target shape's analysis.
+        #[must_use]
+        pub fn target(&self) -> &ShapeAnalysis {
+            &self.target
+        }
+
+        /// The contour assignment, in frame order.
+        #[must_use]
+        pub fn assignment(&self) -> &Assignment {
+            &self.assignment
+        }
+
+        /// The contour pairs with their costs, in frame order: entry `k` is contour pair `k`.
+        #[must_use]
+        pub fn pairs(&self) -> &[ContourPair] {
+            &self.assignment.pairs
+        }
+    };
+}
+pub(crate) use shape_pair_accessors;
+
 /// The contour pairs of two shapes and the feature matching of each, built by
 /// [`crate::Pipeline::match_shapes`].
 ///
@@ -89,29 +120,7 @@ impl ShapeMatching {
         }
     }
 
-    /// The source shape's analysis.
-    #[must_use]
-    pub fn source(&self) -> &ShapeAnalysis {
-        &self.source
-    }
-
-    /// The target shape's analysis.
-    #[must_use]
-    pub fn target(&self) -> &ShapeAnalysis {
-        &self.target
-    }
-
-    /// The contour assignment, in frame order.
-    #[must_use]
-    pub fn assignment(&self) -> &Assignment {
-        &self.assignment
-    }
-
-    /// The contour pairs with their costs, in frame order.
-    #[must_use]
-    pub fn pairs(&self) -> &[ContourPair] {
-        &self.assignment.pairs
-    }
+    shape_pair_accessors!();
 
     /// The number of contour pairs (each paired, appearing or vanishing contour is one).
     #[must_use]
