@@ -58,8 +58,8 @@ impl Pipeline {
         let score = |m: &Matching, p: f64| pose::descriptor_cost(m, &tables) + unit * p;
         let mut best_score = score(&m0, p0);
         let mut best = m0;
-        let mut consider = |m: Matching| {
-            if let Some(p) = penalty(&m) {
+        let mut consider = |m: Matching, p: Option<f64>| {
+            if let Some(p) = p {
                 let s = score(&m, p);
                 if s < best_score * (1.0 - 1e-9) {
                     best_score = s;
@@ -67,19 +67,24 @@ impl Pipeline {
                 }
             }
         };
-        // The upright runs side by side (each a whole skip DP over every start: most of
-        // the time keep adds to free), considered in the order of KEEP_PRIORS, so the
-        // answer is the same whatever the thread count.
+        // The upright runs side by side, each with its penalty (a whole skip DP over every
+        // start and a vertex correspondence: most of what keep adds to free), considered in
+        // the order of KEEP_PRIORS, so the answer is the same whatever the thread count.
         let run = |w: f64| {
             self.match_with_prior(source, target, &upright, w)
-                .map(|(m, _)| m)
+                .map(|(m, _)| {
+                    let p = penalty(&m);
+                    (m, p)
+                })
         };
-        for m in each_side_by_side(&KEEP_PRIORS, &run) {
-            consider(m?);
+        for r in each_side_by_side(&KEEP_PRIORS, &run) {
+            let (m, p) = r?;
+            consider(m, p);
         }
         // Built here, in range by construction (not the matcher's answer).
         if let Some(m) = pose::offset_matching(source, target, &upright, &tables) {
-            consider(m);
+            let p = penalty(&m);
+            consider(m, p);
         }
         Ok(best)
     }
