@@ -9,7 +9,8 @@
 use serde::{Deserialize, Serialize};
 use shapemorph::kurbo::Point;
 use shapemorph::{
-    Contour, Error, Feature, FeatureDetector, FeatureKind, Pipeline, SampledContour, SpecError,
+    stage::{Feature, FeatureDetector, FeatureKind, SampledContour},
+    Contour, Error, Pipeline, SpecError,
 };
 
 /// Every `k`-th sample is a feature (and both ends of an open contour).
@@ -26,7 +27,7 @@ impl Default for EveryKth {
     }
 }
 
-shapemorph::register_stage!(
+shapemorph::stage::register_stage!(
     Detector,
     "custom-stage-example/every-kth",
     "every k-th sample (the custom-stage example)"
@@ -134,7 +135,7 @@ mod tests {
     fn custom_stage_is_loaded_from_the_spec_and_used() {
         let pipeline = Pipeline::from_toml(SPEC).unwrap();
         assert_eq!(
-            shapemorph::stage_tag(&pipeline.detector),
+            shapemorph::stage::stage_tag(&pipeline.detector),
             "custom-stage-example/every-kth"
         );
         let star = Contour::polygon(&star()).unwrap();
@@ -144,10 +145,10 @@ mod tests {
         assert_eq!(a.features.len(), n.div_ceil(32));
         assert!(a.features.iter().all(|f| f.index % 32 == 0));
         // It is listed, and a bad parameter names its field.
-        assert!(shapemorph::stages()
+        assert!(shapemorph::stage::stages()
             .iter()
             .any(|s| s.tag == "custom-stage-example/every-kth"));
-        assert!(shapemorph::unlisted_stages().is_empty());
+        assert!(shapemorph::stage::unlisted_stages().is_empty());
         let spec = |field: &str| {
             format!("[detector]\ntype = \"custom-stage-example/every-kth\"\n{field}\n")
         };

@@ -8,7 +8,7 @@
 //! ([`intrinsic`]).
 //!
 //! Shapes of several contours (holes, separate parts) morph contour by contour: a
-//! [`ContourAssigner`] ([`assign`]) decides which contour becomes which, contours without a
+//! [`ContourAssigner`](stage::ContourAssigner) ([`assign`]) decides which contour becomes which, contours without a
 //! partner grow from or shrink to a point, and the parts follow the motion of the whole.
 //!
 //! ```
@@ -60,7 +60,7 @@
 //!
 //! ```
 //! use std::sync::Arc;
-//! use shapemorph::{kurbo::Point, simplicity::{is_simple, Mended}, Contour, Shape};
+//! use shapemorph::{kurbo::Point, numerics::simplicity::{is_simple, Mended}, Contour, Shape};
 //! let mut pipeline = shapemorph::default_pipeline();
 //! pipeline.interpolator = Arc::new(shapemorph::simple::Simple::default());
 //! // A five-pointed star of outer radius `r`, first tip on +x.
@@ -88,6 +88,28 @@
 //! This crate is the facade: it re-exports the core and links every bundled stage, so a
 //! spec can name any of them.
 //!
+//! Its root holds what a user of the morphs names, and no more:
+//!
+//! - the entry points: [`default_pipeline`], [`flubber_pipeline`], [`morph`] and
+//!   [`Pipeline`] (read from a spec, or built from stages);
+//! - the inputs [`Contour`], [`Shape`], [`FillRule`] and the outputs [`Morph`],
+//!   [`ShapeMorph`], [`ShapeAnalysis`], [`ShapeMatching`] (kept to analyse once, or to
+//!   match without morphing);
+//! - [`Pose`] and [`Placement`], the `contours` parameters a user sets most;
+//! - [`Error`] and the errors its variants carry ([`ContourError`], [`ShapeError`],
+//!   [`SpecError`], [`Incompatibility`]), which a user matches on;
+//! - [`kurbo`] (the points and paths), the bundled stages' crates ([`assign`], [`baseline`],
+//!   [`covariance`], [`intrinsic`], [`ipan`], [`linear`], [`simple`], [`skip_dp`]), `svg`
+//!   (feature `svg`: files in and out) and [`shapemorph_core`] itself;
+//! - three modules for the rest: [`stage`] for authors of stages (the stage traits, the values
+//!   they exchange, [`register_stage!`](stage::register_stage) and the list of stage types),
+//!   [`spec`] for spec support (the sections' parameters, range checks, default tags, input
+//!   limits) and [`numerics`] for the low-level numerics (geometry, moments, smoothing,
+//!   the vertex correspondence, similarity fits, simplicity, curves).
+//!
+//! Everything public in the core is in one of these places, and under
+//! `shapemorph::shapemorph_core` as well.
+//!
 //! ```
 //! use shapemorph::{Contour, kurbo::Point};
 //! let square = Contour::polygon(&[
@@ -101,20 +123,156 @@
 //! assert_eq!(halfway.len(), morph.vertex_count());
 //! ```
 
-pub use shapemorph_core::*;
+// The root: the entry points (`default_pipeline`, `flubber_pipeline`, `morph`, `Pipeline`),
+// the types a user names when morphing, the errors a user matches on, kurbo, the bundled
+// stages' crates, `svg`, the core itself, and three modules for the rest (`stage`, `spec`,
+// `numerics`). tests/root.rs holds the list: a new root item is a decision, not an accident.
 
-/// The core crate under its own name, for code written against `shapemorph_core` (everything
-/// in it is also at this crate's root). It is not called `core`: `use shapemorph::*` would
-/// then hide the standard library's `core`.
+/// The pipeline: one stage of each kind, the spec sections' parameters, and the runs
+/// (`analyze_shape`, `match_shapes`, `morph_shapes`, ...).
+pub use shapemorph_core::Pipeline;
+
+// The inputs: one contour, a shape of several, and the fill rule that decides the holes.
+pub use shapemorph_core::{Contour, FillRule, Shape};
+
+// The outputs: the morph of one contour, of a shape, a shape's analysis and its matching.
+pub use shapemorph_core::{Morph, ShapeAnalysis, ShapeMatching, ShapeMorph};
+
+// What a user sets on a pipeline's `contours` most: whether the matching keeps the drawing's
+// frame, and how the parts follow the whole.
+pub use shapemorph_core::{Placement, Pose};
+
+// The errors: [`Error`] and the ones its variants carry, which a user matches on.
+pub use shapemorph_core::{ContourError, Error, Incompatibility, ShapeError, SpecError};
+
+/// The curves crate whose points and paths the API takes and gives.
+pub use shapemorph_core::kurbo;
+
+/// The core crate under its own name, for code written against `shapemorph_core` and for its
+/// rarely used internals (e.g. the `#[doc(hidden)]` smoothing helpers). It is not called
+/// `core`: `use shapemorph::*` would then hide the standard library's `core`.
 ///
 /// ```
 /// use shapemorph::*;
 /// let (mut x, mut y) = (1, 2);
 /// core::mem::swap(&mut x, &mut y); // the standard `core`, not shadowed
 /// assert_eq!((x, y), (2, 1));
-/// assert_eq!(shapemorph_core::MAX_SEGMENTS, shapemorph::MAX_SEGMENTS);
+/// assert_eq!(shapemorph_core::MAX_SEGMENTS, shapemorph::spec::MAX_SEGMENTS);
 /// ```
 pub use shapemorph_core;
+
+/// For authors of stages: the five stage traits, the values they take and give, the
+/// per-contour results of a pipeline's runs, and the list of stage types.
+///
+/// A stage of one's own implements a trait with `#[typetag::serde(name = "my-crate/my-stage")]`
+/// and describes itself with [`register_stage!`](crate::stage::register_stage); its
+/// `validate` checks its parameters, with [`spec::check_range`] for the usual bounds. See
+/// `examples/custom_stage.rs`.
+///
+/// ```
+/// use shapemorph::stage::{stage_tag, stages, StageKind};
+/// let pipeline = shapemorph::default_pipeline();
+/// assert_eq!(stage_tag(&pipeline.detector), "ipan");
+/// assert!(stages().iter().any(|s| s.kind == StageKind::Detector && s.tag == "ipan"));
+/// ```
+pub mod stage {
+    // The five stage traits, and the type tag of a stage.
+    pub use shapemorph_core::{
+        ContourAssigner, Descriptor, FeatureDetector, Matcher, PathInterpolator, Tagged,
+    };
+
+    // What a detector sees and finds: the dense samples of a contour, and its features.
+    pub use shapemorph_core::{
+        Feature, FeatureKind, FeaturePoint, Sample, SampleKind, SampledContour,
+    };
+
+    // What a descriptor and a matcher exchange: descriptors, cost tables and the matching.
+    pub use shapemorph_core::{
+        Alignment, CostMatrix, CostTables, CostTablesError, Descriptors, FeaturePair, MatchProblem,
+        Matching,
+    };
+
+    // What an interpolator gives, and what a contour assigner takes and gives.
+    pub use shapemorph_core::{AssignProblem, Assignment, ContourPair, Interpolation};
+
+    // The per-contour results of a pipeline's runs: one contour's analysis (samples,
+    // features, descriptors) and one contour pair's matching.
+    pub use shapemorph_core::{Analysis, ContourMatching};
+
+    // The list of stage types: what `shapemorph stages` prints and a spec's errors name.
+    pub use shapemorph_core::{stage_tag, stages, unlisted_stages, StageInfo, StageKind, UNLISTED};
+
+    /// Lists a stage type for `shapemorph stages` (its kind, tag and one-line summary).
+    pub use shapemorph_core::register_stage;
+}
+
+/// Spec support: the parameters of a pipeline's sections, the range checks of a stage's
+/// `validate`, the default stage tags, the sections a spec may have, and the input limits.
+///
+/// ```
+/// use shapemorph::spec::{check_range, DEFAULT_DETECTOR, SECTIONS};
+/// assert_eq!(DEFAULT_DETECTOR, "ipan");
+/// assert!(SECTIONS.contains(&"sampling"));
+/// assert!(check_range("sigma", 2.0, 0.0, 1.0).is_err());
+/// ```
+pub mod spec {
+    // The parameters of the `sampling`, `contours` and `correspondence` sections, and one
+    // pair of the `contours.pairs` overrides.
+    pub use shapemorph_core::{ContourParams, CorrespondenceParams, PairOverride, SamplingParams};
+
+    /// The error of a pose that does not read.
+    pub use shapemorph_core::ParsePoseError;
+
+    // The range checks a stage's `validate` makes of its parameters.
+    pub use shapemorph_core::{check_range, check_range_open_low};
+
+    // The stage tags of an empty spec, and the sections a spec may have.
+    pub use shapemorph_core::{
+        DEFAULT_ASSIGNER, DEFAULT_DESCRIPTOR, DEFAULT_DETECTOR, DEFAULT_INTERPOLATOR,
+        DEFAULT_MATCHER, SECTIONS,
+    };
+
+    // The limits of an input: segments of a contour, samples of a sampling.
+    pub use shapemorph_core::{MAX_SAMPLES, MAX_SEGMENTS};
+}
+
+/// The low-level numerics the stages and morphs are built of: plane geometry, sampling
+/// frames, moments, smoothing, the vertex correspondence, similarity fits, frame simplicity,
+/// frames as curves, and the core's `morph` and `pose` modules (their constants and fits).
+///
+/// ```
+/// use shapemorph::numerics::{geom, simplicity::is_simple};
+/// use shapemorph::kurbo::Point;
+/// let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(Point::from);
+/// assert_eq!(geom::polygon_area(&square), 1.0);
+/// assert!(is_simple(&square, true));
+/// ```
+pub mod numerics {
+    // Plane geometry, data parallelism, smoothing, exact simplicity and frames as curves.
+    pub use shapemorph_core::{curves, geom, parallel, simplicity, smoothing};
+
+    // The morph of one contour (its constants, `REACH` and `AT_REST`), and the pose (its
+    // similarity fit, `implied_similarity`).
+    pub use shapemorph_core::{morph, pose};
+
+    /// Similarity transforms and their least-squares fit.
+    pub use shapemorph_core::Similarity;
+
+    // The vertex correspondence of two matched contours.
+    pub use shapemorph_core::{correspond, one_to_one, Correspondence, MatchedPair};
+
+    // Length-weighted moments of a polyline, and the normalising frame of a sampling.
+    pub use shapemorph_core::{Covariance, Moments, NormalFrame, PolylineMoments};
+
+    // Polygons as kurbo paths, and the accuracy of arc lengths.
+    pub use shapemorph_core::{polygon_path, ARCLEN_ACCURACY};
+
+    // The smoothing helpers, also in [`smoothing`].
+    #[doc(hidden)]
+    pub use shapemorph_core::{
+        next_sample, smooth_dense, smooth_marked, smooth_points, smooth_with_grid, SmoothedGrid,
+    };
+}
 
 /// Contour assigners for shapes of several contours: `procrustes` (default) and `index`.
 #[doc(inline)]

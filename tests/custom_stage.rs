@@ -5,8 +5,11 @@
 use serde::{Deserialize, Serialize};
 use shapemorph::kurbo::Point;
 use shapemorph::{
-    Contour, Error, Feature, FeatureDetector, FeatureKind, Interpolation, PathInterpolator,
-    Pipeline, SampledContour, StageKind,
+    stage::{
+        Feature, FeatureDetector, FeatureKind, Interpolation, PathInterpolator, SampledContour,
+        StageKind,
+    },
+    Contour, Error, Pipeline,
 };
 use shapemorph_fixtures as fixtures;
 
@@ -17,7 +20,7 @@ struct EveryNth {
     step: usize,
 }
 
-shapemorph::register_stage!(Detector, "tests/every-nth", "every step-th sample");
+shapemorph::stage::register_stage!(Detector, "tests/every-nth", "every step-th sample");
 
 #[typetag::serde(name = "tests/every-nth")]
 impl FeatureDetector for EveryNth {
@@ -75,7 +78,7 @@ fn a_custom_stage_is_named_from_a_spec_and_listed() {
     let m = p.morph(&a, &b).unwrap();
     assert!(m.source().features.len() >= 8);
     assert!(p.to_toml().unwrap().contains("tests/every-nth"));
-    let listed = shapemorph::stages();
+    let listed = shapemorph::stage::stages();
     assert!(listed.iter().any(|s| s.kind == StageKind::Detector
         && s.tag == "tests/every-nth"
         && s.summary == "every step-th sample"));
@@ -86,10 +89,10 @@ fn a_custom_stage_is_named_from_a_spec_and_listed() {
 
 #[test]
 fn a_stage_not_described_is_still_listed_and_caught() {
-    let unlisted = shapemorph::unlisted_stages();
+    let unlisted = shapemorph::stage::unlisted_stages();
     assert_eq!(unlisted.len(), 1, "{unlisted:?}");
     assert_eq!(unlisted[0].tag, "tests/forgotten");
-    assert_eq!(unlisted[0].summary, shapemorph::UNLISTED);
+    assert_eq!(unlisted[0].summary, shapemorph::stage::UNLISTED);
     // A spec can name it, and an unknown type's error lists it among the known ones.
     assert!(Pipeline::from_toml("[detector]\ntype = \"tests/forgotten\"\n").is_ok());
     let e = Pipeline::from_toml("[detector]\ntype = \"nope\"\n").unwrap_err();

@@ -1,7 +1,7 @@
 //! The embedder's API: pipelines held in configurations (Clone, Deserialize), cheap clones of
 //! morphs, and the thread-safety of what an embedder shares.
 
-use shapemorph::{Analysis, Contour, Morph, Pipeline, Shape, ShapeAnalysis, ShapeMorph};
+use shapemorph::{stage::Analysis, Contour, Morph, Pipeline, Shape, ShapeAnalysis, ShapeMorph};
 use shapemorph_fixtures as fixtures;
 
 #[derive(Clone, Debug, serde::Deserialize)]
@@ -77,11 +77,11 @@ fn what_an_embedder_shares_is_send_and_sync() {
 #[test]
 fn every_bundled_stage_is_described() {
     assert!(
-        shapemorph::unlisted_stages().is_empty(),
+        shapemorph::stage::unlisted_stages().is_empty(),
         "{:?}",
-        shapemorph::unlisted_stages()
+        shapemorph::stage::unlisted_stages()
     );
-    assert!(shapemorph::stages().len() >= 10);
+    assert!(shapemorph::stage::stages().len() >= 10);
 }
 
 /// Every frame starts where the source does: vertex 0 of a closed frame is at the source's
@@ -168,5 +168,5 @@ fn a_glob_import_keeps_the_standard_core() {
     let (mut x, mut y) = (1, 2);
     core::mem::swap(&mut x, &mut y);
     assert_eq!((x, y), (2, 1));
-    assert_eq!(shapemorph_core::MAX_SEGMENTS, MAX_SEGMENTS);
+    assert_eq!(shapemorph_core::MAX_SEGMENTS, spec::MAX_SEGMENTS);
 }

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 
 use proptest::prelude::*;
 use shapemorph::kurbo::{Affine, BezPath, ParamCurve, Point, Vec2};
-use shapemorph::{Contour, ContourError, Error, Morph, Pipeline, MAX_SEGMENTS};
+use shapemorph::{spec::MAX_SEGMENTS, Contour, ContourError, Error, Morph, Pipeline};
 use shapemorph_fixtures as fixtures;
 
 fn pts(v: &[(f64, f64)]) -> Vec<Point> {
@@ -275,7 +275,7 @@ fn over_a_million_vertices_is_a_clear_error() {
     );
     assert!(err.to_string().contains("simplify it first"), "{err}");
     assert!(Contour::polyline(&circle).is_err());
-    let path = shapemorph::polygon_path(&circle, true);
+    let path = shapemorph::numerics::polygon_path(&circle, true);
     assert!(matches!(
         Contour::from_bezpath(&path),
         Err(ContourError::TooManySegments { .. })
@@ -488,7 +488,7 @@ fn fuzz_points_subnormal_polyline() {
         Contour::polyline(&p),
         Err(ContourError::Underflow { .. })
     ));
-    use shapemorph::PathInterpolator as _;
+    use shapemorph::stage::PathInterpolator as _;
     let line = [
         Point::new(0.0, 0.0),
         Point::new(1.0, 0.0),

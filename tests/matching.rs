@@ -10,7 +10,12 @@ use std::f64::consts::TAU;
 
 use shapemorph::kurbo::{Affine, Point, Vec2};
 use shapemorph::skip_dp::SkipDp;
-use shapemorph::{one_to_one, Analysis, Contour, Matching, SamplingParams};
+use shapemorph::{
+    numerics::one_to_one,
+    spec::SamplingParams,
+    stage::{Analysis, Matching},
+    Contour,
+};
 use shapemorph_fixtures as fixtures;
 use shapemorph_fixtures::Lcg;
 

@@ -2,7 +2,10 @@
 //! their size; `free` is the paper's invariance to rotation, scale and position.
 
 use shapemorph::kurbo::{Affine, Circle, Point, Shape as _};
-use shapemorph::{pose, Contour, Pipeline, Pose, Shape, Similarity};
+use shapemorph::{
+    numerics::{pose, Similarity},
+    Contour, Pipeline, Pose, Shape,
+};
 use shapemorph_fixtures as fixtures;
 
 fn with_pose(pose: Pose) -> Pipeline {
@@ -73,7 +76,7 @@ fn keep_still_matches_a_turned_copy() {
     let (aa, bb) = (p.analyze(&a).unwrap(), p.analyze(&b).unwrap());
     let m = p.match_analyses(&aa, &bb).unwrap();
     let per = b.perimeter();
-    for pair in shapemorph::one_to_one(&m.pairs) {
+    for pair in shapemorph::numerics::one_to_one(&m.pairs) {
         let truth = sim * aa.feature_point(pair.source).point;
         let got = bb.feature_point(pair.target).point;
         assert!(truth.distance(got) / per < 0.025, "{pair:?}");
@@ -167,7 +170,7 @@ fn keep_limits_the_reach_of_a_hook_that_straightens() {
     assert!(!free.limits_reach());
     assert!(keep.limits_reach());
     assert!(
-        reach(&keep) <= shapemorph::morph::REACH + 1e-3,
+        reach(&keep) <= shapemorph::numerics::morph::REACH + 1e-3,
         "{}",
         reach(&keep)
     );

@@ -310,9 +310,9 @@ fn user_pairs_are_honoured_and_checked() {
         e.to_string().contains("source contour 3 does not exist"),
         "{e}"
     );
-    assert!("0=1,1=1".parse::<shapemorph::PairOverride>().is_err());
-    assert!("0:1".parse::<shapemorph::PairOverride>().is_err());
-    assert!("x=1".parse::<shapemorph::PairOverride>().is_err());
+    assert!("0=1,1=1".parse::<shapemorph::spec::PairOverride>().is_err());
+    assert!("0:1".parse::<shapemorph::spec::PairOverride>().is_err());
+    assert!("x=1".parse::<shapemorph::spec::PairOverride>().is_err());
 }
 
 #[test]
@@ -539,7 +539,10 @@ fn matching_is_the_morphs_matching() {
                 assert_eq!(sm.source.features, mm.source().features);
                 assert_eq!(sm.target.features, mm.target().features);
             }
-            let features = |x: (Option<&shapemorph::Analysis>, Option<&shapemorph::Analysis>)| {
+            let features = |x: (
+                Option<&shapemorph::stage::Analysis>,
+                Option<&shapemorph::stage::Analysis>,
+            )| {
                 (
                     x.0.map(|a| a.features.clone()),
                     x.1.map(|a| a.features.clone()),

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use proptest::prelude::*;
 use shapemorph::kurbo::Point;
-use shapemorph::simplicity::{is_simple_brute_force, segments_meet};
+use shapemorph::numerics::simplicity::{is_simple_brute_force, segments_meet};
 use shapemorph::{Contour, Pipeline, Shape};
 use shapemorph_fixtures::Lcg;
 
@@ -171,7 +171,7 @@ fn a_hole_that_intrinsic_lets_out_stays_in() {
 #[test]
 fn usable_by_name_in_a_spec() {
     let p = Pipeline::from_toml("[interpolator]\ntype = \"simple\"\ncheckpoints = 32\n").unwrap();
-    assert_eq!(shapemorph::stage_tag(&p.interpolator), "simple");
+    assert_eq!(shapemorph::stage::stage_tag(&p.interpolator), "simple");
     let e =
         Pipeline::from_toml("[interpolator]\ntype = \"simple\"\ncheckpoints = 0\n").unwrap_err();
     assert!(e.to_string().contains("checkpoints"), "{e}");

@@ -42,19 +42,19 @@ fn a_spec_names_only_what_it_changes() {
     let p = Pipeline::from_toml("[sampling]\nsamples = 300\n\n[interpolator]\ntype = \"linear\"\n")
         .unwrap();
     assert_eq!(p.sampling.samples, 300);
-    assert_eq!(shapemorph::stage_tag(&p.interpolator), "linear");
+    assert_eq!(shapemorph::stage::stage_tag(&p.interpolator), "linear");
     assert_eq!(
-        shapemorph::stage_tag(&p.detector),
-        shapemorph::DEFAULT_DETECTOR
+        shapemorph::stage::stage_tag(&p.detector),
+        shapemorph::spec::DEFAULT_DETECTOR
     );
     assert_eq!(
-        shapemorph::stage_tag(&p.matcher),
-        shapemorph::DEFAULT_MATCHER
+        shapemorph::stage::stage_tag(&p.matcher),
+        shapemorph::spec::DEFAULT_MATCHER
     );
     // A stage section without `type` is the default stage with changed parameters.
     let d = shapemorph::default_pipeline().to_json().unwrap();
     let p = Pipeline::from_toml("[matcher]\nmax_skip = 1\n").unwrap();
-    assert_eq!(shapemorph::stage_tag(&p.matcher), "skip-dp");
+    assert_eq!(shapemorph::stage::stage_tag(&p.matcher), "skip-dp");
     assert_ne!(p.to_json().unwrap(), d);
     // The flubber baseline from a spec.
     let flubber = "[detector]\ntype = \"every-sample\"\n[descriptor]\ntype = \"position\"\n\
@@ -139,7 +139,7 @@ fn bad_specs_say_what_is_wrong() {
 
 #[test]
 fn stage_list_is_sorted_and_complete() {
-    let stages = shapemorph::stages();
+    let stages = shapemorph::stage::stages();
     let tags: Vec<(String, &str)> = stages
         .iter()
         .map(|s| (format!("{:?}", s.kind), s.tag))
@@ -217,7 +217,7 @@ fn the_minimal_spec_writes_only_what_differs_from_the_defaults() {
 /// is its `type` alone, and reads back as the same pipeline.
 #[test]
 fn every_stage_types_minimal_spec_reads_back() {
-    for s in shapemorph::stages() {
+    for s in shapemorph::stage::stages() {
         let spec = format!("[{}]\ntype = \"{}\"\n", s.kind.section(), s.tag);
         let p = Pipeline::from_toml(&spec).unwrap();
         let minimal = p.to_minimal_toml().unwrap();

@@ -9,8 +9,11 @@ use shapemorph::covariance::CovarianceDescriptor;
 use shapemorph::kurbo::Point;
 use shapemorph::skip_dp::SkipDp;
 use shapemorph::{
-    Contour, CostTables, Descriptor, Descriptors, Error, Feature, FeatureDetector, Interpolation,
-    MatchProblem, Matcher, Matching, PathInterpolator, Pipeline, SampledContour,
+    stage::{
+        CostTables, Descriptor, Descriptors, Feature, FeatureDetector, Interpolation, MatchProblem,
+        Matcher, Matching, PathInterpolator, SampledContour,
+    },
+    Contour, Error, Pipeline,
 };
 use shapemorph_fixtures as fixtures;
 
@@ -21,7 +24,7 @@ struct FaultyDescriptor {
     fault: String,
 }
 
-shapemorph::register_stage!(Descriptor, "tests/faulty-descriptor", "covariance, broken");
+shapemorph::stage::register_stage!(Descriptor, "tests/faulty-descriptor", "covariance, broken");
 
 #[typetag::serde(name = "tests/faulty-descriptor")]
 impl Descriptor for FaultyDescriptor {
@@ -74,7 +77,7 @@ struct FaultyMatcher {
     fault: String,
 }
 
-shapemorph::register_stage!(Matcher, "tests/faulty-matcher", "skip-dp, broken");
+shapemorph::stage::register_stage!(Matcher, "tests/faulty-matcher", "skip-dp, broken");
 
 #[typetag::serde(name = "tests/faulty-matcher")]
 impl Matcher for FaultyMatcher {
@@ -94,7 +97,7 @@ impl Matcher for FaultyMatcher {
 #[derive(Debug, Serialize, Deserialize)]
 struct NanStrength {}
 
-shapemorph::register_stage!(Detector, "tests/nan-strength", "ipan, strengths NaN");
+shapemorph::stage::register_stage!(Detector, "tests/nan-strength", "ipan, strengths NaN");
 
 #[typetag::serde(name = "tests/nan-strength")]
 impl FeatureDetector for NanStrength {
@@ -112,7 +115,7 @@ struct FaultyInterpolator {
     fault: String,
 }
 
-shapemorph::register_stage!(Interpolator, "tests/faulty-interpolator", "linear, broken");
+shapemorph::stage::register_stage!(Interpolator, "tests/faulty-interpolator", "linear, broken");
 
 #[derive(Debug)]
 struct Broken {
@@ -278,5 +281,5 @@ fn an_interpolations_bad_frames_name_its_tag() {
 
 #[test]
 fn the_stages_here_are_listed() {
-    assert!(shapemorph::unlisted_stages().is_empty());
+    assert!(shapemorph::stage::unlisted_stages().is_empty());
 }

@@ -5,6 +5,7 @@
 
 use anyhow::Context as _;
 use serde::{Deserialize, Serialize};
+use shapemorph::stage::{unlisted_stages, Feature, FeatureDetector, FeatureKind, SampledContour};
 use shapemorph::*;
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -13,7 +14,7 @@ struct EveryNth {
     step: usize,
 }
 
-shapemorph::register_stage!(Detector, "embedder/every-nth", "every step-th sample");
+shapemorph::stage::register_stage!(Detector, "embedder/every-nth", "every step-th sample");
 
 #[typetag::serde(name = "embedder/every-nth")]
 impl FeatureDetector for EveryNth {

@@ -4,8 +4,12 @@
 
 use divan::{black_box, Bencher};
 use shapemorph::{
-    Contour, CostMatrix, CostTables, Descriptor, FeatureDetector, MatchProblem, Matcher,
-    PathInterpolator, SampledContour, SamplingParams,
+    spec::SamplingParams,
+    stage::{
+        CostMatrix, CostTables, Descriptor, FeatureDetector, MatchProblem, Matcher,
+        PathInterpolator, SampledContour,
+    },
+    Contour,
 };
 use shapemorph_bench::{spiky_polygon, wavy_polygon};
 use shapemorph_fixtures::Lcg;
@@ -162,8 +166,8 @@ fn frame_2000(b: Bencher, kind: &str) {
 fn simplicity_test_2000(b: Bencher, kind: &str) {
     let (a, _) = morph_2000();
     b.bench_local(|| match kind {
-        "sweep" => shapemorph::simplicity::is_simple(black_box(&a), true),
-        _ => shapemorph::simplicity::is_simple_brute_force(black_box(&a), true),
+        "sweep" => shapemorph::numerics::simplicity::is_simple(black_box(&a), true),
+        _ => shapemorph::numerics::simplicity::is_simple_brute_force(black_box(&a), true),
     });
 }
 
@@ -189,7 +193,7 @@ fn frame_2000_mended(b: Bencher) {
     .unwrap();
     let mut out = Vec::with_capacity(a.len());
     let how = i.mended(0.5, &mut out);
-    assert!(shapemorph::simplicity::is_simple(&out, true));
+    assert!(shapemorph::numerics::simplicity::is_simple(&out, true));
     b.bench_local(|| {
         i.mended(black_box(0.5), &mut out);
         black_box(how);

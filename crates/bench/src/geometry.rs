@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use kurbo::{Affine, Point, Vec2};
-use shapemorph::geom;
+use shapemorph::numerics::geom;
 use shapemorph_fixtures::Lcg;
 
 /// Shoelace signed area of a closed polygon ([`geom::polygon_area`]).

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use shapemorph::{PairOverride, Pose};
+use shapemorph::{spec::PairOverride, Pose};
 use shapemorph_svg::Easing;
 
 use crate::style::Style;

@@ -1,7 +1,10 @@
 //! The JSON that `match` and `features` print (their `--json`), one struct a level.
 
 use serde::Serialize;
-use shapemorph::{Alignment, FeatureKind, FeaturePoint, Pose};
+use shapemorph::{
+    stage::{Alignment, FeatureKind, FeaturePoint},
+    Pose,
+};
 
 use crate::Failure;
 

@@ -41,7 +41,7 @@ fn stages(py: Python<'_>) -> PyResult<Vec<Bound<'_, pyo3::types::PyDict>>> {
     // Name both bundled pipelines so that every bundled stage crate is linked in.
     let _ = std::hint::black_box(shapemorph::flubber_pipeline as fn() -> shapemorph::Pipeline);
     let _ = std::hint::black_box(shapemorph::default_pipeline as fn() -> shapemorph::Pipeline);
-    shapemorph::stages()
+    shapemorph::stage::stages()
         .into_iter()
         .map(|s| {
             let d = pyo3::types::PyDict::new(py);

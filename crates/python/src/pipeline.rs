@@ -6,7 +6,10 @@ use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use shapemorph::{FeatureKind, FeaturePoint, ShapeAnalysis};
+use shapemorph::{
+    stage::{FeatureKind, FeaturePoint},
+    ShapeAnalysis,
+};
 use shapemorph_svg::Color;
 
 use crate::detached;
@@ -114,7 +117,7 @@ pub struct Matching {
 
 /// Contour pairs as Python takes them: (source, target, cost), None for no partner.
 pub(crate) fn pair_tuples(
-    pairs: &[shapemorph::ContourPair],
+    pairs: &[shapemorph::stage::ContourPair],
 ) -> Vec<(Option<usize>, Option<usize>, f64)> {
     pairs.iter().map(|p| (p.source, p.target, p.cost)).collect()
 }
@@ -318,11 +321,11 @@ impl Pipeline {
     fn __repr__(&self) -> String {
         format!(
             "Pipeline(detector='{}', descriptor='{}', matcher='{}', interpolator='{}', assigner='{}')",
-            shapemorph::stage_tag(&*self.inner.detector),
-            shapemorph::stage_tag(&*self.inner.descriptor),
-            shapemorph::stage_tag(&*self.inner.matcher),
-            shapemorph::stage_tag(&*self.inner.interpolator),
-            shapemorph::stage_tag(&*self.inner.assigner),
+            shapemorph::stage::stage_tag(&*self.inner.detector),
+            shapemorph::stage::stage_tag(&*self.inner.descriptor),
+            shapemorph::stage::stage_tag(&*self.inner.matcher),
+            shapemorph::stage::stage_tag(&*self.inner.interpolator),
+            shapemorph::stage::stage_tag(&*self.inner.assigner),
         )
     }
 }
@@ -398,7 +401,7 @@ enum Which {
 impl Matching {
     /// The analysis of contour `i` of one side as the matching used it (a paired contour's as
     /// its pair was matched), as `shapemorph match` reports its features.
-    fn used(&self, which: Which, i: usize) -> &shapemorph::Analysis {
+    fn used(&self, which: Which, i: usize) -> &shapemorph::stage::Analysis {
         let m = &self.inner;
         let shape = match which {
             Which::Source => m.source(),

@@ -81,7 +81,7 @@ fn link_stages() {
 #[must_use]
 pub fn stages_json() -> String {
     link_stages();
-    let list: Vec<serde_json::Value> = shapemorph::stages()
+    let list: Vec<serde_json::Value> = shapemorph::stage::stages()
         .into_iter()
         .map(|s| {
             serde_json::json!({

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use kurbo::{Affine, Point};
-use shapemorph::{one_to_one, Contour, Pipeline};
+use shapemorph::{numerics::one_to_one, Contour, Pipeline};
 use shapemorph_fixtures::Lcg;
 
 use crate::experiments::{Args, Res};

@@ -14,7 +14,7 @@ use kurbo::{
     fit_to_bezpath_opt, BezPath, CurveFitSample, ParamCurveFit, ParamCurveNearest, PathEl, Point,
     Vec2,
 };
-use shapemorph::geom;
+use shapemorph::numerics::geom;
 use shapemorph::ShapeMorph;
 
 use crate::experiments::strips_multi::load;
@@ -110,11 +110,11 @@ fn deviation(frame: &[Vec<Point>], closed: &[bool], p: &BezPath, tol: f64) -> f6
 }
 
 /// kurbo's optimising fitter on the Hermite spline through a frame's vertices, corners
-/// (turns over [`shapemorph::curves::CORNER_TURN`]) kept: the per-frame alternative measured
+/// (turns over [`shapemorph::numerics::curves::CORNER_TURN`]) kept: the per-frame alternative measured
 /// beside the library's own fit (it gives fewer bytes, but its cost is not bounded: the
 /// shape fuzz target found a frame that took it over 20 s).
 fn kurbo_fit(points: &[Point], closed: bool, tol: f64, path: &mut BezPath) {
-    let pts = shapemorph::curves::distinct_vertices(points, closed);
+    let pts = shapemorph::numerics::curves::distinct_vertices(points, closed);
     let Some(&first) = pts.first() else {
         return;
     };
@@ -131,7 +131,7 @@ fn kurbo_fit(points: &[Point], closed: bool, tol: f64, path: &mut BezPath) {
         let (u, v) = (b - a, c - b);
         geom::turning_angle(u, v).abs()
     };
-    let corner = shapemorph::curves::CORNER_TURN;
+    let corner = shapemorph::numerics::curves::CORNER_TURN;
     let corners: Vec<usize> = if closed {
         (0..n).filter(|&k| n > 2 && turn(k) > corner).collect()
     } else {

@@ -22,7 +22,14 @@ pub fn run(args: &Args) -> Res<()> {
     let sizes: Vec<usize> = if args.quick {
         vec![1024, 4096]
     } else {
-        vec![1024, 4096, 16384, 65536, 262_144, shapemorph::MAX_SEGMENTS]
+        vec![
+            1024,
+            4096,
+            16384,
+            65536,
+            262_144,
+            shapemorph::spec::MAX_SEGMENTS,
+        ]
     };
     let mut md = String::new();
     let _ = writeln!(md, "# Bounded work: the largest accepted inputs\n");
@@ -34,8 +41,8 @@ pub fn run(args: &Args) -> Res<()> {
          most vertices a contour may have (`MAX_SEGMENTS`); more is a clear error, and so are \
          more than {} uniform samples (`MAX_SAMPLES`) and a skip DP of more than {:.0e} steps \
          (`skip_dp::MAX_WORK`).\n",
-        shapemorph::MAX_SEGMENTS,
-        shapemorph::MAX_SAMPLES,
+        shapemorph::spec::MAX_SEGMENTS,
+        shapemorph::spec::MAX_SAMPLES,
         shapemorph::skip_dp::MAX_WORK
     );
     let _ = writeln!(
@@ -67,7 +74,7 @@ pub fn run(args: &Args) -> Res<()> {
         );
         eprintln!("limits: {n} vertices done");
     }
-    let too_many = shapemorph::MAX_SEGMENTS + 1;
+    let too_many = shapemorph::spec::MAX_SEGMENTS + 1;
     let e = Contour::polygon(&crate::wavy_polygon(too_many, 9))
         .err()
         .map_or("accepted".into(), |e| e.to_string());

@@ -21,7 +21,10 @@ use std::path::Path;
 
 use kurbo::Affine;
 use kurbo::{BezPath, Circle, PathEl, Point, Rect, Shape as _};
-use shapemorph::{one_to_one, Contour, Pipeline, Pose, Shape, Similarity};
+use shapemorph::{
+    numerics::{one_to_one, Similarity},
+    Contour, Pipeline, Pose, Shape,
+};
 use shapemorph_fixtures::Lcg;
 
 use crate::experiments::{Args, Res};

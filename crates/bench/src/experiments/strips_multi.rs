@@ -19,7 +19,7 @@ use crate::experiments::{Args, Res};
 use crate::geometry::{best_turn, crossing_pairs, self_intersects, winding_number};
 use crate::methods::centroid::Centroid;
 use crate::report::write;
-use shapemorph::geom;
+use shapemorph::numerics::geom;
 
 /// One strip: source and target file stems in the examples folder, and a turn (degrees,
 /// about the centre of its bounding box) applied to the target after reading.

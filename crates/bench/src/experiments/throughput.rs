@@ -5,7 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use kurbo::Point;
-use shapemorph::{Interpolation, PathInterpolator};
+use shapemorph::stage::{Interpolation, PathInterpolator};
 
 use crate::experiments::{Args, Res};
 use crate::report::write;

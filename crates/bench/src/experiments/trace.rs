@@ -1,6 +1,6 @@
 //! Traced outlines (`eval trace`): shapes rendered to bitmaps, traced back and matched.
 
-use shapemorph::{Contour, Interpolation};
+use shapemorph::{stage::Interpolation, Contour};
 
 use crate::experiments::{Args, Res};
 use crate::geometry::box_diagonal;
@@ -68,12 +68,12 @@ pub fn run(args: &Args) -> Res<()> {
         for k in 0..=64 {
             let t = k as f64 / 64.0;
             i.frame_into(t, &mut f);
-            let x = shapemorph::simplicity::self_crossings(&f, true);
+            let x = shapemorph::numerics::simplicity::self_crossings(&f, true);
             let how = s.mended(t, &mut f);
             line.push(match (x, how) {
                 (0, _) => '.',
-                (_, shapemorph::simplicity::Mended::Blend) => 'b',
-                (_, shapemorph::simplicity::Mended::Hold) => 'H',
+                (_, shapemorph::numerics::simplicity::Mended::Blend) => 'b',
+                (_, shapemorph::numerics::simplicity::Mended::Hold) => 'H',
                 _ => '?',
             });
         }

@@ -6,10 +6,12 @@
 use kurbo::{Point, Vec2};
 use serde::{Deserialize, Serialize};
 use shapemorph::{
-    geom, AssignProblem, Assignment, ContourAssigner, ContourPair, Error, Similarity,
+    numerics::{geom, Similarity},
+    stage::{AssignProblem, Assignment, ContourAssigner, ContourPair},
+    Error,
 };
 
-shapemorph::register_stage!(
+shapemorph::stage::register_stage!(
     Assigner,
     "bench/centroid",
     "pairs contours by raw centroid distance without alignment (flubber's piece order; the evaluation's baseline)"
@@ -204,7 +206,7 @@ mod tests {
         let sc = p.analyze_shape(&c).unwrap();
         let m = p.assign(&sa, &sc).unwrap();
         assert_ne!(m.target_of(0), Some(0));
-        assert_eq!(shapemorph::stage_tag(&*p.assigner), "bench/centroid");
+        assert_eq!(shapemorph::stage::stage_tag(&*p.assigner), "bench/centroid");
     }
 
     #[test]

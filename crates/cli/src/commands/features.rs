@@ -2,7 +2,10 @@
 
 use std::path::Path;
 
-use shapemorph::{Analysis, FeatureKind, FeaturePoint, Shape, ShapeAnalysis};
+use shapemorph::{
+    stage::{Analysis, FeatureKind, FeaturePoint},
+    Shape, ShapeAnalysis,
+};
 use shapemorph_svg::{feature_plot, PlotShape, WriteOptions, DEFAULT_PRECISION};
 
 use crate::args::{Common, Report};

@@ -3,7 +3,11 @@
 
 use std::path::Path;
 
-use shapemorph::{Alignment, FeaturePoint, Pipeline, Pose, ShapeMatching, Similarity};
+use shapemorph::{
+    numerics::Similarity,
+    stage::{Alignment, FeaturePoint},
+    Pipeline, Pose, ShapeMatching,
+};
 use shapemorph_svg::{correspondence_plot, PlotShape, WriteOptions, DEFAULT_PRECISION};
 
 use super::features::flat_features;
@@ -256,7 +260,7 @@ impl MatchReport {
         let implied: Vec<Option<Similarity>> = (0..m.contour_count())
             .map(|k| {
                 m.matching(k).and_then(|c| {
-                    shapemorph::pose::implied_similarity(
+                    shapemorph::numerics::pose::implied_similarity(
                         &c.source,
                         &c.target,
                         &c.matching,

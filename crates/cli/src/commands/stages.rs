@@ -10,7 +10,7 @@ pub(super) fn run(json: bool) -> Result<(), Failure> {
     // Name both bundled pipelines so that every bundled stage crate is linked in.
     let _ = std::hint::black_box(shapemorph::flubber_pipeline as fn() -> Pipeline);
     let _ = std::hint::black_box(shapemorph::default_pipeline as fn() -> Pipeline);
-    let stages = shapemorph::stages();
+    let stages = shapemorph::stage::stages();
     if json {
         print!("{}", to_json(&stages)?);
         return Ok(());

@@ -56,7 +56,7 @@ impl Pairing {
 /// A pipeline of the default stages with another assigner.
 pub(super) fn with_assigner(
     mut p: Pipeline,
-    a: impl shapemorph::ContourAssigner + 'static,
+    a: impl shapemorph::stage::ContourAssigner + 'static,
 ) -> Pipeline {
     p.assigner = std::sync::Arc::new(a);
     p

@@ -5,7 +5,10 @@ pub mod validity;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use shapemorph::{Contour, Interpolation, PathInterpolator, Pipeline};
+use shapemorph::{
+    stage::{Interpolation, PathInterpolator},
+    Contour, Pipeline,
+};
 
 use crate::experiments::{Args, Res};
 use crate::geometry::{box_diagonal, signed_area};
@@ -61,16 +64,16 @@ fn measure(
         }
         let f = &prev;
         q.frames += 1;
-        q.clean_frames += usize::from(shapemorph::simplicity::is_simple(f, true));
+        q.clean_frames += usize::from(shapemorph::numerics::simplicity::is_simple(f, true));
         let blend = (1.0 - t) * area_a + t * area_b;
         if blend.abs() > 0.0 {
             min_ratio = min_ratio.min(signed_area(f).abs() / blend.abs());
         }
         if let Some(s) = mended {
             match s.mended(t, &mut out) {
-                shapemorph::simplicity::Mended::Blend => q.blended += 1,
-                shapemorph::simplicity::Mended::Hold => q.held += 1,
-                shapemorph::simplicity::Mended::Raw => {}
+                shapemorph::numerics::simplicity::Mended::Blend => q.blended += 1,
+                shapemorph::numerics::simplicity::Mended::Hold => q.held += 1,
+                shapemorph::numerics::simplicity::Mended::Raw => {}
             }
         }
     }

@@ -1,12 +1,12 @@
 //! Frame validity of shape morphs (`eval quality`, shape part): in every inner frame, is
 //! every contour simple, does every contour inside another at both ends stay inside, do
 //! parts apart at both ends stay apart; for each interpolator, on pairs of shapes of
-//! several contours. Decided exactly ([`shapemorph::simplicity`]).
+//! several contours. Decided exactly ([`shapemorph::numerics::simplicity`]).
 
 use std::path::{Path, PathBuf};
 
 use kurbo::Point;
-use shapemorph::simplicity::{relations, Relation};
+use shapemorph::numerics::simplicity::{relations, Relation};
 use shapemorph::{Pipeline, Shape, ShapeMorph};
 
 /// Inner frames checked: t = 0.05, 0.10, ..., 0.95.
