@@ -10,6 +10,26 @@ use std::f64::consts::PI;
 
 use kurbo::{Point, Vec2};
 
+/// The unit vector from `a` to `b`; zero when they coincide.
+///
+/// ```
+/// use shapemorph_core::geom::direction;
+/// use shapemorph_core::kurbo::{Point, Vec2};
+///
+/// assert_eq!(direction(Point::new(1.0, 1.0), Point::new(1.0, 4.0)), Vec2::new(0.0, 1.0));
+/// assert_eq!(direction(Point::new(2.0, 3.0), Point::new(2.0, 3.0)), Vec2::ZERO);
+/// ```
+#[must_use]
+pub fn direction(a: Point, b: Point) -> Vec2 {
+    let d = b - a;
+    let l = d.hypot();
+    if l > 0.0 {
+        d / l
+    } else {
+        Vec2::ZERO
+    }
+}
+
 /// The signed angle that turns direction `u` onto direction `v`, in `(-π, π]` (positive
 /// counter-clockwise); 0 when either vector is zero (its squared length is 0).
 ///

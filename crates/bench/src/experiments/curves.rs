@@ -236,15 +236,7 @@ impl Spline {
             s += (w[1] - w[0]).hypot();
             cum.push(s);
         }
-        let dir = |a: Point, b: Point| {
-            let d = b - a;
-            let l = d.hypot();
-            if l > 0.0 {
-                d / l
-            } else {
-                Vec2::ZERO
-            }
-        };
+        let dir = geom::direction;
         let mean = |a: Vec2, b: Vec2| {
             let m = a + b;
             let l = m.hypot();

@@ -6,7 +6,7 @@ use shapemorph::{
     stage::{Analysis, FeatureKind, FeaturePoint},
     Shape, ShapeAnalysis,
 };
-use shapemorph_svg::{feature_plot, PlotShape, WriteOptions, DEFAULT_PRECISION};
+use shapemorph_svg::{feature_plot, PlotShape, DEFAULT_PRECISION};
 
 use crate::args::{Common, Report};
 use crate::files::{read_input, refuse_overwrite, write_atomic};
@@ -42,10 +42,7 @@ pub(super) fn run(shape_path: &Path, report: &Report, common: &Common) -> Result
                 features: &points,
                 label: &display_name(shape_path),
             },
-            &WriteOptions {
-                precision: prec,
-                ..WriteOptions::default()
-            },
+            &super::plot_options(prec),
         );
         write_atomic(p, svg.as_bytes())?;
     }

@@ -8,7 +8,7 @@ use shapemorph::{
     stage::{Alignment, FeaturePoint},
     Pipeline, Pose, ShapeMatching,
 };
-use shapemorph_svg::{correspondence_plot, PlotShape, WriteOptions, DEFAULT_PRECISION};
+use shapemorph_svg::{correspondence_plot, PlotShape, DEFAULT_PRECISION};
 
 use super::features::flat_features;
 use crate::args::{Common, Report};
@@ -83,10 +83,7 @@ pub(super) fn run(src: &Path, tgt: &Path, report: &Report, common: &Common) -> R
                 .iter()
                 .map(|&(u, v, _)| (u, v))
                 .collect::<Vec<_>>(),
-            &WriteOptions {
-                precision: prec,
-                ..WriteOptions::default()
-            },
+            &super::plot_options(prec),
         );
         write_atomic(p, svg.as_bytes())?;
     }

@@ -7,6 +7,7 @@ mod spec;
 mod stages;
 
 use shapemorph::Pose;
+use shapemorph_svg::WriteOptions;
 
 use crate::args::{Cli, Command};
 use crate::Failure;
@@ -66,5 +67,13 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             json,
         } => spec::run(default, spec.as_deref(), json),
         Command::Stages { json } => stages::run(json),
+    }
+}
+
+/// The options of a `--plot` drawing: `precision` decimals, the rest the defaults.
+fn plot_options(precision: u8) -> WriteOptions {
+    WriteOptions {
+        precision,
+        ..WriteOptions::default()
     }
 }

@@ -115,15 +115,7 @@ pub(super) fn split_run(
 /// the two edges' directions.
 fn tangent_at(f: &[Point], closed: bool, corner: &[bool], k: usize, side: i32) -> Vec2 {
     let n = f.len();
-    let dir = |a: Point, b: Point| {
-        let d = b - a;
-        let l = d.hypot();
-        if l > 0.0 {
-            d / l
-        } else {
-            Vec2::ZERO
-        }
-    };
+    let dir = crate::geom::direction;
     let unit = |v: Vec2, or: Vec2| {
         let l = v.hypot();
         if l > 0.0 && l.is_finite() {
