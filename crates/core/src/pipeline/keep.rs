@@ -58,6 +58,28 @@ impl Pipeline {
         let score = |m: &Matching, p: f64| pose::descriptor_cost(m, &tables) + unit * p;
         let mut best_score = score(&m0, p0);
         let mut best = m0;
+        // The upright runs side by side (a whole skip DP over every start each), then the
+        // penalty (a vertex correspondence) of each alignment not already scored, side by
+        // side too: most of what keep adds to free. They are considered in the order of
+        // KEEP_PRIORS, then the offset's, so the answer is the same whatever the thread
+        // count; an alignment seen before (the same pairs and discards) scores the same
+        // to within rounding, far below the 1e-9 a candidate must win by, so it is skipped.
+        let run = |w: &f64| {
+            self.match_with_prior(source, target, &upright, *w)
+                .map(|(m, _)| m)
+        };
+        let mut candidates = Vec::with_capacity(KEEP_PRIORS.len() + 1);
+        for r in each_side_by_side(&KEEP_PRIORS, &run) {
+            candidates.push(r?);
+        }
+        // Built here, in range by construction (not the matcher's answer).
+        candidates.extend(pose::offset_matching(source, target, &upright, &tables));
+        let mut fresh: Vec<Matching> = Vec::with_capacity(candidates.len());
+        for m in candidates {
+            if !same_alignment(&m, &best) && !fresh.iter().any(|f| same_alignment(&m, f)) {
+                fresh.push(m);
+            }
+        }
         let mut consider = |m: Matching, p: Option<f64>| {
             if let Some(p) = p {
                 let s = score(&m, p);
@@ -67,23 +89,8 @@ impl Pipeline {
                 }
             }
         };
-        // The upright runs side by side, each with its penalty (a whole skip DP over every
-        // start and a vertex correspondence: most of what keep adds to free), considered in
-        // the order of KEEP_PRIORS, so the answer is the same whatever the thread count.
-        let run = |w: f64| {
-            self.match_with_prior(source, target, &upright, w)
-                .map(|(m, _)| {
-                    let p = penalty(&m);
-                    (m, p)
-                })
-        };
-        for r in each_side_by_side(&KEEP_PRIORS, &run) {
-            let (m, p) = r?;
-            consider(m, p);
-        }
-        // Built here, in range by construction (not the matcher's answer).
-        if let Some(m) = pose::offset_matching(source, target, &upright, &tables) {
-            let p = penalty(&m);
+        let penalties = each_side_by_side(&fresh, &|m: &Matching| penalty(m));
+        for (m, p) in fresh.into_iter().zip(penalties) {
             consider(m, p);
         }
         Ok(best)
@@ -91,10 +98,10 @@ impl Pipeline {
 }
 
 /// `f` of every item, in order, the halves on two threads ([`crate::parallel::join`]).
-fn each_side_by_side<T: Send>(items: &[f64], f: &(dyn Fn(f64) -> T + Sync)) -> Vec<T> {
+fn each_side_by_side<I: Sync, T: Send>(items: &[I], f: &(dyn Fn(&I) -> T + Sync)) -> Vec<T> {
     match items {
         [] => Vec::new(),
-        [x] => vec![f(*x)],
+        [x] => vec![f(x)],
         _ => {
             let (l, r) = items.split_at(items.len() / 2);
             let (mut a, b) =
@@ -103,6 +110,19 @@ fn each_side_by_side<T: Send>(items: &[f64], f: &(dyn Fn(f64) -> T + Sync)) -> V
             a
         }
     }
+}
+
+/// Whether two matchings pair the same features and discard the same ones, in the same
+/// alignment (their costs may differ in the last bits).
+fn same_alignment(a: &Matching, b: &Matching) -> bool {
+    a.alignment == b.alignment
+        && a.discarded_source == b.discarded_source
+        && a.discarded_target == b.discarded_target
+        && a.pairs.len() == b.pairs.len()
+        && a.pairs
+            .iter()
+            .zip(&b.pairs)
+            .all(|(p, q)| (p.source, p.target) == (q.source, q.target))
 }
 
 /// The position-prior weights of the upright alignments [`Pipeline::match_kept`] tries
