@@ -176,4 +176,23 @@ fn keep_limits_the_reach_of_a_hook_that_straightens() {
     );
     // The ends are the inputs' own.
     assert_eq!(keep.frame(0.0), free.frame(0.0));
+    // The blend comes and goes smoothly: no vertex moves much farther from one frame to
+    // the next (t by 1/128) than in the interpolator's own frames.
+    let step = |m: &shapemorph::Morph| {
+        (1..=128)
+            .map(|k| {
+                let (p, q) = (m.frame((k - 1) as f64 / 128.0), m.frame(k as f64 / 128.0));
+                p.iter()
+                    .zip(&q)
+                    .map(|(a, b)| a.distance(*b))
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        step(&keep) <= 1.5 * step(&free),
+        "{} {}",
+        step(&keep),
+        step(&free)
+    );
 }

@@ -84,7 +84,8 @@ impl Morph {
     /// is blended toward the linear in-between of the two ends (vertex by vertex) by the
     /// least share that brings it within while keeping the blended area (a coarse scan,
     /// then bisection, at `t = k / REACH_STEPS`, interpolated linearly between); frames
-    /// that stay within, and those no share brings within, are the interpolator's own.
+    /// that stay within are the interpolator's own, and when no share brings one of them
+    /// within, every frame is (so the frames move smoothly in `t`).
     #[must_use]
     pub(crate) fn with_limited_reach(mut self) -> Morph {
         let c = &self.correspondence;
@@ -119,12 +120,14 @@ impl Morph {
             {
                 continue;
             }
-            // The first share of a coarse scan that fits, then bisection below it; none
-            // fits: the interpolator's frame stays.
+            // The first share of a coarse scan that fits, then bisection below it. When no
+            // share fits one frame, the morph is left as the interpolator's throughout: a
+            // frame left raw between blended neighbours would jump (by up to the shapes'
+            // size in one step of t).
             let Some(j) =
                 (1..=REACH_SCAN).find(|&j| fits(j as f64 / REACH_SCAN as f64, &mut blend))
             else {
-                continue;
+                return self;
             };
             let (mut lo, mut hi) = (
                 (j - 1) as f64 / REACH_SCAN as f64,
@@ -140,8 +143,41 @@ impl Morph {
             }
             *share = hi;
         }
-        if shares.iter().any(|&a| a > 0.0) {
-            self.reach = shares;
+        if !shares.iter().any(|&a| a > 0.0) {
+            return self;
+        }
+        // The least shares can change fast in `t` (a frame that needs most of the linear
+        // in-between next to one that needs none): raise them to a ramp falling by at most
+        // `1 / REACH_RAMP` of a share a step, so the blend comes and goes smoothly.
+        let ramp: Vec<f64> = (0..=REACH_STEPS)
+            .map(|k| {
+                shares
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &a)| a * (1.0 - k.abs_diff(j) as f64 / REACH_RAMP as f64).max(0.0))
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        self.reach = ramp;
+        // Between the checked frames the share is interpolated, and a blend there can still
+        // fold: check a finer grid, and where one frame would not keep the blended area,
+        // leave the morph as the interpolator's (a frame falling back alone would jump).
+        if let Some((a0, a1)) = self.area {
+            let steps = REACH_STEPS * REACH_CHECK;
+            for m in 1..steps {
+                let t = m as f64 / steps as f64;
+                let share = self.reach_share(t);
+                if share <= 0.0 {
+                    continue;
+                }
+                self.interpolation.frame_into(t, &mut raw);
+                self.blend_into(&raw, t, share, &mut blend);
+                let r = crate::geom::polygon_area(&blend).abs() / (a0 + t * (a1 - a0));
+                if !(REACH_AREA..=1.0 / REACH_AREA).contains(&r) {
+                    self.reach = Vec::new();
+                    return self;
+                }
+            }
         }
         self
     }
@@ -376,6 +412,13 @@ pub const REACH: f64 = 1.1;
 
 /// Inner frames at `t = k / REACH_STEPS` are checked against [`REACH`].
 const REACH_STEPS: usize = 32;
+
+/// A share of the linear in-between fades over this many steps of `1 / REACH_STEPS` on
+/// either side of the frames that need it.
+const REACH_RAMP: usize = 8;
+
+/// The blended frames of a limited morph are checked at `t = m / (REACH_STEPS * REACH_CHECK)`.
+const REACH_CHECK: usize = 8;
 
 /// Shares of the linear in-between tried in turn (`j / REACH_SCAN`) before the bisection.
 const REACH_SCAN: usize = 16;
