@@ -261,18 +261,6 @@ pub fn winding_number(p: &[Point], q: Point) -> i32 {
     w
 }
 
-/// The diagonal of the bounding box of `p` (0 for no points).
-#[must_use]
-pub fn box_diagonal(p: &[Point]) -> f64 {
-    let Some(first) = p.first() else { return 0.0 };
-    let r = p[1..]
-        .iter()
-        .fold(kurbo::Rect::from_points(*first, *first), |r, q| {
-            r.union_pt(*q)
-        });
-    r.width().hypot(r.height())
-}
-
 /// The angle (degrees, in [-180, 180]) by which point list `b` is turned from `a` (least
 /// squares, about their centroids; the lists correspond one to one, the longer one cut to
 /// the shorter; 0 when either is empty).

@@ -30,6 +30,29 @@ pub fn direction(a: Point, b: Point) -> Vec2 {
     }
 }
 
+/// The diagonal of the bounding box of `points`; 0 when there are none.
+///
+/// ```
+/// use shapemorph_core::geom::bbox_diagonal;
+/// use shapemorph_core::kurbo::Point;
+///
+/// let p = [Point::new(0.0, 0.0), Point::new(3.0, 1.0), Point::new(1.0, 4.0)];
+/// assert_eq!(bbox_diagonal(&p), 5.0);
+/// assert_eq!(bbox_diagonal(&[]), 0.0);
+/// ```
+#[must_use]
+pub fn bbox_diagonal(points: &[Point]) -> f64 {
+    let Some(&first) = points.first() else {
+        return 0.0;
+    };
+    let r = points
+        .iter()
+        .fold(kurbo::Rect::from_points(first, first), |r, q| {
+            r.union_pt(*q)
+        });
+    r.width().hypot(r.height())
+}
+
 /// The signed angle that turns direction `u` onto direction `v`, in `(-π, π]` (positive
 /// counter-clockwise); 0 when either vector is zero (its squared length is 0).
 ///

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::analysis::{Analysis, FeaturePoint};
 use crate::correspondence::Correspondence;
+use crate::geom::bbox_diagonal;
 use crate::stage::{FeaturePair, Interpolation, Matching};
 
 /// A matched pair in the inputs' own terms.
@@ -92,7 +93,7 @@ impl Morph {
         if c.source.is_empty() || c.source.len() != c.target.len() {
             return self;
         }
-        let limit = REACH * diagonal(&c.source).max(diagonal(&c.target));
+        let limit = REACH * bbox_diagonal(&c.source).max(bbox_diagonal(&c.target));
         if !(limit.is_finite() && limit > 0.0) {
             return self;
         }
@@ -107,13 +108,9 @@ impl Morph {
             // scaling restores.
             let fits = |a: f64, blend: &mut Vec<Point>| {
                 self.blend_into(&raw, t, a, blend);
-                diagonal(blend) <= limit
-                    && self.area.is_none_or(|(a0, a1)| {
-                        let r = crate::geom::polygon_area(blend).abs() / (a0 + t * (a1 - a0));
-                        (REACH_AREA..=1.0 / REACH_AREA).contains(&r)
-                    })
+                bbox_diagonal(blend) <= limit && self.keeps_blended_area(blend, t)
             };
-            if diagonal({
+            if bbox_diagonal({
                 self.blend_into(&raw, t, 0.0, &mut blend);
                 &blend
             }) <= limit
@@ -162,7 +159,7 @@ impl Morph {
         // Between the checked frames the share is interpolated, and a blend there can still
         // fold: check a finer grid, and where one frame would not keep the blended area,
         // leave the morph as the interpolator's (a frame falling back alone would jump).
-        if let Some((a0, a1)) = self.area {
+        if self.area.is_some() {
             let steps = REACH_STEPS * REACH_CHECK;
             for m in 1..steps {
                 let t = m as f64 / steps as f64;
@@ -172,8 +169,7 @@ impl Morph {
                 }
                 self.interpolation.frame_into(t, &mut raw);
                 self.blend_into(&raw, t, share, &mut blend);
-                let r = crate::geom::polygon_area(&blend).abs() / (a0 + t * (a1 - a0));
-                if !(REACH_AREA..=1.0 / REACH_AREA).contains(&r) {
+                if !self.keeps_blended_area(&blend, t) {
                     self.reach = Vec::new();
                     return self;
                 }
@@ -200,17 +196,31 @@ impl Morph {
     fn blend_into(&self, raw: &[Point], t: f64, share: f64, out: &mut Vec<Point>) {
         out.clear();
         out.extend_from_slice(raw);
-        if share > 0.0 {
-            let c = &self.correspondence;
-            for ((p, a), b) in out.iter_mut().zip(&c.source).zip(&c.target) {
-                *p = p.lerp(a.lerp(*b, t), share);
-            }
-        }
+        self.toward_linear(out, t, share);
         if let Some((a, b)) = self.area {
             if t > 0.0 && t < 1.0 {
                 scale_to_area(out, a + t * (b - a));
             }
         }
+    }
+
+    /// Moves every vertex of `frame` (at `t`) toward its linear in-between by `share`.
+    fn toward_linear(&self, frame: &mut [Point], t: f64, share: f64) {
+        if share > 0.0 {
+            let c = &self.correspondence;
+            for ((p, a), b) in frame.iter_mut().zip(&c.source).zip(&c.target) {
+                *p = p.lerp(a.lerp(*b, t), share);
+            }
+        }
+    }
+
+    /// Whether `frame` (at `t`) has [`REACH_AREA`] to its inverse of the blended area, when
+    /// the morph blends the area (always, when it does not).
+    fn keeps_blended_area(&self, frame: &[Point], t: f64) -> bool {
+        self.area.is_none_or(|(a0, a1)| {
+            let r = crate::geom::polygon_area(frame).abs() / (a0 + t * (a1 - a0));
+            (REACH_AREA..=1.0 / REACH_AREA).contains(&r)
+        })
     }
 
     /// The share of the linear in-between in the frame at `t` (0 when reach is not limited).
@@ -239,7 +249,7 @@ impl Morph {
         if c.source.is_empty() || c.source.len() != c.target.len() {
             return false;
         }
-        let tol = AT_REST * diagonal(&c.source).max(diagonal(&c.target));
+        let tol = AT_REST * bbox_diagonal(&c.source).max(bbox_diagonal(&c.target));
         c.source
             .iter()
             .zip(&c.target)
@@ -354,12 +364,7 @@ impl Morph {
         let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
         self.interpolation.frame_into(t, out);
         let share = self.reach_share(t);
-        if share > 0.0 {
-            let c = &self.correspondence;
-            for ((p, a), b) in out.iter_mut().zip(&c.source).zip(&c.target) {
-                *p = p.lerp(a.lerp(*b, t), share);
-            }
-        }
+        self.toward_linear(out, t, share);
         if let Some((a, b)) = self.area {
             if t > 0.0 && t < 1.0 && !scale_to_area(out, a + t * (b - a)) && share > 0.0 {
                 // The blend between two checked shares folded: the interpolator's frame.
@@ -429,19 +434,6 @@ const REACH_BISECTIONS: usize = 6;
 /// A blend toward the linear in-between must keep this share of the blended area (and at
 /// most its inverse) after scaling to it.
 const REACH_AREA: f64 = 0.8;
-
-/// The diagonal of the bounding box of `p` (0 when empty).
-fn diagonal(p: &[Point]) -> f64 {
-    let Some(&first) = p.first() else {
-        return 0.0;
-    };
-    let b = p
-        .iter()
-        .fold(kurbo::Rect::from_points(first, first), |r, q| {
-            r.union_pt(*q)
-        });
-    b.width().hypot(b.height())
-}
 
 /// Scales `points` about their vertex centroid to area `target` (see
 /// `Morph::with_blended_area`); false, and `points` left as they are, when that takes a

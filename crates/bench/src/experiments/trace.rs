@@ -3,9 +3,9 @@
 use shapemorph::{stage::Interpolation, Contour};
 
 use crate::experiments::{Args, Res};
-use crate::geometry::box_diagonal;
 use crate::inputs::datasets::{datasets, load_dir};
 use crate::methods::paper;
+use shapemorph::numerics::geom::bbox_diagonal;
 
 /// Runs the experiment and writes its report.
 pub fn run(args: &Args) -> Res<()> {
@@ -38,7 +38,7 @@ pub fn run(args: &Args) -> Res<()> {
         let mut f = Vec::new();
         let (mut prev_i, mut prev_s, mut step_i, mut step_s) =
             (c.source.clone(), c.source.clone(), 0.0f64, 0.0f64);
-        let diag = box_diagonal(&c.source).max(box_diagonal(&c.target));
+        let diag = bbox_diagonal(&c.source).max(bbox_diagonal(&c.target));
         for k in 0..=64 {
             let t = k as f64 / 64.0;
             i.frame_into(t, &mut f);

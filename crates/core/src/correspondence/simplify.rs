@@ -2,7 +2,7 @@
 
 use kurbo::Point;
 
-use crate::geom::{self, Chord};
+use crate::geom::{self, bbox_diagonal, Chord};
 
 /// Which vertices of the corresponding polygons `a` and `b` to keep: every anchor, and
 /// between consecutive anchors (cyclically when `closed`) the vertices Douglas-Peucker keeps
@@ -16,7 +16,7 @@ pub(super) fn simplify_jointly(
     rel: f64,
 ) -> Vec<bool> {
     let n = a.len();
-    let (ta, tb) = (rel * diagonal(a), rel * diagonal(b));
+    let (ta, tb) = (rel * bbox_diagonal(a), rel * bbox_diagonal(b));
     let mut keep = vec![false; n];
     let mut ends: Vec<usize> = anchors.iter().copied().filter(|&k| k < n).collect();
     ends.sort_unstable();
@@ -50,14 +50,6 @@ pub(super) fn simplify_jointly(
         keep[k] = true;
     }
     keep
-}
-
-/// The diagonal of the bounding box of `v` (not empty).
-fn diagonal(v: &[Point]) -> f64 {
-    let r = v
-        .iter()
-        .fold(kurbo::Rect::from_points(v[0], v[0]), |r, p| r.union_pt(*p));
-    r.width().hypot(r.height())
 }
 
 /// Spans at least this long split in parallel once their farthest vertex is found.
@@ -158,7 +150,7 @@ mod tests {
     ) -> Vec<bool> {
         use kurbo::{Line, ParamCurveNearest};
         let n = a.len();
-        let (ta, tb) = (rel * diagonal(a), rel * diagonal(b));
+        let (ta, tb) = (rel * bbox_diagonal(a), rel * bbox_diagonal(b));
         let mut keep = vec![false; n];
         let mut ends: Vec<usize> = anchors.to_vec();
         if !closed {

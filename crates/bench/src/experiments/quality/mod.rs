@@ -11,10 +11,11 @@ use shapemorph::{
 };
 
 use crate::experiments::{Args, Res};
-use crate::geometry::{box_diagonal, signed_area};
+use crate::geometry::signed_area;
 use crate::inputs::datasets::{datasets, mpeg7, NamedShape};
 use crate::methods::{flubber, paper};
 use crate::report::write;
+use shapemorph::numerics::geom::bbox_diagonal;
 
 #[derive(Default, Clone)]
 struct Quality {
@@ -47,8 +48,8 @@ fn measure(
     i.frame_into(0.0, &mut prev);
     let mut last = Vec::new();
     i.frame_into(1.0, &mut last);
-    let diag = box_diagonal(&prev)
-        .max(box_diagonal(&last))
+    let diag = bbox_diagonal(&prev)
+        .max(bbox_diagonal(&last))
         .max(f64::MIN_POSITIVE);
     let mut min_ratio = f64::INFINITY;
     let mut step = 0.0f64;
